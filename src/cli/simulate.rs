@@ -1,0 +1,116 @@
+//! `tipoff simulate`: one launch, its summary, and optionally its time history.
+
+use crate::input::{ParamSource, parse_assignment};
+use crate::model::{Conventions, Drive, Guideway, Options, Params};
+use crate::response::{HISTORY_COLUMNS, History, Summary};
+use anyhow::Context;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// JSON object of parameter values, e.g. {"L": 10, "d": 3.2}.
+    #[arg(long, value_name = "FILE.json")]
+    spec: Option<PathBuf>,
+    /// Override one parameter (repeatable): EI, rho_A, xi, L, theta_E, m, J, d, d1, zeta_R,
+    /// t_b, P_max, g, dt, N.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Rigid guideway (Y ≡ 0), the Yao & Zhang comparison model.
+    #[arg(long)]
+    rigid: bool,
+    /// Which reading of the paper to follow.
+    #[arg(long, default_value = "paper", value_name = "paper|consistent")]
+    conventions: Conventions,
+    /// Constant speed V (m/s) from t = 0 instead of the thrust curve.
+    #[arg(long, value_name = "V")]
+    speed: Option<f64>,
+    /// Print exactly one JSON object with the summary on stdout.
+    #[arg(long)]
+    json: bool,
+    /// Write the time history as CSV.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> anyhow::Result<i32> {
+    let mut params = Params::default();
+    if let Some(path) = &args.spec {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        crate::input::apply_json(&mut params, &text, &ParamSource::File(path.clone()))?;
+    }
+    for item in &args.set {
+        let (name, value) = parse_assignment(item)?;
+        params
+            .set(&name, value)
+            .with_context(|| format!("--set {item}"))?;
+    }
+    let options = Options {
+        conventions: args.conventions,
+        drive: args.speed.map_or(Drive::Thrust, Drive::Speed),
+        guideway: if args.rigid {
+            Guideway::Rigid
+        } else {
+            Guideway::Elastic
+        },
+    };
+    let (summary, history) = if args.out.is_some() {
+        let (s, h) = crate::simulate_with_history(&params, options)?;
+        (s, Some(h))
+    } else {
+        (crate::simulate(&params, options)?, None)
+    };
+    if let (Some(path), Some(history)) = (&args.out, &history) {
+        write_history(path, history).with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        print_summary(&params, options, &summary);
+    }
+    Ok(0)
+}
+
+/// Writes a time history as CSV with a header row.
+pub fn write_history(path: &std::path::Path, history: &History) -> anyhow::Result<()> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record(HISTORY_COLUMNS)?;
+    for s in &history.samples {
+        w.write_record(History::row(s))?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+fn print_summary(p: &Params, o: Options, s: &Summary) {
+    let guideway = match o.guideway {
+        Guideway::Elastic => format!("elastic, N = {}", p.n),
+        Guideway::Rigid => "rigid".to_string(),
+    };
+    println!(
+        "tipoff: {guideway} guideway, {} conventions, dt = {} s",
+        o.conventions, p.dt
+    );
+    let rows: [(&str, f64, &str); 9] = [
+        ("front shoe off   t_F", s.t_front_off, "s"),
+        ("rear shoe off    t_R", s.t_rear_off, "s"),
+        ("max pitch rate", s.max_pitch_rate, "rad/s"),
+        ("pitch rate at t_R", s.pitch_rate_at_tipoff, "rad/s"),
+        ("pitch at t_R", s.pitch_at_tipoff, "rad"),
+        ("max CG displacement", s.max_cg_displacement, "m"),
+        ("exit speed", s.exit_speed, "m/s"),
+        ("min rear force", s.min_rear_force, "N"),
+        ("min front force", s.min_front_force, "N"),
+    ];
+    for (name, value, unit) in rows {
+        println!("  {name:<22} {value:>14.6} {unit}");
+    }
+    println!("  {:<22} {:>14}", "steps", s.steps);
+    for (name, v) in [("rear", s.min_rear_force), ("front", s.min_front_force)] {
+        if v < 0.0 {
+            println!(
+                "  warning: the {name} contact force goes negative: that shoe would have to pull on the rail"
+            );
+        }
+    }
+}

@@ -1,0 +1,170 @@
+//! Parameter values given by users, as `NAME=VALUE` or a JSON object of names to numbers.
+//! Errors name where the value came from, its JSON path, and what would be valid.
+
+use crate::model::{PARAM_NAMES, ParamError, Params};
+use std::path::PathBuf;
+use thiserror::Error;
+
+/// Where parameter values came from, for error messages.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ParamSource {
+    /// A file on disk.
+    File(PathBuf),
+    /// Inline text (tests, stdin).
+    Inline,
+}
+
+impl std::fmt::Display for ParamSource {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ParamSource::File(p) => write!(f, "{}", p.display()),
+            ParamSource::Inline => f.write_str("<input>"),
+        }
+    }
+}
+
+/// A bad parameter value, located.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum InputError {
+    /// The text is not JSON.
+    #[error("{source_name}: invalid JSON at line {line}, column {column}: {message}")]
+    Json {
+        /// File.
+        source_name: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// serde_json's message.
+        message: String,
+    },
+    /// A value of the wrong type or range, or an unknown name.
+    #[error("{source_name}: {path}: {message}")]
+    Field {
+        /// File.
+        source_name: String,
+        /// JSON path, e.g. `$.base.L`.
+        path: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// `--set` text that is not NAME=VALUE.
+    #[error("--set {text}: expected NAME=VALUE with a number, e.g. --set L=10; names: {}", PARAM_NAMES.join(", "))]
+    Assignment {
+        /// The text given.
+        text: String,
+    },
+}
+
+/// Parses `NAME=VALUE`.
+pub fn parse_assignment(text: &str) -> Result<(String, f64), InputError> {
+    let bad = || InputError::Assignment {
+        text: text.to_string(),
+    };
+    let (name, value) = text.split_once('=').ok_or_else(bad)?;
+    let value: f64 = value.trim().parse().map_err(|_| bad())?;
+    Ok((name.trim().to_string(), value))
+}
+
+/// Applies a JSON object of parameter values (`{"L": 10, ...}`) to `params`.
+pub fn apply_json(params: &mut Params, text: &str, source: &ParamSource) -> Result<(), InputError> {
+    let value: serde_json::Value = serde_json::from_str(text).map_err(|e| InputError::Json {
+        source_name: source.to_string(),
+        line: e.line(),
+        column: e.column(),
+        message: e.to_string(),
+    })?;
+    apply_value(params, &value, "$", source)
+}
+
+/// Applies an already parsed JSON object found at `path` in `source`.
+pub fn apply_value(
+    params: &mut Params,
+    value: &serde_json::Value,
+    path: &str,
+    source: &ParamSource,
+) -> Result<(), InputError> {
+    let field = |path: String, message: String| InputError::Field {
+        source_name: source.to_string(),
+        path,
+        message,
+    };
+    let obj = value.as_object().ok_or_else(|| {
+        field(
+            path.to_string(),
+            format!(
+                "expected an object of parameter values, found {}",
+                kind(value)
+            ),
+        )
+    })?;
+    for (name, v) in obj {
+        let here = format!("{path}.{name}");
+        let x = v.as_f64().ok_or_else(|| {
+            field(
+                here.clone(),
+                format!("expected a number, found {}", kind(v)),
+            )
+        })?;
+        params
+            .set(name, x)
+            .map_err(|e| field(here, e.to_string()))?;
+    }
+    Ok(())
+}
+
+/// Checks a whole parameter set, locating the first bad value at `path` in `source`.
+pub fn validate_at(params: &Params, path: &str, source: &ParamSource) -> Result<(), InputError> {
+    params
+        .validate()
+        .map_err(|e: ParamError| InputError::Field {
+            source_name: source.to_string(),
+            path: path.to_string(),
+            message: e.to_string(),
+        })
+}
+
+/// A short description of a JSON value's type.
+pub fn kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_errors_are_located() {
+        let mut p = Params::default();
+        let e = apply_json(&mut p, "{\"L\": \"ten\"}", &ParamSource::Inline).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "<input>: $.L: expected a number, found a string"
+        );
+        let e = apply_json(&mut p, "{\"Lx\": 1}", &ParamSource::Inline).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("$.Lx: unknown parameter `Lx`, did you mean `L`?"),
+            "{e}"
+        );
+        let e = apply_json(&mut p, "{\"L\": 1,\n}", &ParamSource::Inline).unwrap_err();
+        assert!(e.to_string().contains("line 2"), "{e}");
+        apply_json(&mut p, "{\"L\": 10, \"N\": 20}", &ParamSource::Inline).unwrap();
+        assert_eq!((p.l, p.n), (10.0, 20));
+    }
+
+    #[test]
+    fn assignments() {
+        assert_eq!(parse_assignment("L=10").unwrap(), ("L".into(), 10.0));
+        assert!(parse_assignment("L").is_err());
+        assert!(parse_assignment("L=x").is_err());
+    }
+}

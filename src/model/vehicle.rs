@@ -1,0 +1,213 @@
+//! What the rigid vehicle does, given how the rail moves under its shoes: eqs. (6)–(8) and
+//! (29)–(39). The tip-off pitch is stateful (it starts from the pitch at t_F), which is why a
+//! [`Tracker`] follows a run rather than a pure function per instant.
+
+use super::{Conventions, Params, Phase, State};
+
+/// Constants of eq. (8) and the load factors of eqs. (11) and (20).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derived {
+    /// d1/d.
+    pub r1: f64,
+    /// 1 − d1/d.
+    pub r2: f64,
+    /// g cos(theta_E), m/s².
+    pub gbar: f64,
+    /// J/(m d²).
+    pub j: f64,
+    /// j − r1 r2.
+    pub j1: f64,
+    /// j + r1².
+    pub j2: f64,
+    /// j + r2².
+    pub j3: f64,
+    /// [[J3, −J1], [−J1, J2]], the shoe coupling of eq. (13).
+    pub a: [[f64; 2]; 2],
+    /// 2m/(ρA L).
+    pub rho_m: f64,
+    /// ρ_M ḡ.
+    pub rho_f: f64,
+    /// ρ_M j/J2.
+    pub rho_m_star: f64,
+    /// ρ_M* ḡ.
+    pub rho_f_star: f64,
+}
+
+impl Derived {
+    /// The constants of a parameter set.
+    pub fn new(p: &Params) -> Self {
+        let r1 = p.d1 / p.d;
+        let r2 = 1.0 - r1;
+        let gbar = p.g * p.theta_e.cos();
+        let j = p.j / (p.m * p.d * p.d);
+        let (j1, j2, j3) = (j - r1 * r2, j + r1 * r1, j + r2 * r2);
+        let rho_m = 2.0 * p.m / (p.rho_a * p.l);
+        let rho_m_star = rho_m * j / j2;
+        Derived {
+            r1,
+            r2,
+            gbar,
+            j,
+            j1,
+            j2,
+            j3,
+            a: [[j3, -j1], [-j1, j2]],
+            rho_m,
+            rho_f: rho_m * gbar,
+            rho_m_star,
+            rho_f_star: rho_m_star * gbar,
+        }
+    }
+
+    /// The rigid guideway's constant tip-off pitch acceleration, r1 ḡ/(J2 d) = m ḡ d1/(J + m d1²).
+    pub fn rigid_pitch_acceleration(&self, d: f64) -> f64 {
+        self.r1 * self.gbar / (self.j2 * d)
+    }
+}
+
+/// The rail's motion under the shoes (index 0 rear, 1 front) at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ShoeMotion {
+    /// The vehicle's state along the rail.
+    pub state: State,
+    /// Deflection u under each shoe, m.
+    pub u: [f64; 2],
+    /// Its rate (∂u/∂t in the paper convention, the total derivative in the consistent one), m/s.
+    pub du: [f64; 2],
+    /// Transverse acceleration ü + 2ζ̇ u̇′ + ζ̇² u″ (+ ζ̈ u′), m/s².
+    pub acc: [f64; 2],
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            z: 0.0,
+            zd: 0.0,
+            zdd: 0.0,
+        }
+    }
+}
+
+/// The vehicle's response at one instant: a row of the time history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// Phase the row belongs to.
+    pub phase: Phase,
+    /// Rear-shoe position ζ, m.
+    pub zeta: f64,
+    /// Speed ζ̇, m/s.
+    pub zeta_rate: f64,
+    /// CG displacement ȳ, m (positive in the load direction, as u).
+    pub cg: f64,
+    /// CG velocity ȳ̇, m/s.
+    pub cg_rate: f64,
+    /// Pitch angle θ̄, rad.
+    pub pitch: f64,
+    /// Pitch rate θ̄̇, rad/s.
+    pub pitch_rate: f64,
+    /// Pitch acceleration θ̈* (tip-off phase only), rad/s².
+    pub pitch_acc: Option<f64>,
+    /// Rear contact force R (R* after t_F), N; negative means the shoe would pull on the rail.
+    pub rear_force: f64,
+    /// Front contact force F (two-shoe phase only), N.
+    pub front_force: Option<f64>,
+}
+
+/// Follows the vehicle through a run, turning rail motion into vehicle response.
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    dv: Derived,
+    m: f64,
+    d: f64,
+    d1: f64,
+    conventions: Conventions,
+    t_f: f64,
+    /// Pitch and pitch rate at t_F (start of tip-off).
+    start: (f64, f64),
+    /// Last tip-off sample: t, pitch, pitch rate, pitch acceleration.
+    last: (f64, f64, f64, f64),
+}
+
+impl Tracker {
+    /// A tracker for one launch.
+    pub fn new(p: &Params, conventions: Conventions, t_front_off: f64) -> Self {
+        Tracker {
+            dv: Derived::new(p),
+            m: p.m,
+            d: p.d,
+            d1: p.d1,
+            conventions,
+            t_f: t_front_off,
+            start: (0.0, 0.0),
+            last: (0.0, 0.0, 0.0, 0.0),
+        }
+    }
+
+    /// The vehicle's response at time t in `phase` given the rail motion under its shoes.
+    /// Tip-off samples must come in time order, starting at t_F.
+    pub fn sample(&mut self, phase: Phase, t: f64, s: &ShoeMotion) -> Sample {
+        let dv = &self.dv;
+        let (ur, uf) = (s.u[0], s.u[1]);
+        let (ar, af) = (s.acc[0], s.acc[1]);
+        match phase {
+            Phase::TwoShoe => {
+                let pitch = (uf - ur) / self.d;
+                let pitch_rate = (s.du[1] - s.du[0]) / self.d;
+                self.start = (pitch, pitch_rate);
+                Sample {
+                    t,
+                    phase,
+                    zeta: s.state.z,
+                    zeta_rate: s.state.zd,
+                    cg: dv.r1 * uf + dv.r2 * ur,
+                    cg_rate: dv.r1 * s.du[1] + dv.r2 * s.du[0],
+                    pitch,
+                    pitch_rate,
+                    pitch_acc: None,
+                    rear_force: self.m * (dv.gbar * dv.r2 - dv.j3 * ar + dv.j1 * af),
+                    front_force: Some(self.m * (dv.gbar * dv.r1 + dv.j1 * ar - dv.j2 * af)),
+                }
+            }
+            Phase::TipOff => {
+                let acc = dv.r1 / (dv.j2 * self.d) * (dv.gbar - ar);
+                let tau = t - self.t_f;
+                let (pitch, pitch_rate) = match self.conventions {
+                    // Eqs. (36)–(37), with the instantaneous θ̈*(t).
+                    Conventions::Paper => (
+                        self.start.0 + tau * self.start.1 + 0.5 * acc * tau * tau,
+                        self.start.1 + acc * tau,
+                    ),
+                    // Time integrals of θ̈*, exact for θ̈* linear over each step.
+                    Conventions::Consistent => {
+                        if tau <= 0.0 {
+                            self.start
+                        } else {
+                            let (t0, p0, w0, a0) = self.last;
+                            let h = t - t0;
+                            (
+                                p0 + h * w0 + h * h * (2.0 * a0 + acc) / 6.0,
+                                w0 + 0.5 * h * (a0 + acc),
+                            )
+                        }
+                    }
+                };
+                self.last = (t, pitch, pitch_rate, acc);
+                Sample {
+                    t,
+                    phase,
+                    zeta: s.state.z,
+                    zeta_rate: s.state.zd,
+                    cg: ur + self.d1 * pitch,
+                    cg_rate: s.du[0] + self.d1 * pitch_rate,
+                    pitch,
+                    pitch_rate,
+                    pitch_acc: Some(acc),
+                    rear_force: self.m * dv.j / dv.j2 * (dv.gbar - ar),
+                    front_force: None,
+                }
+            }
+        }
+    }
+}

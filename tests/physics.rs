@@ -1,0 +1,226 @@
+//! Physics checks against the paper's printed numbers and against closed forms.
+
+use tipoff::model::{Conventions, Derived, Drive, Guideway, Launch, Modes, Options, Params, Phase};
+use tipoff::solver::{Alpha, RHO_INF, Stepper};
+use tipoff::{simulate, simulate_with_history};
+
+fn rigid() -> Options {
+    Options {
+        guideway: Guideway::Rigid,
+        ..Options::default()
+    }
+}
+
+#[test]
+fn table_1_exit_times_match_the_paper() {
+    let s = simulate(&Params::default(), Options::default()).unwrap();
+    assert!(
+        (s.t_front_off - 0.5136).abs() <= 1e-4,
+        "t_F = {}",
+        s.t_front_off
+    );
+    assert!(
+        (s.t_rear_off - 0.6876).abs() <= 1e-4,
+        "t_R = {}",
+        s.t_rear_off
+    );
+    assert!(s.steps > 6800 && s.steps < 6900, "{}", s.steps);
+}
+
+#[test]
+fn rigid_guideway_pivots_at_constant_pitch_acceleration() {
+    for conventions in [Conventions::Paper, Conventions::Consistent] {
+        let p = Params::default();
+        let (s, h) = simulate_with_history(
+            &p,
+            Options {
+                conventions,
+                ..rigid()
+            },
+        )
+        .unwrap();
+        let gbar = p.g * p.theta_e.cos();
+        let closed = p.m * gbar * p.d1 / (p.j + p.m * p.d1 * p.d1);
+        for row in &h.samples {
+            match row.phase {
+                Phase::TwoShoe => assert_eq!((row.pitch, row.pitch_rate), (0.0, 0.0)),
+                Phase::TipOff => {
+                    let acc = row.pitch_acc.unwrap();
+                    assert!((acc - closed).abs() <= 1e-9 * closed, "{acc} vs {closed}");
+                }
+            }
+        }
+        let want = closed * (s.t_rear_off - s.t_front_off);
+        assert!(
+            (s.pitch_rate_at_tipoff - want).abs() <= 1e-9 * want,
+            "{conventions:?}"
+        );
+        assert!((s.max_pitch_rate - want).abs() <= 1e-9 * want);
+        let tau = s.t_rear_off - s.t_front_off;
+        assert!((s.pitch_at_tipoff - 0.5 * closed * tau * tau).abs() <= 1e-9 * s.pitch_at_tipoff);
+        assert!((Derived::new(&p).rigid_pitch_acceleration(p.d) - closed).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn pseudo_rigid_guideway_converges_to_the_rigid_one() {
+    for conventions in [Conventions::Paper, Conventions::Consistent] {
+        let p = Params {
+            ei: 1.2e15,
+            ..Params::default()
+        };
+        let elastic = simulate(
+            &p,
+            Options {
+                conventions,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let rigid = simulate(
+            &p,
+            Options {
+                conventions,
+                ..rigid()
+            },
+        )
+        .unwrap();
+        let rel = (elastic.max_pitch_rate / rigid.max_pitch_rate - 1.0).abs();
+        assert!(
+            rel < 2e-3,
+            "{conventions:?}: {} vs {}",
+            elastic.max_pitch_rate,
+            rigid.max_pitch_rate
+        );
+    }
+}
+
+/// Deflection of a simply supported beam of span l under a point load w at a, at x.
+fn point_load_deflection(ei: f64, l: f64, w: f64, a: f64, x: f64) -> f64 {
+    let (x, a) = if x <= a { (x, a) } else { (l - x, l - a) };
+    let b = l - a;
+    w * b * x * (l * l - b * b - x * x) / (6.0 * ei * l)
+}
+
+#[test]
+fn static_state_matches_closed_form_beam_deflection() {
+    let p = Params {
+        n: 50,
+        ..Params::default()
+    };
+    let launch = Launch::new(&p, Options::default()).unwrap();
+    let mut st = Stepper::new(p.n, Alpha::new(RHO_INF));
+    st.start(&launch);
+    let d = Derived::new(&p);
+    let (rear, front) = (p.m * d.gbar * d.r2, p.m * d.gbar * d.r1);
+    let modes = Modes::new(&p);
+    let (mut s, mut kc) = (vec![0.0; p.n], vec![0.0; p.n]);
+    for x in [0.1, 1.0, 2.6, 3.8, 4.0, 6.0, 7.5] {
+        modes.shapes(x, &mut s, &mut kc);
+        let series: f64 = s.iter().zip(&st.y).map(|(s, y)| s * y).sum();
+        let closed = point_load_deflection(p.ei, p.l, rear, p.zeta_r, x)
+            + point_load_deflection(p.ei, p.l, front, p.zeta_r + p.d, x);
+        assert!(
+            (series / closed - 1.0).abs() < 1e-3,
+            "x = {x}: {series} vs {closed}"
+        );
+    }
+    // The static state is an equilibrium: no acceleration at t = 0.
+    assert!(st.a.iter().all(|a| a.abs() < 1e-9));
+}
+
+/// q'' + 2ξω q' + ω² q = f sin(Ωt + φ), q(0) = q0, q'(0) = 0: the damped modal response.
+fn modal_response(omega: f64, xi: f64, f: f64, big_omega: f64, phi: f64, q0: f64, t: f64) -> f64 {
+    let den =
+        (omega * omega - big_omega * big_omega).powi(2) + (2.0 * xi * omega * big_omega).powi(2);
+    let (a1, b1) = (
+        (omega * omega - big_omega * big_omega) * f / den,
+        -2.0 * xi * omega * big_omega * f / den,
+    );
+    let qp = |t: f64| a1 * (big_omega * t + phi).sin() + b1 * (big_omega * t + phi).cos();
+    let qpd0 = big_omega * (a1 * phi.cos() - b1 * phi.sin());
+    let wd = omega * (1.0 - xi * xi).sqrt();
+    let a = q0 - qp(0.0);
+    let b = (-qpd0 + xi * omega * a) / wd;
+    qp(t) + (-xi * omega * t).exp() * (a * (wd * t).cos() + b * (wd * t).sin())
+}
+
+#[test]
+fn negligible_mass_at_constant_speed_is_frybas_moving_force() {
+    // Paper validation case 1: a horizontal guideway and a vehicle too light to matter, so the
+    // shoes are two constant forces moving at speed v (Frýba's moving-force problem).
+    let p = Params {
+        theta_e: 0.0,
+        m: 1e-3,
+        j: 1e-4,
+        d: 0.5,
+        d1: 0.2,
+        zeta_r: 0.0,
+        n: 20,
+        ..Params::default()
+    };
+    let v = 20.0;
+    let opts = Options {
+        drive: Drive::Speed(v),
+        ..Options::default()
+    };
+    let (_, h) = simulate_with_history(&p, opts).unwrap();
+    let d = Derived::new(&p);
+    let modes = Modes::new(&p);
+    let forces = [(p.m * d.gbar * d.r2, 0.0), (p.m * d.gbar * d.r1, p.d)];
+    let closed = |x: f64, t: f64| -> f64 {
+        (0..p.n)
+            .map(|i| {
+                let k = modes.k[i];
+                let q: f64 = forces
+                    .iter()
+                    .map(|&(w, x0)| {
+                        let f = 2.0 * w / (p.rho_a * p.l);
+                        let q0 = f * (k * x0).sin() / modes.omega[i].powi(2);
+                        modal_response(modes.omega[i], p.xi, f, k * v, k * x0, q0, t)
+                    })
+                    .sum();
+                q * (k * x).sin()
+            })
+            .sum()
+    };
+    let (mut worst, mut scale) = (0.0f64, 0.0f64);
+    for row in h.samples.iter().filter(|r| r.phase == Phase::TwoShoe) {
+        let u_rear = row.cg - d.r1 * p.d * row.pitch;
+        let u_front = u_rear + p.d * row.pitch;
+        for (u, x) in [(u_rear, row.zeta), (u_front, row.zeta + p.d)] {
+            let want = closed(x, row.t);
+            worst = worst.max((u - want).abs());
+            scale = scale.max(want.abs());
+        }
+    }
+    assert!(scale > 0.0);
+    eprintln!("fryba rel err {:.3e}", worst / scale);
+    assert!(
+        worst / scale < 5e-3,
+        "max error {:.3e} of max deflection {scale:.3e}",
+        worst
+    );
+}
+
+#[test]
+fn converges_in_modes_and_at_second_order_in_time() {
+    let run = |p: Params| simulate(&p, Options::default()).unwrap().max_pitch_rate;
+    let base = Params::default();
+    let (n10, n20) = (run(base), run(Params { n: 20, ..base }));
+    assert!(
+        (n10 / n20 - 1.0).abs() < 1e-3,
+        "N = 10: {n10}, N = 20: {n20}"
+    );
+    let [a, b, c] = [2e-4, 1e-4, 5e-5].map(|dt| run(Params { dt, ..base }));
+    let order = ((a - b) / (b - c)).abs().log2();
+    eprintln!("order {order} n10 {n10} n20 {n20}");
+    assert!(
+        (1.6..2.6).contains(&order),
+        "observed order {order} from {a}, {b}, {c}"
+    );
+    assert!(
+        ((b - c) / c).abs() < 2e-4,
+        "dt = 1e-4 is within 2e-4 of dt/2"
+    );
+}
