@@ -109,7 +109,7 @@ fn static_state_matches_closed_form_beam_deflection() {
         ..Params::default()
     };
     let launch = Launch::new(&p, Options::default()).unwrap();
-    let mut st = Stepper::new(p.n, Alpha::new(RHO_INF));
+    let mut st = Stepper::new(&launch, Alpha::new(RHO_INF));
     st.start(&launch);
     let d = Derived::new(&p);
     let (rear, front) = (p.m * d.gbar * d.r2, p.m * d.gbar * d.r1);
@@ -117,7 +117,11 @@ fn static_state_matches_closed_form_beam_deflection() {
     let (mut s, mut kc) = (vec![0.0; p.n], vec![0.0; p.n]);
     for x in [0.1, 1.0, 2.6, 3.8, 4.0, 6.0, 7.5] {
         modes.shapes(x, &mut s, &mut kc);
-        let series: f64 = s.iter().zip(&st.y).map(|(s, y)| s * y).sum();
+        let series: f64 = s
+            .iter()
+            .enumerate()
+            .map(|(i, s)| s * st.state.get(i).0)
+            .sum();
         let closed = point_load_deflection(p.ei, p.l, rear, p.zeta_r, x)
             + point_load_deflection(p.ei, p.l, front, p.zeta_r + p.d, x);
         assert!(
@@ -126,7 +130,7 @@ fn static_state_matches_closed_form_beam_deflection() {
         );
     }
     // The static state is an equilibrium: no acceleration at t = 0.
-    assert!(st.a.iter().all(|a| a.abs() < 1e-9));
+    assert!((0..p.n).all(|i| st.state.get(i).2.abs() < 1e-9));
 }
 
 /// q'' + 2ξω q' + ω² q = f sin(Ωt + φ), q(0) = q0, q'(0) = 0: the damped modal response.

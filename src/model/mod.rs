@@ -11,7 +11,7 @@ pub mod motion;
 mod params;
 mod vehicle;
 
-pub use modes::Modes;
+pub use modes::{LANES, Modes, ShapeGroup, ShoeShapes};
 pub use motion::{Drive, Kinematics, State};
 pub use params::{MAX_MODES, MAX_STEPS, PARAM_NAMES, ParamError, Params, suggest};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
@@ -113,6 +113,8 @@ pub struct Launch {
     pub t_front_off: f64,
     /// Time the rear shoe leaves the rail (tip-off time), s.
     pub t_rear_off: f64,
+    /// (sin, cos) of π d/L.
+    offset: (f64, f64),
 }
 
 impl Launch {
@@ -183,6 +185,7 @@ impl Launch {
             options,
             kinematics,
             modes: Modes::new(p),
+            offset: (std::f64::consts::PI * p.d / p.l).sin_cos(),
             derived: Derived::new(p),
             t_front_off,
             t_rear_off,
@@ -198,104 +201,165 @@ impl Launch {
     }
 }
 
-/// The moving-load operators at one instant, in structured form:
-/// M = I + U B Uᵀ, C = diag(2ξω) + U B Vᵀ, K = diag(ω²) + U B Gᵀ, load Q.
-/// Column 0 is the rear shoe, column 1 the front shoe.
+/// The moving-load operators at one instant, in structured form. With s_c, kc_c the shapes
+/// and slopes under shoe c (0 rear, 1 front):
+///
+/// - M = I + U B Uᵀ with U = [s_0 s_1];
+/// - C = diag(2ξω) + U B Vᵀ with V_c = `coriolis` · kc_c (the 2ζ̇φ′ of eq. 14);
+/// - K = diag(ω²) + U B Gᵀ with G_c = −`centripetal` · k² ⊙ s_c + `slope` · kc_c (eq. 15; the
+///   slope term is the consistent convention's ζ̈φ′);
+/// - Q = `load`₀ s_0 + `load`₁ s_1 (eqs. 12, 21).
 #[derive(Debug, Clone)]
 pub struct Operators {
-    /// φ at the shoes.
-    pub u: [Vec<f64>; 2],
-    /// 2 ζ̇ φ′ at the shoes (Coriolis).
-    pub v: [Vec<f64>; 2],
-    /// ζ̇² φ″ (+ ζ̈ φ′ in the consistent convention) at the shoes (centripetal).
-    pub g: [Vec<f64>; 2],
+    /// Shapes and slopes under the shoes.
+    pub shapes: ShoeShapes,
+    /// 2ζ̇, m/s.
+    pub coriolis: f64,
+    /// ζ̇², m²/s².
+    pub centripetal: f64,
+    /// κ ζ̈ (κ = 1 consistent, 0 paper), m/s².
+    pub slope: f64,
     /// ρ_M A (two-shoe) or ρ_M* diag(1, 0) (tip-off).
     pub b: [[f64; 2]; 2],
-    /// Generalized load Q (eq. 12) or Q* (eq. 21).
-    pub q: Vec<f64>,
-    /// Cosine scratch, k ⊙ cos(kx) per shoe.
-    kc: [Vec<f64>; 2],
+    /// Load weights per shoe: ρ_F (r2, r1), or (ρ_F*, 0) in tip-off.
+    pub load: [f64; 2],
 }
 
 impl Operators {
     /// Workspace for N modes.
     pub fn new(n: usize) -> Self {
-        let z = || vec![0.0; n];
         Operators {
-            u: [z(), z()],
-            v: [z(), z()],
-            g: [z(), z()],
+            shapes: ShoeShapes::new(n),
+            coriolis: 0.0,
+            centripetal: 0.0,
+            slope: 0.0,
             b: [[0.0; 2]; 2],
-            q: z(),
-            kc: [z(), z()],
+            load: [0.0; 2],
         }
     }
 
     /// Evaluates the operators of `phase` with the vehicle in state `st`.
+    #[inline]
     pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State) {
-        let m = &launch.modes;
+        launch
+            .modes
+            .shapes_pair(st.z, launch.offset, &mut self.shapes);
+        self.coriolis = 2.0 * st.zd;
+        self.centripetal = st.zd * st.zd;
+        self.slope = launch.kappa() * st.zdd;
         let dv = &launch.derived;
-        let kappa = launch.kappa();
-        for (col, x) in [st.z, st.z + launch.params.d].into_iter().enumerate() {
-            m.shapes(x, &mut self.u[col], &mut self.kc[col]);
-            let (u, v, g, kc) = (
-                &self.u[col],
-                &mut self.v[col],
-                &mut self.g[col],
-                &self.kc[col],
-            );
-            for i in 0..m.len() {
-                v[i] = 2.0 * st.zd * kc[i];
-                g[i] = -st.zd * st.zd * m.k2[i] * u[i] + kappa * st.zdd * kc[i];
-            }
-        }
         match phase {
             Phase::TwoShoe => {
                 let (rm, a) = (dv.rho_m, dv.a);
                 self.b = [[rm * a[0][0], rm * a[0][1]], [rm * a[1][0], rm * a[1][1]]];
-                let (fr, ff) = (dv.rho_f * dv.r2, dv.rho_f * dv.r1);
-                for i in 0..m.len() {
-                    self.q[i] = fr * self.u[0][i] + ff * self.u[1][i];
-                }
+                self.load = [dv.rho_f * dv.r2, dv.rho_f * dv.r1];
             }
             Phase::TipOff => {
                 self.b = [[dv.rho_m_star, 0.0], [0.0, 0.0]];
-                for i in 0..m.len() {
-                    self.q[i] = dv.rho_f_star * self.u[0][i];
-                }
+                self.load = [dv.rho_f_star, 0.0];
             }
         }
     }
+
+    /// The generalized load Q of mode i.
+    pub fn q(&self, i: usize) -> f64 {
+        self.load[0] * self.shapes.s(0, i) + self.load[1] * self.shapes.s(1, i)
+    }
 }
 
-/// Scratch for evaluating what the shoes feel.
-#[derive(Debug, Clone)]
-pub struct ShoeScratch {
-    s: [Vec<f64>; 2],
-    kc: [Vec<f64>; 2],
+/// Modal coordinates, velocities and accelerations of one group of [`LANES`] modes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModalGroup {
+    /// Y.
+    pub y: [f64; LANES],
+    /// Ẏ.
+    pub v: [f64; LANES],
+    /// Ÿ.
+    pub a: [f64; LANES],
 }
 
-impl ShoeScratch {
-    /// Workspace for N modes.
+/// The guideway's modal state (Y, Ẏ, Ÿ), mode i in group i / LANES, lane i % LANES; padding
+/// modes stay zero.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalState {
+    /// The groups.
+    pub groups: Vec<ModalGroup>,
+}
+
+impl ModalState {
+    /// A state at rest for N modes.
     pub fn new(n: usize) -> Self {
-        ShoeScratch {
-            s: [vec![0.0; n], vec![0.0; n]],
-            kc: [vec![0.0; n], vec![0.0; n]],
+        ModalState {
+            groups: vec![ModalGroup::default(); n.div_ceil(LANES)],
+        }
+    }
+
+    /// (Y_i, Ẏ_i, Ÿ_i) of 0-based mode i.
+    pub fn get(&self, i: usize) -> (f64, f64, f64) {
+        let g = &self.groups[i / LANES];
+        (g.y[i % LANES], g.v[i % LANES], g.a[i % LANES])
+    }
+
+    /// Sets (Y_i, Ẏ_i, Ÿ_i) of mode i.
+    pub fn set(&mut self, i: usize, (y, v, a): (f64, f64, f64)) {
+        let g = &mut self.groups[i / LANES];
+        (g.y[i % LANES], g.v[i % LANES], g.a[i % LANES]) = (y, v, a);
+    }
+}
+
+/// Projections of the modal state onto the shapes under each shoe (0 rear, 1 front):
+/// [φ·Y, φ·Ẏ, φ·Ÿ, φ′·Y, φ′·Ẏ, (k²φ)·Y]. Everything the vehicle feels follows from these.
+pub type Projections = [[f64; 6]; 2];
+
+/// Accumulates the projections of one group of modes onto one group of shapes, lane by lane.
+#[inline(always)]
+pub fn project_group(
+    acc: &mut [[[f64; LANES]; 6]; 2],
+    m: &ModalGroup,
+    sh: &ShapeGroup,
+    k2: &[f64; LANES],
+) {
+    for (col, acc) in acc.iter_mut().enumerate() {
+        let (s, kc) = (sh.s[col], sh.kc[col]);
+        for l in 0..LANES {
+            acc[0][l] += s[l] * m.y[l];
+            acc[1][l] += s[l] * m.v[l];
+            acc[2][l] += s[l] * m.a[l];
+            acc[3][l] += kc[l] * m.y[l];
+            acc[4][l] += kc[l] * m.v[l];
+            acc[5][l] += k2[l] * s[l] * m.y[l];
         }
     }
 }
 
+/// Finishes [`project_group`] accumulators.
+#[inline]
+pub fn finish_projections(acc: [[[f64; LANES]; 6]; 2]) -> Projections {
+    acc.map(|shoe| shoe.map(lane_sum))
+}
+
 impl Launch {
-    /// Deflection, deflection rate and transverse acceleration of the rail under each shoe,
-    /// from the modal state (Y, Ẏ, Ÿ) at time t.
-    pub fn shoe_motion(
-        &self,
-        t: f64,
-        y: &[f64],
-        v: &[f64],
-        a: &[f64],
-        ws: &mut ShoeScratch,
-    ) -> ShoeMotion {
+    /// The shapes under both shoes at time t.
+    #[inline]
+    pub fn probe(&self, t: f64, ws: &mut ShoeShapes) {
+        self.modes
+            .shapes_pair(self.kinematics.at(t).z, self.offset, ws);
+    }
+
+    /// Projections of `state` onto shapes from [`Launch::probe`].
+    pub fn project(&self, state: &ModalState, shapes: &ShoeShapes) -> Projections {
+        let k2 = self.modes.k2.as_chunks::<LANES>().0;
+        let mut acc = [[[0.0; LANES]; 6]; 2];
+        for ((m, sh), k2) in state.groups.iter().zip(&shapes.groups).zip(k2) {
+            project_group(&mut acc, m, sh, k2);
+        }
+        finish_projections(acc)
+    }
+
+    /// Deflection, deflection rate and transverse acceleration of the rail under each shoe at
+    /// time t, from the projections of the modal state onto the shapes there.
+    #[inline]
+    pub fn shoe_motion(&self, t: f64, proj: &Projections) -> ShoeMotion {
         let st = self.kinematics.at(t);
         let total = self.options.conventions == Conventions::Consistent;
         let kappa = self.kappa();
@@ -303,18 +367,7 @@ impl Launch {
             state: st,
             ..ShoeMotion::default()
         };
-        for (col, x) in [st.z, st.z + self.params.d].into_iter().enumerate() {
-            let (s, kc) = (&mut ws.s[col], &mut ws.kc[col]);
-            self.modes.shapes(x, s, kc);
-            let (mut sy, mut sv, mut sa, mut cy, mut cv, mut k2sy) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-            for i in 0..self.modes.len() {
-                sy += s[i] * y[i];
-                sv += s[i] * v[i];
-                sa += s[i] * a[i];
-                cy += kc[i] * y[i];
-                cv += kc[i] * v[i];
-                k2sy += self.modes.k2[i] * s[i] * y[i];
-            }
+        for (col, &[sy, sv, sa, cy, cv, k2sy]) in proj.iter().enumerate() {
             out.u[col] = sy;
             out.du[col] = if total { sv + st.zd * cy } else { sv };
             out.acc[col] = sa + 2.0 * st.zd * cv - st.zd * st.zd * k2sy + kappa * st.zdd * cy;
@@ -329,4 +382,10 @@ impl Launch {
             ..ShoeMotion::default()
         }
     }
+}
+
+/// The sum of a group's lanes, in a fixed order (results never depend on the CPU).
+#[inline]
+pub fn lane_sum(x: [f64; LANES]) -> f64 {
+    x.iter().fold(0.0, |acc, v| acc + v)
 }

@@ -4,7 +4,12 @@
 
 use super::Params;
 
-/// Wavenumbers and circular frequencies of the first N modes.
+/// Modes are stored in groups of this many, padded with inert zero modes, so that every
+/// per-mode loop runs over whole groups and compiles to SIMD.
+pub const LANES: usize = 2;
+
+/// Wavenumbers and circular frequencies of the first N modes (padded to a multiple of
+/// [`LANES`] with k = ω = 0).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
     /// k_i = iπ/L, 1/m.
@@ -14,27 +19,84 @@ pub struct Modes {
     /// ω_i = k_i² sqrt(EI/ρA), rad/s.
     pub omega: Vec<f64>,
     base: f64,
+    n: usize,
 }
 
 impl Modes {
     /// The first `p.n` modes of the guideway `p`.
     pub fn new(p: &Params) -> Self {
         let base = std::f64::consts::PI / p.l;
-        let k: Vec<f64> = (1..=p.n).map(|i| i as f64 * base).collect();
+        let padded = p.n.div_ceil(LANES) * LANES;
+        let k: Vec<f64> = (1..=padded)
+            .map(|i| if i <= p.n { i as f64 * base } else { 0.0 })
+            .collect();
         let k2: Vec<f64> = k.iter().map(|k| k * k).collect();
         let c = (p.ei / p.rho_a).sqrt();
         let omega = k2.iter().map(|k2| k2 * c).collect();
-        Modes { k, k2, omega, base }
+        Modes {
+            k,
+            k2,
+            omega,
+            base,
+            n: p.n,
+        }
     }
 
-    /// Number of modes.
+    /// Number of modes N.
     pub fn len(&self) -> usize {
-        self.k.len()
+        self.n
     }
 
     /// Always false: a guideway has at least one mode.
     pub fn is_empty(&self) -> bool {
-        self.k.is_empty()
+        self.n == 0
+    }
+
+    /// Length of the per-mode arrays: N rounded up to a multiple of [`LANES`].
+    pub fn padded(&self) -> usize {
+        self.k.len()
+    }
+
+    /// The shapes at the two shoes at once, x and x + d, where `offset` is (sin, cos) of π d/L:
+    /// one sin/cos call for both. Modes advance four at a time by the angle-addition formula for
+    /// 4πx/L, so the recurrence runs in four independent lanes; padding modes get zero shapes.
+    #[inline]
+    pub fn shapes_pair(&self, x: f64, offset: (f64, f64), out: &mut ShoeShapes) {
+        let (sa, ca) = (self.base * x).sin_cos();
+        let (so, co) = offset;
+        let start = [(sa, ca), (sa * co + ca * so, ca * co - sa * so)];
+        let k = self.k.as_chunks::<LANES>().0;
+        for (col, (s1, c1)) in start.into_iter().enumerate() {
+            // Modes 1..=LANES by single-angle steps, then whole groups by LANES·θ steps.
+            let (mut sl, mut cl) = ([s1; LANES], [c1; LANES]);
+            for l in 1..LANES {
+                sl[l] = sl[l - 1] * c1 + cl[l - 1] * s1;
+                cl[l] = cl[l - 1] * c1 - sl[l - 1] * s1;
+            }
+            let (sg, cg) = (sl[LANES - 1], cl[LANES - 1]);
+            for (g, k) in out.groups.iter_mut().zip(k) {
+                g.s[col] = sl;
+                for l in 0..LANES {
+                    g.kc[col][l] = k[l] * cl[l];
+                    let next = sl[l] * cg + cl[l] * sg;
+                    cl[l] = cl[l] * cg - sl[l] * sg;
+                    sl[l] = next;
+                }
+            }
+        }
+        // Padding modes carry no shape (their k, hence their slope, is already zero).
+        let tail = self.n % LANES;
+        if let (true, Some(last)) = (tail != 0, out.groups.last_mut()) {
+            for l in tail..LANES {
+                last.s[0][l] = 0.0;
+                last.s[1][l] = 0.0;
+            }
+        }
+    }
+
+    /// (sin, cos) of π d/L, the phase between the shoes' shapes.
+    pub fn offset(&self, d: f64) -> (f64, f64) {
+        (self.base * d).sin_cos()
     }
 
     /// Fills `s[i] = sin(k_i x)` and `kc[i] = k_i cos(k_i x)` (the slope φ_i′(x)).
@@ -42,13 +104,48 @@ impl Modes {
     pub fn shapes(&self, x: f64, s: &mut [f64], kc: &mut [f64]) {
         let (s1, c1) = (self.base * x).sin_cos();
         let (mut si, mut ci) = (s1, c1);
-        for i in 0..self.k.len() {
+        for i in 0..self.n {
             s[i] = si;
             kc[i] = self.k[i] * ci;
             let next = si * c1 + ci * s1;
             ci = ci * c1 - si * s1;
             si = next;
         }
+    }
+}
+
+/// Mode shapes φ and slopes φ′ of one group of [`LANES`] modes under both shoes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ShapeGroup {
+    /// sin(k_i x) under shoe 0 (rear) and 1 (front).
+    pub s: [[f64; LANES]; 2],
+    /// k_i cos(k_i x) under each shoe.
+    pub kc: [[f64; LANES]; 2],
+}
+
+/// Mode shapes and slopes under the two shoes, in groups of [`LANES`] modes.
+#[derive(Debug, Clone)]
+pub struct ShoeShapes {
+    /// The groups, mode i in `groups[i / LANES]`, lane `i % LANES`.
+    pub groups: Vec<ShapeGroup>,
+}
+
+impl ShoeShapes {
+    /// Storage for N modes (padded).
+    pub fn new(n: usize) -> Self {
+        ShoeShapes {
+            groups: vec![ShapeGroup::default(); n.div_ceil(LANES)],
+        }
+    }
+
+    /// φ_i under shoe `col` (0-based mode i).
+    pub fn s(&self, col: usize, i: usize) -> f64 {
+        self.groups[i / LANES].s[col][i % LANES]
+    }
+
+    /// φ_i′ under shoe `col`.
+    pub fn kc(&self, col: usize, i: usize) -> f64 {
+        self.groups[i / LANES].kc[col][i % LANES]
     }
 }
 
@@ -69,6 +166,30 @@ mod tests {
             for i in 0..200 {
                 assert!((s[i] - (m.k[i] * x).sin()).abs() < 1e-12, "x={x} i={i}");
                 assert!((kc[i] - m.k[i] * (m.k[i] * x).cos()).abs() < 1e-12 * m.k[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn pair_matches_single() {
+        for n in [1, 7, 60, 61] {
+            let p = Params {
+                n,
+                ..Params::default()
+            };
+            let m = Modes::new(&p);
+            let mut pair = ShoeShapes::new(n);
+            let (mut s, mut kc) = (vec![0.0; n], vec![0.0; n]);
+            m.shapes_pair(2.2, m.offset(3.7), &mut pair);
+            for (col, x) in [2.2, 5.9].into_iter().enumerate() {
+                m.shapes(x, &mut s, &mut kc);
+                for i in 0..n {
+                    assert!((pair.s(col, i) - s[i]).abs() < 1e-12);
+                    assert!((pair.kc(col, i) - kc[i]).abs() < 1e-12 * m.k[i]);
+                }
+                for i in n..m.padded() {
+                    assert_eq!((pair.s(col, i), pair.kc(col, i)), (0.0, 0.0));
+                }
             }
         }
     }

@@ -3,7 +3,7 @@
 //! solved by nalgebra's LU. The fast path must agree with it to round-off.
 
 use super::{Alpha, RHO_INF, Stepper};
-use crate::model::{Conventions, Launch, Options, Params, Phase};
+use crate::model::{Conventions, Launch, ModalState, Options, Params, Phase};
 use nalgebra::{DMatrix, DVector};
 
 /// (M, C, K, Q) at time t in `phase`, straight from the paper's element formulas.
@@ -102,6 +102,16 @@ fn dense_step(
     s.lu().solve(&r).expect("the effective matrix is regular")
 }
 
+/// The first n modes' (Y, Ẏ, Ÿ) as plain vectors.
+fn unzip(state: &ModalState, n: usize) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let rows: Vec<_> = (0..n).map(|i| state.get(i)).collect();
+    (
+        rows.iter().map(|r| r.0).collect(),
+        rows.iter().map(|r| r.1).collect(),
+        rows.iter().map(|r| r.2).collect(),
+    )
+}
+
 fn rel_err(fast: &[f64], dense: &DVector<f64>) -> f64 {
     let scale = dense.amax().max(1e-300);
     fast.iter()
@@ -114,7 +124,7 @@ fn rel_err(fast: &[f64], dense: &DVector<f64>) -> f64 {
 #[test]
 fn structured_step_matches_dense_lu() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
-        for (ei, n) in [(1.2e7, 10), (1.2e7, 25), (1.2e15, 10)] {
+        for (ei, n) in [(1.2e7, 10), (1.2e7, 25), (1.2e15, 10), (1.2e7, 1)] {
             let p = Params {
                 ei,
                 n,
@@ -133,19 +143,21 @@ fn structured_step_matches_dense_lu() {
                 (Phase::TwoShoe, 0.5),
                 (Phase::TipOff, 0.6),
             ] {
-                let mut st = Stepper::new(n, Alpha::new(RHO_INF));
+                let mut st = Stepper::new(&launch, Alpha::new(RHO_INF));
                 // A non-trivial state: the static deflection plus a smooth velocity/acceleration.
                 st.start(&launch);
                 for i in 0..n {
-                    st.v[i] = 1e-3 * (i as f64 + 1.0).recip() * (0.7 * i as f64).cos();
-                    st.a[i] = 0.1 * (1.3 * i as f64).sin();
+                    let y = st.state.get(i).0;
+                    let v = 1e-3 * (i as f64 + 1.0).recip() * (0.7 * i as f64).cos();
+                    st.state.set(i, (y, v, 0.1 * (1.3 * i as f64).sin()));
                 }
-                let (y, v, a) = (st.y.clone(), st.v.clone(), st.a.clone());
+                let (y, v, a) = unzip(&st.state, n);
                 let h = 1e-4;
-                st.set_step(&launch, h);
-                st.step(&launch, phase, t, h);
+                st.set_step(h);
+                let probe = crate::model::ShoeShapes::new(n);
+                st.step(&launch, phase, t, h, &probe);
                 let want = dense_step(&launch, phase, t, h, &y, &v, &a);
-                let err = rel_err(&st.a, &want);
+                let err = rel_err(&unzip(&st.state, n).2, &want);
                 assert!(
                     err < 1e-10,
                     "{conventions:?} EI={ei} N={n} {phase:?}: {err:e}"
@@ -167,18 +179,19 @@ fn initial_acceleration_solves_the_dense_system() {
             },
         )
         .unwrap();
-        let mut st = Stepper::new(p.n, Alpha::new(RHO_INF));
+        let mut st = Stepper::new(&launch, Alpha::new(RHO_INF));
         st.start(&launch);
         for i in 0..p.n {
-            st.v[i] = 1e-2 * (0.3 * i as f64).sin();
+            let (y, _, a) = st.state.get(i);
+            st.state.set(i, (y, 1e-2 * (0.3 * i as f64).sin(), a));
         }
         for (phase, t) in [(Phase::TwoShoe, 0.2), (Phase::TipOff, 0.55)] {
             st.restart(&launch, phase, t);
             let (m, c, k, q) = assemble(&launch, phase, t);
-            let rhs =
-                q - &c * DVector::from_column_slice(&st.v) - &k * DVector::from_column_slice(&st.y);
+            let (y, v, a) = unzip(&st.state, p.n);
+            let rhs = q - &c * DVector::from_vec(v) - &k * DVector::from_vec(y);
             let want = m.lu().solve(&rhs).unwrap();
-            assert!(rel_err(&st.a, &want) < 1e-10, "{phase:?}");
+            assert!(rel_err(&a, &want) < 1e-10, "{phase:?}");
         }
     }
 }

@@ -9,7 +9,10 @@
 #[cfg(test)]
 mod dense;
 
-use crate::model::{Guideway, Launch, Operators, Phase, Sample, ShoeScratch, Tracker};
+use crate::model::{
+    Guideway, LANES, Launch, ModalState, Operators, Phase, Projections, Sample, ShoeShapes,
+    Tracker, finish_projections, lane_sum, project_group,
+};
 use thiserror::Error;
 
 /// Spectral radius at infinite frequency of the generalized-α scheme.
@@ -87,37 +90,53 @@ pub struct RunEnd {
     pub steps: usize,
 }
 
+/// Per-group scratch and constants of the step, kept beside each other so that every loop
+/// walks a handful of arrays.
+#[derive(Debug, Clone, Copy, Default)]
+struct Work {
+    yt: [f64; LANES],
+    vt: [f64; LANES],
+    rd: [f64; LANES],
+    dinv: [f64; LANES],
+    /// 2ξω_i.
+    damp: [f64; LANES],
+    /// ω_i².
+    stiff: [f64; LANES],
+    /// k_i².
+    k2: [f64; LANES],
+}
+
 /// The modal state and every buffer a run needs, allocated once.
 #[derive(Debug, Clone)]
 pub struct Stepper {
     alpha: Alpha,
     /// Y, Ẏ, Ÿ.
-    pub y: Vec<f64>,
-    /// Ẏ.
-    pub v: Vec<f64>,
-    /// Ÿ.
-    pub a: Vec<f64>,
-    yt: Vec<f64>,
-    vt: Vec<f64>,
-    rd: Vec<f64>,
-    dinv: Vec<f64>,
+    pub state: ModalState,
+    work: Vec<Work>,
     ops: Operators,
 }
 
 impl Stepper {
-    /// Buffers for N modes.
-    pub fn new(n: usize, alpha: Alpha) -> Self {
-        let z = || vec![0.0; n];
+    /// Buffers for the modes of `launch`.
+    pub fn new(launch: &Launch, alpha: Alpha) -> Self {
+        let m = &launch.modes;
+        let (om, k2) = (m.omega.as_chunks::<LANES>().0, m.k2.as_chunks::<LANES>().0);
+        let xi = launch.params.xi;
+        let work = om
+            .iter()
+            .zip(k2)
+            .map(|(om, k2)| Work {
+                damp: om.map(|w| 2.0 * xi * w),
+                stiff: om.map(|w| w * w),
+                k2: *k2,
+                ..Work::default()
+            })
+            .collect();
         Stepper {
             alpha,
-            y: z(),
-            v: z(),
-            a: z(),
-            yt: z(),
-            vt: z(),
-            rd: z(),
-            dinv: z(),
-            ops: Operators::new(n),
+            state: ModalState::new(m.len()),
+            work,
+            ops: Operators::new(m.len()),
         }
     }
 
@@ -125,9 +144,9 @@ impl Stepper {
     pub fn start(&mut self, launch: &Launch) {
         self.ops
             .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0));
-        for i in 0..self.y.len() {
-            self.y[i] = self.ops.q[i] / launch.modes.omega[i].powi(2);
-            self.v[i] = 0.0;
+        for i in 0..launch.modes.len() {
+            let w = launch.modes.omega[i];
+            self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
         }
         self.restart(launch, Phase::TwoShoe, 0.0);
     }
@@ -135,58 +154,82 @@ impl Stepper {
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64) {
         self.ops.fill(launch, phase, launch.kinematics.at(t));
-        let (om, xi) = (&launch.modes.omega, launch.params.xi);
         let o = &self.ops;
-        let n = self.y.len();
-        let mut p = [0.0; 2];
-        for i in 0..n {
-            for (c, pc) in p.iter_mut().enumerate() {
-                *pc += o.v[c][i] * self.v[i] + o.g[c][i] * self.y[i];
-            }
-        }
-        let bp = mat_vec(&o.b, p);
-        for i in 0..n {
-            self.rd[i] = o.q[i]
-                - 2.0 * xi * om[i] * self.v[i]
-                - om[i] * om[i] * self.y[i]
-                - (o.u[0][i] * bp[0] + o.u[1][i] * bp[1]);
-            self.dinv[i] = 1.0;
-        }
-        // M = I + U B Uᵀ: the rank-two solve with W = U.
-        let (mut pm, mut qv) = ([[0.0; 2]; 2], [0.0; 2]);
-        for i in 0..n {
-            for k in 0..2 {
-                qv[k] += o.u[k][i] * self.rd[i];
-                for l in 0..2 {
-                    pm[k][l] += o.u[k][i] * o.u[l][i];
+        let groups = || {
+            self.state
+                .groups
+                .iter()
+                .zip(&o.shapes.groups)
+                .zip(&self.work)
+        };
+        let mut p = [[0.0; LANES]; 2];
+        for ((m, sh), w) in groups() {
+            for c in 0..2 {
+                for l in 0..LANES {
+                    p[c][l] += sh.kc[c][l] * (o.coriolis * m.v[l] + o.slope * m.y[l])
+                        - o.centripetal * w.k2[l] * sh.s[c][l] * m.y[l];
                 }
             }
         }
-        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv));
-        for i in 0..n {
-            self.a[i] = self.rd[i] - (o.u[0][i] * bz[0] + o.u[1][i] * bz[1]);
+        let bp = mat_vec(&o.b, p.map(lane_sum));
+        // M = I + U B Uᵀ: the rank-two solve with D = I and W = U.
+        let mut rhs = vec![[0.0; LANES]; self.work.len()];
+        let (mut pm, mut qv) = ([[[0.0; LANES]; 2]; 2], [[0.0; LANES]; 2]);
+        for (((m, sh), w), r) in groups().zip(rhs.iter_mut()) {
+            for l in 0..LANES {
+                r[l] = o.load[0] * sh.s[0][l] + o.load[1] * sh.s[1][l]
+                    - w.damp[l] * m.v[l]
+                    - w.stiff[l] * m.y[l]
+                    - (sh.s[0][l] * bp[0] + sh.s[1][l] * bp[1]);
+                for k in 0..2 {
+                    qv[k][l] += sh.s[k][l] * r[l];
+                    pm[k][0][l] += sh.s[k][l] * sh.s[0][l];
+                    pm[k][1][l] += sh.s[k][l] * sh.s[1][l];
+                }
+            }
+        }
+        let pm = pm.map(|row| row.map(lane_sum));
+        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(lane_sum)));
+        for ((m, sh), r) in self.state.groups.iter_mut().zip(&o.shapes.groups).zip(&rhs) {
+            for l in 0..LANES {
+                m.a[l] = r[l] - (sh.s[0][l] * bz[0] + sh.s[1][l] * bz[1]);
+            }
         }
     }
 
     /// Prepares the diagonal of the effective matrix for steps of length h.
-    pub fn set_step(&mut self, launch: &Launch, h: f64) {
+    pub fn set_step(&mut self, h: f64) {
         let Alpha {
             am,
             af,
             gamma,
             beta,
         } = self.alpha;
-        let (om, xi) = (&launch.modes.omega, launch.params.xi);
-        for i in 0..self.dinv.len() {
-            let d = (1.0 - am)
-                + (1.0 - af) * (h * gamma * 2.0 * xi * om[i] + h * h * beta * om[i] * om[i]);
-            self.dinv[i] = 1.0 / d;
+        for w in &mut self.work {
+            for l in 0..LANES {
+                let d =
+                    (1.0 - am) + (1.0 - af) * (h * gamma * w.damp[l] + h * h * beta * w.stiff[l]);
+                w.dinv[l] = 1.0 / d;
+            }
         }
     }
 
     /// One generalized-α step from t to t + h in `phase` (after [`Stepper::set_step`] with h).
-    /// The operators are evaluated at the scheme's intermediate time t + (1 − α_f) h.
-    pub fn step(&mut self, launch: &Launch, phase: Phase, t: f64, h: f64) {
+    /// The operators are evaluated at the scheme's intermediate time t + (1 − α_f) h. Returns
+    /// the new state's projections onto `probe`, the shapes under the shoes at t + h, computed
+    /// in the same pass as the update.
+    ///
+    /// Every loop runs over groups of [`LANES`] modes with one accumulator per lane, so it
+    /// vectorizes; the summation order is fixed, so results do not depend on the CPU.
+    #[inline]
+    pub fn step(
+        &mut self,
+        launch: &Launch,
+        phase: Phase,
+        t: f64,
+        h: f64,
+        probe: &ShoeShapes,
+    ) -> Projections {
         let Alpha {
             am,
             af,
@@ -195,50 +238,88 @@ impl Stepper {
         } = self.alpha;
         self.ops
             .fill(launch, phase, launch.kinematics.at(t + (1.0 - af) * h));
-        let (om, xi) = (&launch.modes.omega, launch.params.xi);
         let o = &self.ops;
-        let n = self.y.len();
         let (hg, hhb) = (h * gamma, h * h * beta);
-        // Predictors, and the coupled part of the right-hand side.
-        let mut p = [0.0; 2];
-        for i in 0..n {
-            let (y, v, a) = (self.y[i], self.v[i], self.a[i]);
-            self.yt[i] = y + h * v + h * h * (0.5 - beta) * a;
-            self.vt[i] = v + h * (1.0 - gamma) * a;
-            let ya = (1.0 - af) * self.yt[i] + af * y;
-            let va = (1.0 - af) * self.vt[i] + af * v;
-            for (c, pc) in p.iter_mut().enumerate() {
-                *pc += o.u[c][i] * am * a + o.v[c][i] * va + o.g[c][i] * ya;
+        let (cor, cen, slo) = (o.coriolis, o.centripetal, o.slope);
+        let (l0, l1) = (o.load[0], o.load[1]);
+        // Predictors, and the coupled part of the right-hand side: p = Uᵀ(α_m a) + Vᵀ v_α + Gᵀ y_α.
+        let mut p = [[0.0; LANES]; 2];
+        for ((m, sh), w) in self
+            .state
+            .groups
+            .iter()
+            .zip(&o.shapes.groups)
+            .zip(&mut self.work)
+        {
+            for l in 0..LANES {
+                let yt = m.y[l] + h * m.v[l] + h * h * (0.5 - beta) * m.a[l];
+                let vt = m.v[l] + h * (1.0 - gamma) * m.a[l];
+                w.yt[l] = yt;
+                w.vt[l] = vt;
+                let ya = (1.0 - af) * yt + af * m.y[l];
+                let va = (1.0 - af) * vt + af * m.v[l];
+                let ama = am * m.a[l];
+                let slope_part = cor * va + slo * ya;
+                let flat = ama - cen * w.k2[l] * ya;
+                p[0][l] += sh.s[0][l] * flat + sh.kc[0][l] * slope_part;
+                p[1][l] += sh.s[1][l] * flat + sh.kc[1][l] * slope_part;
+                w.rd[l] =
+                    l0 * sh.s[0][l] + l1 * sh.s[1][l] - ama - w.damp[l] * va - w.stiff[l] * ya;
             }
-            // Keep the interpolated state in the buffers it replaces below.
-            self.rd[i] = o.q[i] - am * a - 2.0 * xi * om[i] * va - om[i] * om[i] * ya;
         }
-        let bp = mat_vec(&o.b, p);
-        // D⁻¹ r and the 2×2 capacitance system of the rank-two update.
-        let (mut pm, mut qv) = ([[0.0; 2]; 2], [0.0; 2]);
-        for i in 0..n {
-            let rd = (self.rd[i] - (o.u[0][i] * bp[0] + o.u[1][i] * bp[1])) * self.dinv[i];
-            self.rd[i] = rd;
-            for k in 0..2 {
-                let w = (1.0 - am) * o.u[k][i] + (1.0 - af) * (hg * o.v[k][i] + hhb * o.g[k][i]);
-                qv[k] += w * rd;
-                pm[k][0] += w * self.dinv[i] * o.u[0][i];
-                pm[k][1] += w * self.dinv[i] * o.u[1][i];
+        let bp = mat_vec(&o.b, p.map(lane_sum));
+        // D⁻¹ r, and the 2×2 capacitance system Wᵀ D⁻¹ U of the rank-two update, with
+        // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
+        let wb = (1.0 - af) * (hg * cor + hhb * slo);
+        let wk = (1.0 - af) * hhb * cen;
+        let mut acc = [[0.0; LANES]; 6];
+        for (sh, w) in o.shapes.groups.iter().zip(&mut self.work) {
+            for l in 0..LANES {
+                let r = (w.rd[l] - (sh.s[0][l] * bp[0] + sh.s[1][l] * bp[1])) * w.dinv[l];
+                w.rd[l] = r;
+                let wa = (1.0 - am) - wk * w.k2[l];
+                let w0 = wa * sh.s[0][l] + wb * sh.kc[0][l];
+                let w1 = wa * sh.s[1][l] + wb * sh.kc[1][l];
+                let (ds0, ds1) = (w.dinv[l] * sh.s[0][l], w.dinv[l] * sh.s[1][l]);
+                acc[0][l] += w0 * r;
+                acc[1][l] += w1 * r;
+                acc[2][l] += w0 * ds0;
+                acc[3][l] += w0 * ds1;
+                acc[4][l] += w1 * ds0;
+                acc[5][l] += w1 * ds1;
             }
         }
-        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv));
-        for i in 0..n {
-            let x = self.rd[i] - self.dinv[i] * (o.u[0][i] * bz[0] + o.u[1][i] * bz[1]);
-            self.a[i] = x;
-            self.y[i] = self.yt[i] + hhb * x;
-            self.v[i] = self.vt[i] + hg * x;
+        let [q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
+        let bz = mat_vec(
+            &o.b,
+            solve_capacitance([[p00, p01], [p10, p11]], o.b, [q0, q1]),
+        );
+        let mut proj = [[[0.0; LANES]; 6]; 2];
+        let groups = self
+            .state
+            .groups
+            .iter_mut()
+            .zip(&o.shapes.groups)
+            .zip(&self.work);
+        for (((m, sh), w), pr) in groups.zip(&probe.groups) {
+            for l in 0..LANES {
+                let x = w.rd[l] - w.dinv[l] * (sh.s[0][l] * bz[0] + sh.s[1][l] * bz[1]);
+                m.a[l] = x;
+                m.y[l] = w.yt[l] + hhb * x;
+                m.v[l] = w.vt[l] + hg * x;
+            }
+            project_group(&mut proj, m, pr, &w.k2);
         }
+        finish_projections(proj)
     }
 
     /// The 1-based number of the first mode whose state is not finite, if any.
     pub fn non_finite_mode(&self) -> Option<usize> {
-        (0..self.y.len())
-            .find(|&i| !(self.y[i].is_finite() && self.v[i].is_finite() && self.a[i].is_finite()))
+        (0..self.state.groups.len() * LANES)
+            .find(|&i| {
+                let (y, v, a) = self.state.get(i);
+                !(y.is_finite() && v.is_finite() && a.is_finite())
+            })
             .map(|i| i + 1)
     }
 }
@@ -273,11 +354,12 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
     let p = &launch.params;
     let elastic = launch.options.guideway == Guideway::Elastic;
     let mut tracker = Tracker::new(p, launch.options.conventions, launch.t_front_off);
-    let mut st = Stepper::new(if elastic { p.n } else { 0 }, Alpha::new(RHO_INF));
-    let mut scratch = ShoeScratch::new(if elastic { p.n } else { 0 });
-    let shoes = |st: &Stepper, scratch: &mut ShoeScratch, t: f64| {
+    let mut st = Stepper::new(launch, Alpha::new(RHO_INF));
+    let mut probe = ShoeShapes::new(p.n);
+    let shoes = |st: &Stepper, probe: &mut ShoeShapes, t: f64| {
         if elastic {
-            launch.shoe_motion(t, &st.y, &st.v, &st.a, scratch)
+            launch.probe(t, probe);
+            launch.shoe_motion(t, &launch.project(&st.state, probe))
         } else {
             launch.rigid_shoe_motion(t)
         }
@@ -285,7 +367,7 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
     if elastic {
         st.start(launch);
     }
-    obs.observe(&tracker.sample(Phase::TwoShoe, 0.0, &shoes(&st, &mut scratch, 0.0)));
+    obs.observe(&tracker.sample(Phase::TwoShoe, 0.0, &shoes(&st, &mut probe, 0.0)));
     let mut steps = 0;
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
@@ -298,10 +380,10 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
             if elastic {
                 st.restart(launch, phase, t0);
             }
-            obs.observe(&tracker.sample(phase, t0, &shoes(&st, &mut scratch, t0)));
+            obs.observe(&tracker.sample(phase, t0, &shoes(&st, &mut probe, t0)));
         }
         if elastic {
-            st.set_step(launch, h);
+            st.set_step(h);
         }
         for i in 0..n {
             let t = t0 + i as f64 * h;
@@ -310,10 +392,13 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
             } else {
                 t0 + (i + 1) as f64 * h
             };
-            if elastic {
-                st.step(launch, phase, t, h);
-            }
-            let sample = tracker.sample(phase, t_next, &shoes(&st, &mut scratch, t_next));
+            let shoe_motion = if elastic {
+                launch.probe(t_next, &mut probe);
+                launch.shoe_motion(t_next, &st.step(launch, phase, t, h, &probe))
+            } else {
+                launch.rigid_shoe_motion(t_next)
+            };
+            let sample = tracker.sample(phase, t_next, &shoe_motion);
             // Any non-finite coordinate reaches these sums; find which only when one does.
             if !(sample.cg.is_finite()
                 && sample.pitch_rate.is_finite()

@@ -1,0 +1,30 @@
+//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps), elastic and rigid.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+use tipoff::model::{Guideway, Options, Params};
+
+fn bench(c: &mut Criterion) {
+    let p = Params::default();
+    c.bench_function("simulate/table1-elastic", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p), Options::default()).unwrap())
+    });
+    let rigid = Options {
+        guideway: Guideway::Rigid,
+        ..Options::default()
+    };
+    c.bench_function("simulate/table1-rigid", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p), rigid).unwrap())
+    });
+    let p20 = Params { n: 20, ..p };
+    c.bench_function("simulate/table1-N20", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p20), Options::default()).unwrap())
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(30).measurement_time(std::time::Duration::from_secs(3));
+    targets = bench
+}
+criterion_main!(benches);
