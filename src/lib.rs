@@ -15,6 +15,7 @@ pub mod input;
 pub mod model;
 pub mod response;
 pub mod solver;
+pub mod sweep;
 
 use model::{Launch, Options, ParamError, Params};
 use response::{History, Summary, SummaryObserver};

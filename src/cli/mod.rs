@@ -2,6 +2,7 @@
 //! pipeline from parsed flags to library calls; anyhow lives here and nowhere else.
 
 mod simulate;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -18,6 +19,10 @@ pub struct Cli {
 enum Command {
     /// Run one simulation and print its summary.
     Simulate(simulate::Args),
+    /// Run a sweep spec: every grid point, in parallel, into a results directory.
+    Sweep(sweep::SweepArgs),
+    /// Show a sweep spec's grid, point count and estimated run time, without running it.
+    Plan(sweep::PlanArgs),
 }
 
 /// Parses the arguments, runs the command and returns the process exit code.
@@ -25,5 +30,7 @@ pub fn run() -> anyhow::Result<i32> {
     let cli = Cli::parse();
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run_sweep(args),
+        Command::Plan(args) => sweep::run_plan(args),
     }
 }

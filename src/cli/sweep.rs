@@ -1,0 +1,142 @@
+//! `tipoff sweep` and `tipoff plan`.
+
+use crate::sweep::exec::{RunConfig, execute};
+use crate::sweep::{DEFAULT_MAX_POINTS, Engine, Plan};
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// The sweep spec (JSON), e.g. sweeps/fig14-L-d.json.
+    spec: PathBuf,
+    /// Results directory (default: results/<name>/).
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Keep the rows already in DIR and run only the missing points.
+    #[arg(long)]
+    resume: bool,
+    /// No progress bar and no summary.
+    #[arg(long)]
+    quiet: bool,
+    /// Refuse grids with more points than this.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS)]
+    max_points: u64,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PlanArgs {
+    /// The sweep spec (JSON).
+    spec: PathBuf,
+    /// Threads the estimate assumes (default: all cores).
+    #[arg(long, value_name = "N")]
+    threads: Option<usize>,
+    /// Refuse grids with more points than this.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS)]
+    max_points: u64,
+}
+
+/// The results directory for a plan: `--out`, or results/<name>/.
+pub fn results_dir(plan: &Plan, out: Option<&Path>) -> PathBuf {
+    out.map(Path::to_path_buf)
+        .unwrap_or_else(|| Path::new("results").join(&plan.name))
+}
+
+fn threads(n: Option<usize>) -> anyhow::Result<usize> {
+    match n {
+        Some(0) => anyhow::bail!("--threads 0: give at least 1 thread"),
+        Some(n) => Ok(n),
+        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+    }
+}
+
+pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
+    let plan = Plan::from_file(&args.spec, args.max_points)?;
+    let cfg = RunConfig {
+        dir: results_dir(&plan, args.out.as_deref()),
+        threads: threads(args.threads)?,
+        resume: args.resume,
+        progress: !args.quiet,
+        shard: None,
+    };
+    let outcome = execute(&plan, &cfg, &Engine)?;
+    if !args.quiet {
+        let t = &outcome.tally;
+        eprintln!(
+            "{}: {} points ({} ok, {} invalid, {} failed); computed {} in {:.2} s, {:.0} points/s on {} threads",
+            outcome.results.display(),
+            t.done(),
+            t.ok,
+            t.invalid,
+            t.failed,
+            outcome.computed,
+            outcome.wall_time_s,
+            outcome.computed as f64 / outcome.wall_time_s.max(1e-9),
+            cfg.threads
+        );
+        if let Some((index, value)) = t.best {
+            let coords: Vec<String> = plan
+                .axes
+                .iter()
+                .zip(plan.coordinates(index))
+                .map(|(a, x)| format!("{} = {x}", a.name))
+                .collect();
+            eprintln!(
+                "best: max_pitch_rate = {value:.6} rad/s at index {index} ({})",
+                coords.join(", ")
+            );
+        }
+    }
+    Ok(if outcome.tally.failed > 0 { 1 } else { 0 })
+}
+
+pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
+    let plan = Plan::from_file(&args.spec, args.max_points)?;
+    let threads = threads(args.threads)?;
+    println!("sweep `{}`: {}", plan.name, plan.description);
+    println!(
+        "conventions {}, guideway {:?}",
+        plan.conventions, plan.guideway
+    );
+    for a in &plan.axes {
+        let (lo, hi) = a
+            .values
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        println!(
+            "  {:<8} {:>6} values from {lo} to {hi}",
+            a.name,
+            a.values.len()
+        );
+    }
+    println!("{} points", plan.points);
+    // Time a few sample points (first, middle, last) of this grid on this machine.
+    let samples: Vec<u64> = [0, plan.points / 2, plan.points - 1].into_iter().collect();
+    let start = std::time::Instant::now();
+    for &i in &samples {
+        crate::sweep::runner::run_point(&plan, i, &Engine);
+    }
+    let per_point = start.elapsed().as_secs_f64() / samples.len() as f64;
+    let estimate = per_point * plan.points as f64 / threads as f64;
+    println!(
+        "estimated run time: {} on {threads} threads ({:.3} ms per point, timed on {} sample points)",
+        human_time(estimate),
+        per_point * 1e3,
+        samples.len()
+    );
+    Ok(0)
+}
+
+/// Seconds as "1.2 s", "3.4 min", "5.6 h".
+pub fn human_time(s: f64) -> String {
+    if s < 120.0 {
+        format!("{s:.1} s")
+    } else if s < 7200.0 {
+        format!("{:.1} min", s / 60.0)
+    } else {
+        format!("{:.1} h", s / 3600.0)
+    }
+}

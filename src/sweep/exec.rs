@@ -1,0 +1,126 @@
+//! One sweep run from start to end: open the directory, run what is missing, keep sweep.json
+//! current, and show progress. The CLI's `sweep` is a thin call to [`execute`].
+
+use super::plan::Plan;
+use super::runner::{self, Evaluator};
+use super::store::{ResultsWriter, StoreError, SweepMeta, Tally, write_meta};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// How to run a plan.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    /// The results directory.
+    pub dir: PathBuf,
+    /// Worker threads (≥ 1).
+    pub threads: usize,
+    /// Keep the rows already in the directory and run only the missing ones.
+    pub resume: bool,
+    /// Draw a progress bar on stderr (only when it is a terminal).
+    pub progress: bool,
+    /// Run only shard K of N: (K, N).
+    pub shard: Option<(u64, u64)>,
+}
+
+/// What a run did.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// All rows now in the results file, by status, with the best.
+    pub tally: Tally,
+    /// Points computed by this run (not kept from before).
+    pub computed: u64,
+    /// Wall time of this run, s.
+    pub wall_time_s: f64,
+    /// The results file.
+    pub results: PathBuf,
+}
+
+/// The grid indices of shard k of n: a contiguous block, so shards concatenate in grid order.
+pub fn shard_range(points: u64, k: u64, n: u64) -> std::ops::Range<u64> {
+    let at = |k: u64| ((points as u128 * k as u128) / n as u128) as u64;
+    at(k)..at(k + 1)
+}
+
+/// The directory part a run writes: DIR itself, or DIR/shard-K-of-N.
+pub fn part_dir(cfg: &RunConfig) -> PathBuf {
+    match cfg.shard {
+        None => cfg.dir.clone(),
+        Some((k, n)) => cfg.dir.join(format!("shard-{k}-of-{n}")),
+    }
+}
+
+/// Runs `plan` as `cfg` says, with `eval` simulating each point.
+pub fn execute<E: Evaluator>(
+    plan: &Plan,
+    cfg: &RunConfig,
+    eval: &E,
+) -> Result<Outcome, StoreError> {
+    let range = match cfg.shard {
+        None => 0..plan.points,
+        Some((k, n)) => shard_range(plan.points, k, n),
+    };
+    let part = match cfg.shard {
+        None => "all".to_string(),
+        Some((k, n)) => format!("{k}/{n}"),
+    };
+    let dir = part_dir(cfg);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(cfg.threads)
+        .build()
+        .map_err(|e| StoreError::Io {
+            path: "thread pool".into(),
+            source: std::io::Error::other(e),
+        })?;
+    let (mut writer, kept) =
+        ResultsWriter::open(&dir, "results.csv", plan, range.clone(), cfg.resume)?;
+    let save = |status, tally: &Tally, wall: f64, computed: u64| {
+        let meta = SweepMeta {
+            tool: "tipoff",
+            version: env!("CARGO_PKG_VERSION"),
+            fingerprint: plan.fingerprint(),
+            spec: plan,
+            part: part.clone(),
+            status,
+            counts: tally,
+            wall_time_s: wall,
+            points_per_second: if wall > 0.0 {
+                computed as f64 / wall
+            } else {
+                0.0
+            },
+        };
+        write_meta(&dir, &meta)
+    };
+    save("running", &writer.tally, 0.0, 0)?;
+    let total = range.end - range.start;
+    let bar = if cfg.progress {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden())
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {per_sec}  ETA {eta}")
+            .expect("a valid template"),
+    );
+    bar.set_position(kept);
+    let start = Instant::now();
+    let todo = range.start + kept..range.end;
+    let computed = todo.end - todo.start;
+    let path = writer.path().to_path_buf();
+    runner::run(plan, todo, eval, &pool, &mut writer, |n| bar.inc(n)).map_err(|source| {
+        StoreError::Io {
+            path: path.display().to_string(),
+            source,
+        }
+    })?;
+    bar.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    save("complete", &writer.tally, wall, computed)?;
+    Ok(Outcome {
+        tally: writer.tally.clone(),
+        computed,
+        wall_time_s: wall,
+        results: path,
+    })
+}

@@ -1,0 +1,13 @@
+//! Design sweeps: a spec file expands into a grid ([`plan`]), the grid runs in parallel
+//! ([`runner`]), and rows land in a results directory as they finish ([`store`]). The sweep
+//! knows nothing of the physics beyond calling the engine through [`runner::Evaluator`].
+
+pub mod exec;
+pub mod plan;
+pub mod runner;
+pub mod spec;
+pub mod store;
+
+pub use plan::{Axis, DEFAULT_MAX_POINTS, Plan, SpecError};
+pub use runner::{Engine, Evaluator, Row, Status};
+pub use store::{ResultsWriter, StoreError, Tally};

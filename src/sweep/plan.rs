@@ -1,0 +1,417 @@
+//! Stage two of reading a spec: every value checked and the grid resolved. A [`Plan`] is a
+//! validated, self-contained description of the sweep: the grid, the base parameters in force
+//! and the run options, from which any point can be rebuilt by its index alone.
+
+use super::spec::{AxisSpec, GuidewayChoice, SpecFile};
+use crate::model::{Conventions, PARAM_NAMES, Params, suggest};
+use serde::Serialize;
+use std::path::Path;
+use thiserror::Error;
+
+/// Default cap on the number of grid points (raise with `--max-points`).
+pub const DEFAULT_MAX_POINTS: u64 = 10_000_000;
+
+/// A spec that cannot be run, located in its file.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{file}: {path}: {message}")]
+pub struct SpecError {
+    /// The spec file.
+    pub file: String,
+    /// JSON path of the bad value, e.g. `$.axes.L.count`.
+    pub path: String,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+/// One swept parameter and its values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Axis {
+    /// Parameter name.
+    pub name: String,
+    /// Grid values, computed by index.
+    pub values: Vec<f64>,
+}
+
+/// A validated sweep.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plan {
+    /// Sweep name (safe as a directory name).
+    pub name: String,
+    /// Description from the spec.
+    pub description: String,
+    /// Every parameter value in force before the axes are applied.
+    pub base: Params,
+    /// The axes, first varying slowest.
+    pub axes: Vec<Axis>,
+    /// Paper or consistent.
+    pub conventions: Conventions,
+    /// Which guideway model(s).
+    pub guideway: GuidewayChoice,
+    /// d1 = cg_fraction · d when given.
+    pub cg_fraction: Option<f64>,
+    /// Number of grid points.
+    pub points: u64,
+}
+
+impl Plan {
+    /// Reads and validates a spec file.
+    pub fn from_file(path: &Path, max_points: u64) -> Result<Plan, SpecError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SpecError {
+            file: file.clone(),
+            path: "$".into(),
+            message: format!("cannot read the spec: {e}"),
+        })?;
+        Plan::from_str(&text, &file, max_points)
+    }
+
+    /// Parses and validates spec text; `file` names it in errors.
+    pub fn from_str(text: &str, file: &str, max_points: u64) -> Result<Plan, SpecError> {
+        let err = |path: String, message: String| SpecError {
+            file: file.to_string(),
+            path,
+            message,
+        };
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let spec: SpecFile = serde_path_to_error::deserialize(de).map_err(|e| {
+            let path = json_path(&e.path().to_string());
+            let inner = e.into_inner();
+            let message = if inner.is_syntax() || inner.is_eof() {
+                format!(
+                    "malformed JSON at line {}, column {}: {inner}",
+                    inner.line(),
+                    inner.column()
+                )
+            } else {
+                hint_fields(&inner.to_string())
+            };
+            err(path, message)
+        })?;
+        Plan::from_spec(spec, file, max_points)
+    }
+
+    /// Validates a parsed spec.
+    pub fn from_spec(spec: SpecFile, file: &str, max_points: u64) -> Result<Plan, SpecError> {
+        let err = |path: String, message: String| SpecError {
+            file: file.to_string(),
+            path,
+            message,
+        };
+        check_name(&spec.name).map_err(|m| err("$.name".into(), m))?;
+        let mut base = Params::default();
+        for (name, value) in &spec.base.0 {
+            base.set(name, *value)
+                .map_err(|e| err(format!("$.base.{name}"), e.to_string()))?;
+        }
+        let mut axes = Vec::new();
+        for (name, a) in &spec.axes.0 {
+            let here = format!("$.axes.{name}");
+            if !PARAM_NAMES.contains(&name.as_str()) {
+                let hint = suggest(name, &PARAM_NAMES)
+                    .map(|s| format!(", did you mean `{s}`?"))
+                    .unwrap_or_default();
+                return Err(err(
+                    here,
+                    format!(
+                        "unknown parameter `{name}`{hint}; valid: {}",
+                        PARAM_NAMES.join(", ")
+                    ),
+                ));
+            }
+            if spec.base.0.iter().any(|(b, _)| b == name) {
+                return Err(err(
+                    here,
+                    format!("`{name}` is both in `base` and in `axes`; remove it from one"),
+                ));
+            }
+            if name == "d1" && spec.cg_fraction.is_some() {
+                return Err(err(
+                    here,
+                    "`d1` cannot be swept when `cg_fraction` sets it; drop one".into(),
+                ));
+            }
+            let values =
+                axis_values(a, name).map_err(|(field, m)| err(format!("{here}{field}"), m))?;
+            axes.push(Axis {
+                name: name.clone(),
+                values,
+            });
+        }
+        if let Some(f) = spec.cg_fraction {
+            if !(f.is_finite() && (0.0..=1.0).contains(&f)) {
+                return Err(err(
+                    "$.cg_fraction".into(),
+                    format!("{f}: expected 0 <= cg_fraction <= 1 (d1 = cg_fraction * d)"),
+                ));
+            }
+            if spec.base.0.iter().any(|(b, _)| b == "d1") {
+                return Err(err(
+                    "$.base.d1".into(),
+                    "`d1` is set by `cg_fraction`; give one of them".into(),
+                ));
+            }
+        }
+        let points = axes
+            .iter()
+            .try_fold(1u64, |acc, a| acc.checked_mul(a.values.len() as u64));
+        match points {
+            Some(p) if p <= max_points => {}
+            _ => {
+                let total: f64 = axes.iter().map(|a| a.values.len() as f64).product();
+                return Err(err(
+                    "$.axes".into(),
+                    format!(
+                        "the grid has {total:.3e} points, more than the limit {max_points}; use fewer values or raise the limit with --max-points"
+                    ),
+                ));
+            }
+        }
+        Ok(Plan {
+            name: spec.name,
+            description: spec.description,
+            base,
+            axes,
+            conventions: spec.conventions,
+            guideway: spec.guideway,
+            cg_fraction: spec.cg_fraction,
+            points: points.unwrap_or(1),
+        })
+    }
+
+    /// The axis indices of grid point `index` (first axis slowest).
+    pub fn indices(&self, mut index: u64) -> Vec<usize> {
+        let mut out = vec![0; self.axes.len()];
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            let n = a.values.len() as u64;
+            out[k] = (index % n) as usize;
+            index /= n;
+        }
+        out
+    }
+
+    /// The swept values at grid point `index`, in axis order.
+    pub fn coordinates(&self, index: u64) -> Vec<f64> {
+        self.indices(index)
+            .iter()
+            .zip(&self.axes)
+            .map(|(&i, a)| a.values[i])
+            .collect()
+    }
+
+    /// The parameters of grid point `index` (not yet validated: an invalid point is a result).
+    pub fn params(&self, index: u64) -> Params {
+        let mut p = self.base;
+        for (a, x) in self.axes.iter().zip(self.coordinates(index)) {
+            // Names were checked when the plan was built; N values are checked here.
+            if p.set(&a.name, x).is_err() {
+                p.n = 0;
+            }
+        }
+        if let Some(f) = self.cg_fraction {
+            p.d1 = f * p.d;
+        }
+        p
+    }
+
+    /// A hash of everything that determines the results (not timing): a resume or a merge
+    /// refuses results written under another hash.
+    pub fn fingerprint(&self) -> String {
+        let mut text = serde_json::to_string(self).expect("a plan serializes");
+        text.push_str(env!("CARGO_PKG_VERSION"));
+        // FNV-1a, 64 bit: stable across platforms and releases, unlike std's hasher.
+        let mut h: u64 = 0xcbf29ce484222325;
+        for b in text.bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100000001b3);
+        }
+        format!("{h:016x}")
+    }
+}
+
+/// Most values one axis may have.
+const MAX_AXIS_VALUES: u64 = 10_000_000;
+
+fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
+    let finite = |field: &str, v: f64| {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err((format!(".{field}"), format!("{v} is not a finite number")))
+        }
+    };
+    let values = match (a, &a.values) {
+        (
+            AxisSpec {
+                from: None,
+                to: None,
+                count: None,
+                step: None,
+                ..
+            },
+            Some(values),
+        ) => {
+            if values.is_empty() {
+                return Err((".values".into(), "empty: give at least one value".into()));
+            }
+            for (i, v) in values.iter().enumerate() {
+                finite(&format!("values[{i}]"), *v)?;
+            }
+            values.clone()
+        }
+        (
+            AxisSpec {
+                from: Some(from),
+                to: Some(to),
+                count: Some(count),
+                step: None,
+                ..
+            },
+            None,
+        ) => {
+            let (from, to) = (finite("from", *from)?, finite("to", *to)?);
+            if *count < 1 {
+                return Err((".count".into(), format!("{count}: expected a count >= 1")));
+            }
+            if *count > MAX_AXIS_VALUES {
+                return Err((
+                    ".count".into(),
+                    format!("{count} values is more than {MAX_AXIS_VALUES} on one axis"),
+                ));
+            }
+            if *count == 1 {
+                if from != to {
+                    return Err((
+                        ".count".into(),
+                        "count 1 needs from = to; use count >= 2 for a range".into(),
+                    ));
+                }
+                vec![from]
+            } else {
+                let step = (to - from) / (*count - 1) as f64;
+                (0..*count)
+                    .map(|i| {
+                        if i == *count - 1 {
+                            to
+                        } else {
+                            from + i as f64 * step
+                        }
+                    })
+                    .collect()
+            }
+        }
+        (
+            AxisSpec {
+                from: Some(from),
+                to: Some(to),
+                count: None,
+                step: Some(step),
+                ..
+            },
+            None,
+        ) => {
+            let (from, to, step) = (
+                finite("from", *from)?,
+                finite("to", *to)?,
+                finite("step", *step)?,
+            );
+            if step <= 0.0 {
+                return Err((".step".into(), format!("{step}: expected a step > 0")));
+            }
+            if to < from {
+                return Err((
+                    ".to".into(),
+                    format!("{to} is below from = {from}: a step range goes upwards"),
+                ));
+            }
+            let spans = (to - from) / step;
+            if spans + 1.0 > MAX_AXIS_VALUES as f64 {
+                return Err((
+                    ".step".into(),
+                    format!(
+                        "{:.3e} values is more than {MAX_AXIS_VALUES} on one axis",
+                        spans + 1.0
+                    ),
+                ));
+            }
+            let n = spans.round();
+            if (spans - n).abs() > 1e-9 * spans.max(1.0) {
+                return Err((
+                    ".step".into(),
+                    format!(
+                        "from {from} in steps of {step} does not reach to = {to} (it passes {} and {}); \
+                         adjust `to` or `step`, or use `count`",
+                        from + n.floor() * step,
+                        from + (n.floor() + 1.0) * step
+                    ),
+                ));
+            }
+            let n = n as u64;
+            (0..=n)
+                .map(|i| if i == n { to } else { from + i as f64 * step })
+                .collect()
+        }
+        _ => {
+            return Err((
+                String::new(),
+                format!(
+                    "axis `{name}` needs exactly one of {{\"values\": [...]}}, {{\"from\", \"to\", \"count\"}} \
+                     or {{\"from\", \"to\", \"step\"}}"
+                ),
+            ));
+        }
+    };
+    if name == "N" && values.iter().any(|v| v.fract() != 0.0 || *v < 1.0) {
+        return Err((String::new(), "N takes whole numbers of modes >= 1".into()));
+    }
+    let mut sorted = values.clone();
+    sorted.sort_by(f64::total_cmp);
+    if sorted.windows(2).any(|w| w[0] == w[1]) {
+        return Err((
+            ".values".into(),
+            "repeated value: each grid value may appear once".into(),
+        ));
+    }
+    Ok(values)
+}
+
+/// Names that are safe as a single directory component under `results/`.
+fn check_name(name: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name.len() <= 100
+        && name != "."
+        && name != ".."
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c));
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "`{name}` is not a valid sweep name: use 1-100 letters, digits, '-', '_' or '.', not starting with '.' \
+             (it names the directory results/<name>/)"
+        ))
+    }
+}
+
+/// serde_path_to_error paths (`axes.L.count`) as JSON paths (`$.axes.L.count`).
+fn json_path(p: &str) -> String {
+    if p == "." || p.is_empty() {
+        "$".into()
+    } else {
+        format!("$.{p}")
+    }
+}
+
+/// serde's "unknown field" messages, with the nearest valid name.
+fn hint_fields(msg: &str) -> String {
+    if let Some(rest) = msg.strip_prefix("unknown field `")
+        && let Some((name, tail)) = rest.split_once('`')
+    {
+        let expected: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+        if let Some(s) = suggest(name, &expected) {
+            return format!("{msg}; did you mean `{s}`?");
+        }
+    }
+    msg.to_string()
+}

@@ -1,0 +1,164 @@
+//! Runs a plan's points in parallel and hands finished rows, in grid order, to a sink. Points are
+//! taken in chunks: each chunk runs on the rayon pool, then its rows are written before the next
+//! starts, so memory holds one chunk and a kill loses at most the chunk in flight.
+
+use super::plan::Plan;
+use super::spec::GuidewayChoice;
+use crate::model::{Guideway, Options, Params};
+use crate::response::Summary;
+use crate::{SimError, simulate};
+use rayon::prelude::*;
+
+/// Runs one simulation; a mock stands in for the engine in fast tests.
+pub trait Evaluator: Sync {
+    /// The summary of one run, or why there is none.
+    fn evaluate(&self, params: &Params, options: Options) -> Result<Summary, SimError>;
+}
+
+/// The real simulation engine.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Engine;
+
+impl Evaluator for Engine {
+    fn evaluate(&self, params: &Params, options: Options) -> Result<Summary, SimError> {
+        simulate(params, options)
+    }
+}
+
+/// What became of a grid point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Simulated.
+    Ok,
+    /// Its inputs do not describe a valid launch (by design of the grid, not an error).
+    Invalid,
+    /// The simulation failed.
+    Failed,
+}
+
+impl Status {
+    /// The name written in results.csv.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Invalid => "invalid",
+            Status::Failed => "failed",
+        }
+    }
+
+    /// Parses a name written by [`Status::name`].
+    pub fn parse(s: &str) -> Option<Status> {
+        match s {
+            "ok" => Some(Status::Ok),
+            "invalid" => Some(Status::Invalid),
+            "failed" => Some(Status::Failed),
+            _ => None,
+        }
+    }
+}
+
+/// One grid point's result: a row of results.csv.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Grid index.
+    pub index: u64,
+    /// The swept values, in axis order.
+    pub coords: Vec<f64>,
+    /// Outcome.
+    pub status: Status,
+    /// Why it is invalid or failed (empty when ok).
+    pub reason: String,
+    /// The engine's summary (elastic, or rigid when only the rigid guideway runs).
+    pub summary: Option<Summary>,
+    /// d1 in force, m.
+    pub d1: f64,
+    /// Rigid-guideway max pitch rate, with `guideway: both`.
+    pub rigid_max_pitch_rate: Option<f64>,
+}
+
+/// Evaluates grid point `index` of `plan`.
+pub fn run_point<E: Evaluator>(plan: &Plan, index: u64, eval: &E) -> Row {
+    let params = plan.params(index);
+    let opts = |guideway| Options {
+        conventions: plan.conventions,
+        guideway,
+        ..Options::default()
+    };
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match plan.guideway {
+        GuidewayChoice::Elastic => eval
+            .evaluate(&params, opts(Guideway::Elastic))
+            .map(|s| (s, None)),
+        GuidewayChoice::Rigid => eval
+            .evaluate(&params, opts(Guideway::Rigid))
+            .map(|s| (s, None)),
+        GuidewayChoice::Both => {
+            let elastic = eval.evaluate(&params, opts(Guideway::Elastic))?;
+            let rigid = eval.evaluate(&params, opts(Guideway::Rigid))?;
+            Ok((elastic, Some(rigid.max_pitch_rate)))
+        }
+    }));
+    let (status, reason, summary, rigid) = match result {
+        Ok(Ok((s, rigid))) => (Status::Ok, String::new(), Some(s), rigid),
+        Ok(Err(SimError::Invalid(e))) => (Status::Invalid, e.to_string(), None, None),
+        Ok(Err(e)) => (Status::Failed, e.to_string(), None, None),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
+            (
+                Status::Failed,
+                format!("internal error (panic): {what}"),
+                None,
+                None,
+            )
+        }
+    };
+    Row {
+        index,
+        coords: plan.coordinates(index),
+        status,
+        reason,
+        summary,
+        d1: params.d1,
+        rigid_max_pitch_rate: rigid,
+    }
+}
+
+/// Receives rows in grid order, a chunk at a time.
+pub trait Sink {
+    /// Takes a chunk of consecutive rows; an error stops the sweep.
+    fn write(&mut self, rows: &[Row]) -> std::io::Result<()>;
+}
+
+/// Points per chunk for a pool of `threads`.
+pub fn chunk_size(threads: usize) -> u64 {
+    (threads as u64 * 16).max(32)
+}
+
+/// Runs the grid points in `range` on `pool`, writing each finished chunk to `sink`;
+/// `progress` is told how many points each chunk completed.
+pub fn run<E: Evaluator, S: Sink>(
+    plan: &Plan,
+    range: std::ops::Range<u64>,
+    eval: &E,
+    pool: &rayon::ThreadPool,
+    sink: &mut S,
+    mut progress: impl FnMut(u64),
+) -> std::io::Result<()> {
+    let chunk = chunk_size(pool.current_num_threads());
+    let mut start = range.start;
+    while start < range.end {
+        let part = start..(start + chunk).min(range.end);
+        start = part.end;
+        let rows: Vec<Row> = pool.install(|| {
+            part.into_par_iter()
+                .map(|i| run_point(plan, i, eval))
+                .collect()
+        });
+        sink.write(&rows)?;
+        progress(rows.len() as u64);
+    }
+    Ok(())
+}

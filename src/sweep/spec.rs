@@ -1,0 +1,102 @@
+//! Stage one of reading a sweep spec: the JSON as written, checked only for shape (types,
+//! unknown fields, duplicate keys). Stage two, [`super::plan`], checks meaning.
+
+use serde::de::{Deserializer, MapAccess, Visitor};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// A sweep spec file exactly as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpecFile {
+    /// Name of the sweep; results go to `results/<name>/` by default.
+    pub name: String,
+    /// What the sweep is for.
+    #[serde(default)]
+    pub description: String,
+    /// Parameter values overriding Table 1 (same names as `tipoff simulate --set`).
+    #[serde(default)]
+    pub base: Entries<f64>,
+    /// Swept parameters, the first written varying slowest.
+    #[serde(default)]
+    pub axes: Entries<AxisSpec>,
+    /// `paper` (default) or `consistent`.
+    #[serde(default)]
+    pub conventions: crate::model::Conventions,
+    /// `elastic` (default), `rigid` or `both`.
+    #[serde(default)]
+    pub guideway: GuidewayChoice,
+    /// When given, d1 = cg_fraction · d at every point.
+    #[serde(default)]
+    pub cg_fraction: Option<f64>,
+}
+
+/// One axis as written: exactly one of `values`, `from`/`to`/`count`, `from`/`to`/`step`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisSpec {
+    /// Explicit values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub values: Option<Vec<f64>>,
+    /// First value of a range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<f64>,
+    /// Last value of a range (inclusive).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<f64>,
+    /// Number of evenly spaced values from `from` to `to`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub count: Option<u64>,
+    /// Spacing of values from `from` to `to`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<f64>,
+}
+
+/// Which guideway models each point runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GuidewayChoice {
+    /// The elastic guideway.
+    #[default]
+    Elastic,
+    /// The rigid guideway.
+    Rigid,
+    /// Both, with the elastic/rigid ratio.
+    Both,
+}
+
+/// A JSON object kept in written order that refuses duplicate keys.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entries<T>(pub Vec<(String, T)>);
+
+impl<T> Default for Entries<T> {
+    fn default() -> Self {
+        Entries(Vec::new())
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Entries<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> Visitor<'de> for V<T> {
+            type Value = Entries<T>;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("an object")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut out: Vec<(String, T)> = Vec::new();
+                while let Some(key) = map.next_key::<String>()? {
+                    if out.iter().any(|(k, _)| *k == key) {
+                        return Err(serde::de::Error::custom(format!(
+                            "duplicate key `{key}`: each parameter may appear once"
+                        )));
+                    }
+                    let value = map.next_value::<T>()?;
+                    out.push((key, value));
+                }
+                Ok(Entries(out))
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
