@@ -11,7 +11,7 @@ pub mod motion;
 mod params;
 mod vehicle;
 
-pub use modes::{LANES, Modes, ShapeGroup, ShoeShapes};
+pub use modes::{LANES, Lanes, Modes, ShapeGroup, ShoeShapes};
 pub use motion::{Drive, Kinematics, State};
 pub use params::{MAX_MODES, MAX_STEPS, PARAM_NAMES, ParamError, Params, suggest};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
@@ -238,12 +238,20 @@ impl Operators {
         }
     }
 
-    /// Evaluates the operators of `phase` with the vehicle in state `st`.
+    /// Evaluates the operators of `phase` with the vehicle in state `st`; `near`, shapes
+    /// evaluated at a nearby position, saves a sin/cos call.
     #[inline]
-    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State) {
-        launch
-            .modes
-            .shapes_pair(st.z, launch.offset, &mut self.shapes);
+    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State, near: Option<&ShoeShapes>) {
+        match near {
+            Some(near) => {
+                launch
+                    .modes
+                    .shapes_pair_near(st.z, launch.offset, near, &mut self.shapes)
+            }
+            None => launch
+                .modes
+                .shapes_pair(st.z, launch.offset, &mut self.shapes),
+        }
         self.coriolis = 2.0 * st.zd;
         self.centripetal = st.zd * st.zd;
         self.slope = launch.kappa() * st.zdd;
@@ -271,11 +279,11 @@ impl Operators {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ModalGroup {
     /// Y.
-    pub y: [f64; LANES],
+    pub y: Lanes,
     /// Ẏ.
-    pub v: [f64; LANES],
+    pub v: Lanes,
     /// Ÿ.
-    pub a: [f64; LANES],
+    pub a: Lanes,
 }
 
 /// The guideway's modal state (Y, Ẏ, Ÿ), mode i in group i / LANES, lane i % LANES; padding
@@ -296,14 +304,16 @@ impl ModalState {
 
     /// (Y_i, Ẏ_i, Ÿ_i) of 0-based mode i.
     pub fn get(&self, i: usize) -> (f64, f64, f64) {
-        let g = &self.groups[i / LANES];
-        (g.y[i % LANES], g.v[i % LANES], g.a[i % LANES])
+        let (g, l) = (&self.groups[i / LANES], i % LANES);
+        (g.y.as_array()[l], g.v.as_array()[l], g.a.as_array()[l])
     }
 
     /// Sets (Y_i, Ẏ_i, Ÿ_i) of mode i.
     pub fn set(&mut self, i: usize, (y, v, a): (f64, f64, f64)) {
-        let g = &mut self.groups[i / LANES];
-        (g.y[i % LANES], g.v[i % LANES], g.a[i % LANES]) = (y, v, a);
+        let (g, l) = (&mut self.groups[i / LANES], i % LANES);
+        g.y.as_mut_array()[l] = y;
+        g.v.as_mut_array()[l] = v;
+        g.a.as_mut_array()[l] = a;
     }
 }
 
@@ -311,56 +321,56 @@ impl ModalState {
 /// [φ·Y, φ·Ẏ, φ·Ÿ, φ′·Y, φ′·Ẏ, (k²φ)·Y]. Everything the vehicle feels follows from these.
 pub type Projections = [[f64; 6]; 2];
 
+/// Accumulators for [`Projections`], one vector of lanes per sum.
+pub type ProjectionSums = [[Lanes; 6]; 2];
+
 /// Accumulates the projections of one group of modes onto one group of shapes, lane by lane.
 #[inline(always)]
-pub fn project_group(
-    acc: &mut [[[f64; LANES]; 6]; 2],
-    m: &ModalGroup,
-    sh: &ShapeGroup,
-    k2: &[f64; LANES],
-) {
+pub fn project_group(acc: &mut ProjectionSums, m: &ModalGroup, sh: &ShapeGroup, k2: Lanes) {
     for (col, acc) in acc.iter_mut().enumerate() {
         let (s, kc) = (sh.s[col], sh.kc[col]);
-        for l in 0..LANES {
-            acc[0][l] += s[l] * m.y[l];
-            acc[1][l] += s[l] * m.v[l];
-            acc[2][l] += s[l] * m.a[l];
-            acc[3][l] += kc[l] * m.y[l];
-            acc[4][l] += kc[l] * m.v[l];
-            acc[5][l] += k2[l] * s[l] * m.y[l];
-        }
+        acc[0] += s * m.y;
+        acc[1] += s * m.v;
+        acc[2] += s * m.a;
+        acc[3] += kc * m.y;
+        acc[4] += kc * m.v;
+        acc[5] += k2 * s * m.y;
     }
 }
 
 /// Finishes [`project_group`] accumulators.
 #[inline]
-pub fn finish_projections(acc: [[[f64; LANES]; 6]; 2]) -> Projections {
+pub fn finish_projections(acc: ProjectionSums) -> Projections {
     acc.map(|shoe| shoe.map(lane_sum))
 }
 
 impl Launch {
-    /// The shapes under both shoes at time t.
+    /// The shapes under both shoes at time t, and the vehicle's state then.
     #[inline]
-    pub fn probe(&self, t: f64, ws: &mut ShoeShapes) {
-        self.modes
-            .shapes_pair(self.kinematics.at(t).z, self.offset, ws);
+    pub fn probe(&self, t: f64, ws: &mut ShoeShapes) -> State {
+        let st = self.kinematics.at(t);
+        self.modes.shapes_pair(st.z, self.offset, ws);
+        st
     }
 
     /// Projections of `state` onto shapes from [`Launch::probe`].
     pub fn project(&self, state: &ModalState, shapes: &ShoeShapes) -> Projections {
-        let k2 = self.modes.k2.as_chunks::<LANES>().0;
-        let mut acc = [[[0.0; LANES]; 6]; 2];
-        for ((m, sh), k2) in state.groups.iter().zip(&shapes.groups).zip(k2) {
-            project_group(&mut acc, m, sh, k2);
+        let mut acc = ProjectionSums::default();
+        for ((m, sh), k2) in state
+            .groups
+            .iter()
+            .zip(&shapes.groups)
+            .zip(&self.modes.k2_groups)
+        {
+            project_group(&mut acc, m, sh, *k2);
         }
         finish_projections(acc)
     }
 
-    /// Deflection, deflection rate and transverse acceleration of the rail under each shoe at
-    /// time t, from the projections of the modal state onto the shapes there.
+    /// Deflection, deflection rate and transverse acceleration of the rail under each shoe with
+    /// the vehicle in state `st`, from the projections of the modal state onto the shapes there.
     #[inline]
-    pub fn shoe_motion(&self, t: f64, proj: &Projections) -> ShoeMotion {
-        let st = self.kinematics.at(t);
+    pub fn shoe_motion(&self, st: State, proj: &Projections) -> ShoeMotion {
         let total = self.options.conventions == Conventions::Consistent;
         let kappa = self.kappa();
         let mut out = ShoeMotion {
@@ -386,6 +396,7 @@ impl Launch {
 
 /// The sum of a group's lanes, in a fixed order (results never depend on the CPU).
 #[inline]
-pub fn lane_sum(x: [f64; LANES]) -> f64 {
-    x.iter().fold(0.0, |acc, v| acc + v)
+pub fn lane_sum(x: Lanes) -> f64 {
+    // In registers (through memory, a vector's lanes stall on store forwarding).
+    x.reduce_add()
 }

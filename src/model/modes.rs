@@ -8,6 +8,10 @@ use super::Params;
 /// per-mode loop runs over whole groups and compiles to SIMD.
 pub const LANES: usize = 2;
 
+/// One group of [`LANES`] modes' values, as a SIMD vector. Only lane-wise +, −, × are used (never
+/// fused multiply-add), so results are bit-identical on every x86-64 and ARM CPU.
+pub type Lanes = wide::f64x2;
+
 /// Wavenumbers and circular frequencies of the first N modes (padded to a multiple of
 /// [`LANES`] with k = ω = 0).
 #[derive(Debug, Clone, PartialEq)]
@@ -18,6 +22,12 @@ pub struct Modes {
     pub k2: Vec<f64>,
     /// ω_i = k_i² sqrt(EI/ρA), rad/s.
     pub omega: Vec<f64>,
+    /// k in groups of [`LANES`].
+    pub k_groups: Vec<Lanes>,
+    /// k² in groups of [`LANES`].
+    pub k2_groups: Vec<Lanes>,
+    /// 1 for the real modes of the last group, 0 for its padding.
+    tail_mask: Lanes,
     base: f64,
     n: usize,
 }
@@ -33,7 +43,21 @@ impl Modes {
         let k2: Vec<f64> = k.iter().map(|k| k * k).collect();
         let c = (p.ei / p.rho_a).sqrt();
         let omega = k2.iter().map(|k2| k2 * c).collect();
+        let groups = |v: &[f64]| {
+            v.as_chunks::<LANES>()
+                .0
+                .iter()
+                .map(|g| Lanes::new(*g))
+                .collect()
+        };
+        let tail = p.n.div_ceil(LANES) * LANES - p.n;
+        let tail_mask = Lanes::new(std::array::from_fn(|l| {
+            if l < LANES - tail { 1.0 } else { 0.0 }
+        }));
         Modes {
+            k_groups: groups(&k),
+            k2_groups: groups(&k2),
+            tail_mask,
             k,
             k2,
             omega,
@@ -63,9 +87,47 @@ impl Modes {
     #[inline]
     pub fn shapes_pair(&self, x: f64, offset: (f64, f64), out: &mut ShoeShapes) {
         let (sa, ca) = (self.base * x).sin_cos();
+        self.shapes_pair_at(x, (sa, ca), offset, out);
+    }
+
+    /// [`Modes::shapes_pair`] for a position x close to that of `near` (shapes already
+    /// evaluated): sin/cos of πx/L come from `near`'s by a rotation through the small angle
+    /// between them (its sine and cosine by their Taylor series, exact to round-off below 0.05
+    /// rad), which saves the one transcendental call.
+    #[inline]
+    pub fn shapes_pair_near(
+        &self,
+        x: f64,
+        offset: (f64, f64),
+        near: &ShoeShapes,
+        out: &mut ShoeShapes,
+    ) {
+        let delta = self.base * (x - near.x);
+        if delta.is_nan() || delta.abs() >= 0.05 {
+            return self.shapes_pair(x, offset, out);
+        }
+        let d2 = delta * delta;
+        let sd =
+            delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
+        let cd = 1.0
+            - d2 / 2.0
+                * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+        let (s0, c0) = near.sc;
+        self.shapes_pair_at(x, (s0 * cd + c0 * sd, c0 * cd - s0 * sd), offset, out);
+    }
+
+    #[inline]
+    fn shapes_pair_at(
+        &self,
+        x: f64,
+        (sa, ca): (f64, f64),
+        offset: (f64, f64),
+        out: &mut ShoeShapes,
+    ) {
+        out.x = x;
+        out.sc = (sa, ca);
         let (so, co) = offset;
         let start = [(sa, ca), (sa * co + ca * so, ca * co - sa * so)];
-        let k = self.k.as_chunks::<LANES>().0;
         for (col, (s1, c1)) in start.into_iter().enumerate() {
             // Modes 1..=LANES by single-angle steps, then whole groups by LANES·θ steps.
             let (mut sl, mut cl) = ([s1; LANES], [c1; LANES]);
@@ -73,23 +135,20 @@ impl Modes {
                 sl[l] = sl[l - 1] * c1 + cl[l - 1] * s1;
                 cl[l] = cl[l - 1] * c1 - sl[l - 1] * s1;
             }
-            let (sg, cg) = (sl[LANES - 1], cl[LANES - 1]);
-            for (g, k) in out.groups.iter_mut().zip(k) {
+            let (sg, cg) = (Lanes::splat(sl[LANES - 1]), Lanes::splat(cl[LANES - 1]));
+            let (mut sl, mut cl) = (Lanes::new(sl), Lanes::new(cl));
+            for (g, k) in out.groups.iter_mut().zip(&self.k_groups) {
                 g.s[col] = sl;
-                for l in 0..LANES {
-                    g.kc[col][l] = k[l] * cl[l];
-                    let next = sl[l] * cg + cl[l] * sg;
-                    cl[l] = cl[l] * cg - sl[l] * sg;
-                    sl[l] = next;
-                }
+                g.kc[col] = *k * cl;
+                let next = sl * cg + cl * sg;
+                cl = cl * cg - sl * sg;
+                sl = next;
             }
         }
         // Padding modes carry no shape (their k, hence their slope, is already zero).
-        let tail = self.n % LANES;
-        if let (true, Some(last)) = (tail != 0, out.groups.last_mut()) {
-            for l in tail..LANES {
-                last.s[0][l] = 0.0;
-                last.s[1][l] = 0.0;
+        if let Some(last) = out.groups.last_mut() {
+            for col in 0..2 {
+                last.s[col] *= self.tail_mask;
             }
         }
     }
@@ -118,9 +177,9 @@ impl Modes {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ShapeGroup {
     /// sin(k_i x) under shoe 0 (rear) and 1 (front).
-    pub s: [[f64; LANES]; 2],
+    pub s: [Lanes; 2],
     /// k_i cos(k_i x) under each shoe.
-    pub kc: [[f64; LANES]; 2],
+    pub kc: [Lanes; 2],
 }
 
 /// Mode shapes and slopes under the two shoes, in groups of [`LANES`] modes.
@@ -128,6 +187,10 @@ pub struct ShapeGroup {
 pub struct ShoeShapes {
     /// The groups, mode i in `groups[i / LANES]`, lane `i % LANES`.
     pub groups: Vec<ShapeGroup>,
+    /// Rear-shoe position the shapes were evaluated at, m (NaN before the first evaluation).
+    pub x: f64,
+    /// (sin, cos) of πx/L.
+    pub sc: (f64, f64),
 }
 
 impl ShoeShapes {
@@ -135,17 +198,19 @@ impl ShoeShapes {
     pub fn new(n: usize) -> Self {
         ShoeShapes {
             groups: vec![ShapeGroup::default(); n.div_ceil(LANES)],
+            x: f64::NAN,
+            sc: (0.0, 1.0),
         }
     }
 
     /// φ_i under shoe `col` (0-based mode i).
     pub fn s(&self, col: usize, i: usize) -> f64 {
-        self.groups[i / LANES].s[col][i % LANES]
+        self.groups[i / LANES].s[col].as_array()[i % LANES]
     }
 
     /// φ_i′ under shoe `col`.
     pub fn kc(&self, col: usize, i: usize) -> f64 {
-        self.groups[i / LANES].kc[col][i % LANES]
+        self.groups[i / LANES].kc[col].as_array()[i % LANES]
     }
 }
 
@@ -189,6 +254,39 @@ mod tests {
                 }
                 for i in n..m.padded() {
                     assert_eq!((pair.s(col, i), pair.kc(col, i)), (0.0, 0.0));
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rotation_from_a_near_position_matches_direct_evaluation() {
+        let p = Params {
+            n: 30,
+            ..Params::default()
+        };
+        let m = Modes::new(&p);
+        let (mut near, mut a, mut b) = (
+            ShoeShapes::new(30),
+            ShoeShapes::new(30),
+            ShoeShapes::new(30),
+        );
+        for (x0, x) in [
+            (2.0, 2.003),
+            (5.0, 4.9),
+            (0.1, 0.1),
+            (7.0, 7.0 + 0.9 * 0.05 * 8.0 / std::f64::consts::PI),
+        ] {
+            m.shapes_pair(x0, m.offset(3.7), &mut near);
+            m.shapes_pair_near(x, m.offset(3.7), &near, &mut a);
+            m.shapes_pair(x, m.offset(3.7), &mut b);
+            for i in 0..30 {
+                for col in 0..2 {
+                    assert!(
+                        (a.s(col, i) - b.s(col, i)).abs() < 1e-13,
+                        "x0={x0} x={x} i={i}"
+                    );
+                    assert!((a.kc(col, i) - b.kc(col, i)).abs() < 1e-13 * m.k[i]);
                 }
             }
         }

@@ -120,7 +120,12 @@ pub struct Sample {
 pub struct Tracker {
     dv: Derived,
     m: f64,
-    d: f64,
+    /// 1/d.
+    inv_d: f64,
+    /// r1/(J2 d), the tip-off pitch acceleration per unit of ḡ − a_R.
+    pivot: f64,
+    /// m j/J2, the tip-off rear force per unit of ḡ − a_R.
+    rear_star: f64,
     d1: f64,
     conventions: Conventions,
     t_f: f64,
@@ -133,10 +138,13 @@ pub struct Tracker {
 impl Tracker {
     /// A tracker for one launch.
     pub fn new(p: &Params, conventions: Conventions, t_front_off: f64) -> Self {
+        let dv = Derived::new(p);
         Tracker {
-            dv: Derived::new(p),
+            dv,
             m: p.m,
-            d: p.d,
+            inv_d: 1.0 / p.d,
+            pivot: dv.r1 / (dv.j2 * p.d),
+            rear_star: p.m * dv.j / dv.j2,
             d1: p.d1,
             conventions,
             t_f: t_front_off,
@@ -153,8 +161,8 @@ impl Tracker {
         let (ar, af) = (s.acc[0], s.acc[1]);
         match phase {
             Phase::TwoShoe => {
-                let pitch = (uf - ur) / self.d;
-                let pitch_rate = (s.du[1] - s.du[0]) / self.d;
+                let pitch = (uf - ur) * self.inv_d;
+                let pitch_rate = (s.du[1] - s.du[0]) * self.inv_d;
                 self.start = (pitch, pitch_rate);
                 Sample {
                     t,
@@ -171,7 +179,7 @@ impl Tracker {
                 }
             }
             Phase::TipOff => {
-                let acc = dv.r1 / (dv.j2 * self.d) * (dv.gbar - ar);
+                let acc = self.pivot * (dv.gbar - ar);
                 let tau = t - self.t_f;
                 let (pitch, pitch_rate) = match self.conventions {
                     // Eqs. (36)–(37), with the instantaneous θ̈*(t).
@@ -204,7 +212,7 @@ impl Tracker {
                     pitch,
                     pitch_rate,
                     pitch_acc: Some(acc),
-                    rear_force: self.m * dv.j / dv.j2 * (dv.gbar - ar),
+                    rear_force: self.rear_star * (dv.gbar - ar),
                     front_force: None,
                 }
             }

@@ -10,8 +10,8 @@
 mod dense;
 
 use crate::model::{
-    Guideway, LANES, Launch, ModalState, Operators, Phase, Projections, Sample, ShoeShapes,
-    Tracker, finish_projections, lane_sum, project_group,
+    Guideway, LANES, Lanes, Launch, ModalState, Operators, Phase, ProjectionSums, Projections,
+    Sample, ShoeShapes, Tracker, finish_projections, lane_sum, project_group,
 };
 use thiserror::Error;
 
@@ -94,16 +94,16 @@ pub struct RunEnd {
 /// walks a handful of arrays.
 #[derive(Debug, Clone, Copy, Default)]
 struct Work {
-    yt: [f64; LANES],
-    vt: [f64; LANES],
-    rd: [f64; LANES],
-    dinv: [f64; LANES],
+    yt: Lanes,
+    vt: Lanes,
+    rd: Lanes,
+    dinv: Lanes,
     /// 2ξω_i.
-    damp: [f64; LANES],
+    damp: Lanes,
     /// ω_i².
-    stiff: [f64; LANES],
+    stiff: Lanes,
     /// k_i².
-    k2: [f64; LANES],
+    k2: Lanes,
 }
 
 /// The modal state and every buffer a run needs, allocated once.
@@ -120,14 +120,16 @@ impl Stepper {
     /// Buffers for the modes of `launch`.
     pub fn new(launch: &Launch, alpha: Alpha) -> Self {
         let m = &launch.modes;
-        let (om, k2) = (m.omega.as_chunks::<LANES>().0, m.k2.as_chunks::<LANES>().0);
         let xi = launch.params.xi;
-        let work = om
+        let work = m
+            .omega
+            .as_chunks::<LANES>()
+            .0
             .iter()
-            .zip(k2)
+            .zip(&m.k2_groups)
             .map(|(om, k2)| Work {
-                damp: om.map(|w| 2.0 * xi * w),
-                stiff: om.map(|w| w * w),
+                damp: Lanes::new(om.map(|w| 2.0 * xi * w)),
+                stiff: Lanes::new(om.map(|w| w * w)),
                 k2: *k2,
                 ..Work::default()
             })
@@ -143,7 +145,7 @@ impl Stepper {
     /// Sets Y to the static deflection of eq. (16), Ẏ = 0, and Ÿ from the equation of motion.
     pub fn start(&mut self, launch: &Launch) {
         self.ops
-            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0));
+            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0), None);
         for i in 0..launch.modes.len() {
             let w = launch.modes.omega[i];
             self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
@@ -153,7 +155,7 @@ impl Stepper {
 
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64) {
-        self.ops.fill(launch, phase, launch.kinematics.at(t));
+        self.ops.fill(launch, phase, launch.kinematics.at(t), None);
         let o = &self.ops;
         let groups = || {
             self.state
@@ -162,38 +164,32 @@ impl Stepper {
                 .zip(&o.shapes.groups)
                 .zip(&self.work)
         };
-        let mut p = [[0.0; LANES]; 2];
+        let mut p = [Lanes::ZERO; 2];
         for ((m, sh), w) in groups() {
-            for c in 0..2 {
-                for l in 0..LANES {
-                    p[c][l] += sh.kc[c][l] * (o.coriolis * m.v[l] + o.slope * m.y[l])
-                        - o.centripetal * w.k2[l] * sh.s[c][l] * m.y[l];
-                }
+            for (c, p) in p.iter_mut().enumerate() {
+                *p += sh.kc[c] * (o.coriolis * m.v + o.slope * m.y)
+                    - o.centripetal * w.k2 * sh.s[c] * m.y;
             }
         }
         let bp = mat_vec(&o.b, p.map(lane_sum));
         // M = I + U B Uᵀ: the rank-two solve with D = I and W = U.
-        let mut rhs = vec![[0.0; LANES]; self.work.len()];
-        let (mut pm, mut qv) = ([[[0.0; LANES]; 2]; 2], [[0.0; LANES]; 2]);
+        let mut rhs = vec![Lanes::ZERO; self.work.len()];
+        let (mut pm, mut qv) = ([[Lanes::ZERO; 2]; 2], [Lanes::ZERO; 2]);
         for (((m, sh), w), r) in groups().zip(rhs.iter_mut()) {
-            for l in 0..LANES {
-                r[l] = o.load[0] * sh.s[0][l] + o.load[1] * sh.s[1][l]
-                    - w.damp[l] * m.v[l]
-                    - w.stiff[l] * m.y[l]
-                    - (sh.s[0][l] * bp[0] + sh.s[1][l] * bp[1]);
-                for k in 0..2 {
-                    qv[k][l] += sh.s[k][l] * r[l];
-                    pm[k][0][l] += sh.s[k][l] * sh.s[0][l];
-                    pm[k][1][l] += sh.s[k][l] * sh.s[1][l];
-                }
+            *r = o.load[0] * sh.s[0] + o.load[1] * sh.s[1]
+                - w.damp * m.v
+                - w.stiff * m.y
+                - (sh.s[0] * bp[0] + sh.s[1] * bp[1]);
+            for k in 0..2 {
+                qv[k] += sh.s[k] * *r;
+                pm[k][0] += sh.s[k] * sh.s[0];
+                pm[k][1] += sh.s[k] * sh.s[1];
             }
         }
         let pm = pm.map(|row| row.map(lane_sum));
         let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(lane_sum)));
         for ((m, sh), r) in self.state.groups.iter_mut().zip(&o.shapes.groups).zip(&rhs) {
-            for l in 0..LANES {
-                m.a[l] = r[l] - (sh.s[0][l] * bz[0] + sh.s[1][l] * bz[1]);
-            }
+            m.a = *r - (sh.s[0] * bz[0] + sh.s[1] * bz[1]);
         }
     }
 
@@ -206,11 +202,8 @@ impl Stepper {
             beta,
         } = self.alpha;
         for w in &mut self.work {
-            for l in 0..LANES {
-                let d =
-                    (1.0 - am) + (1.0 - af) * (h * gamma * w.damp[l] + h * h * beta * w.stiff[l]);
-                w.dinv[l] = 1.0 / d;
-            }
+            let d = (1.0 - am) + (1.0 - af) * (h * gamma * w.damp + h * h * beta * w.stiff);
+            w.dinv = Lanes::ONE / d;
         }
     }
 
@@ -219,8 +212,8 @@ impl Stepper {
     /// the new state's projections onto `probe`, the shapes under the shoes at t + h, computed
     /// in the same pass as the update.
     ///
-    /// Every loop runs over groups of [`LANES`] modes with one accumulator per lane, so it
-    /// vectorizes; the summation order is fixed, so results do not depend on the CPU.
+    /// Every loop runs over groups of [`LANES`] modes as SIMD vectors with one accumulator per
+    /// lane; the summation order is fixed, so results do not depend on the CPU.
     #[inline]
     pub fn step(
         &mut self,
@@ -236,14 +229,28 @@ impl Stepper {
             gamma,
             beta,
         } = self.alpha;
-        self.ops
-            .fill(launch, phase, launch.kinematics.at(t + (1.0 - af) * h));
+        self.ops.fill(
+            launch,
+            phase,
+            launch.kinematics.at(t + (1.0 - af) * h),
+            Some(probe),
+        );
         let o = &self.ops;
         let (hg, hhb) = (h * gamma, h * h * beta);
-        let (cor, cen, slo) = (o.coriolis, o.centripetal, o.slope);
-        let (l0, l1) = (o.load[0], o.load[1]);
+        let (cor, cen, slo) = (
+            Lanes::splat(o.coriolis),
+            Lanes::splat(o.centripetal),
+            Lanes::splat(o.slope),
+        );
+        let (l0, l1) = (Lanes::splat(o.load[0]), Lanes::splat(o.load[1]));
+        let (cy, ca, cv) = (
+            Lanes::splat(h),
+            Lanes::splat(h * h * (0.5 - beta)),
+            Lanes::splat(h * (1.0 - gamma)),
+        );
+        let (one_af, af_, am_) = (Lanes::splat(1.0 - af), Lanes::splat(af), Lanes::splat(am));
         // Predictors, and the coupled part of the right-hand side: p = Uᵀ(α_m a) + Vᵀ v_α + Gᵀ y_α.
-        let mut p = [[0.0; LANES]; 2];
+        let mut p = [Lanes::ZERO; 2];
         for ((m, sh), w) in self
             .state
             .groups
@@ -251,50 +258,53 @@ impl Stepper {
             .zip(&o.shapes.groups)
             .zip(&mut self.work)
         {
-            for l in 0..LANES {
-                let yt = m.y[l] + h * m.v[l] + h * h * (0.5 - beta) * m.a[l];
-                let vt = m.v[l] + h * (1.0 - gamma) * m.a[l];
-                w.yt[l] = yt;
-                w.vt[l] = vt;
-                let ya = (1.0 - af) * yt + af * m.y[l];
-                let va = (1.0 - af) * vt + af * m.v[l];
-                let ama = am * m.a[l];
-                let slope_part = cor * va + slo * ya;
-                let flat = ama - cen * w.k2[l] * ya;
-                p[0][l] += sh.s[0][l] * flat + sh.kc[0][l] * slope_part;
-                p[1][l] += sh.s[1][l] * flat + sh.kc[1][l] * slope_part;
-                w.rd[l] =
-                    l0 * sh.s[0][l] + l1 * sh.s[1][l] - ama - w.damp[l] * va - w.stiff[l] * ya;
-            }
+            let yt = m.y + cy * m.v + ca * m.a;
+            let vt = m.v + cv * m.a;
+            w.yt = yt;
+            w.vt = vt;
+            let ya = one_af * yt + af_ * m.y;
+            let va = one_af * vt + af_ * m.v;
+            let ama = am_ * m.a;
+            let slope_part = cor * va + slo * ya;
+            let flat = ama - cen * w.k2 * ya;
+            p[0] += sh.s[0] * flat + sh.kc[0] * slope_part;
+            p[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
+            w.rd = l0 * sh.s[0] + l1 * sh.s[1] - ama - w.damp * va - w.stiff * ya;
         }
         let bp = mat_vec(&o.b, p.map(lane_sum));
+        let (bp0, bp1) = (Lanes::splat(bp[0]), Lanes::splat(bp[1]));
         // D⁻¹ r, and the 2×2 capacitance system Wᵀ D⁻¹ U of the rank-two update, with
         // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
-        let wb = (1.0 - af) * (hg * cor + hhb * slo);
-        let wk = (1.0 - af) * hhb * cen;
-        let mut acc = [[0.0; LANES]; 6];
+        let wb = Lanes::splat((1.0 - af) * (hg * o.coriolis + hhb * o.slope));
+        let wk = Lanes::splat((1.0 - af) * hhb * o.centripetal);
+        let one_am = Lanes::splat(1.0 - am);
+        let mut acc = [Lanes::ZERO; 6];
         for (sh, w) in o.shapes.groups.iter().zip(&mut self.work) {
-            for l in 0..LANES {
-                let r = (w.rd[l] - (sh.s[0][l] * bp[0] + sh.s[1][l] * bp[1])) * w.dinv[l];
-                w.rd[l] = r;
-                let wa = (1.0 - am) - wk * w.k2[l];
-                let w0 = wa * sh.s[0][l] + wb * sh.kc[0][l];
-                let w1 = wa * sh.s[1][l] + wb * sh.kc[1][l];
-                let (ds0, ds1) = (w.dinv[l] * sh.s[0][l], w.dinv[l] * sh.s[1][l]);
-                acc[0][l] += w0 * r;
-                acc[1][l] += w1 * r;
-                acc[2][l] += w0 * ds0;
-                acc[3][l] += w0 * ds1;
-                acc[4][l] += w1 * ds0;
-                acc[5][l] += w1 * ds1;
-            }
+            let r = (w.rd - (sh.s[0] * bp0 + sh.s[1] * bp1)) * w.dinv;
+            w.rd = r;
+            let wa = one_am - wk * w.k2;
+            let w0 = wa * sh.s[0] + wb * sh.kc[0];
+            let w1 = wa * sh.s[1] + wb * sh.kc[1];
+            let (ds0, ds1) = (w.dinv * sh.s[0], w.dinv * sh.s[1]);
+            acc[0] += w0 * r;
+            acc[1] += w1 * r;
+            acc[2] += w0 * ds0;
+            acc[3] += w0 * ds1;
+            acc[4] += w1 * ds0;
+            acc[5] += w1 * ds1;
         }
         let [q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
         let bz = mat_vec(
             &o.b,
             solve_capacitance([[p00, p01], [p10, p11]], o.b, [q0, q1]),
         );
-        let mut proj = [[[0.0; LANES]; 6]; 2];
+        let (bz0, bz1, hg, hhb) = (
+            Lanes::splat(bz[0]),
+            Lanes::splat(bz[1]),
+            Lanes::splat(hg),
+            Lanes::splat(hhb),
+        );
+        let mut proj = ProjectionSums::default();
         let groups = self
             .state
             .groups
@@ -302,13 +312,11 @@ impl Stepper {
             .zip(&o.shapes.groups)
             .zip(&self.work);
         for (((m, sh), w), pr) in groups.zip(&probe.groups) {
-            for l in 0..LANES {
-                let x = w.rd[l] - w.dinv[l] * (sh.s[0][l] * bz[0] + sh.s[1][l] * bz[1]);
-                m.a[l] = x;
-                m.y[l] = w.yt[l] + hhb * x;
-                m.v[l] = w.vt[l] + hg * x;
-            }
-            project_group(&mut proj, m, pr, &w.k2);
+            let x = w.rd - w.dinv * (sh.s[0] * bz0 + sh.s[1] * bz1);
+            m.a = x;
+            m.y = w.yt + hhb * x;
+            m.v = w.vt + hg * x;
+            project_group(&mut proj, m, pr, w.k2);
         }
         finish_projections(proj)
     }
@@ -358,8 +366,8 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
     let mut probe = ShoeShapes::new(p.n);
     let shoes = |st: &Stepper, probe: &mut ShoeShapes, t: f64| {
         if elastic {
-            launch.probe(t, probe);
-            launch.shoe_motion(t, &launch.project(&st.state, probe))
+            let at = launch.probe(t, probe);
+            launch.shoe_motion(at, &launch.project(&st.state, probe))
         } else {
             launch.rigid_shoe_motion(t)
         }
@@ -393,8 +401,8 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
                 t0 + (i + 1) as f64 * h
             };
             let shoe_motion = if elastic {
-                launch.probe(t_next, &mut probe);
-                launch.shoe_motion(t_next, &st.step(launch, phase, t, h, &probe))
+                let at = launch.probe(t_next, &mut probe);
+                launch.shoe_motion(at, &st.step(launch, phase, t, h, &probe))
             } else {
                 launch.rigid_shoe_motion(t_next)
             };
