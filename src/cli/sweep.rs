@@ -112,9 +112,14 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
             a.values.len()
         );
     }
-    println!("{} points", plan.points);
+    println!(
+        "{} point{}",
+        plan.points,
+        if plan.points == 1 { "" } else { "s" }
+    );
     // Time a few sample points (first, middle, last) of this grid on this machine.
-    let samples: Vec<u64> = [0, plan.points / 2, plan.points - 1].into_iter().collect();
+    let mut samples = vec![0, plan.points / 2, plan.points - 1];
+    samples.dedup();
     let start = std::time::Instant::now();
     for &i in &samples {
         crate::sweep::runner::run_point(&plan, i, &Engine);

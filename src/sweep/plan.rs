@@ -415,3 +415,47 @@ fn hint_fields(msg: &str) -> String {
     }
     msg.to_string()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_axis_varies_slowest() {
+        let p = Plan::from_str(
+            r#"{"name": "g", "axes": {"L": {"values": [6, 7]}, "d": {"values": [3, 3.5, 4]}}}"#,
+            "g",
+            100,
+        )
+        .unwrap();
+        assert_eq!(p.points, 6);
+        assert_eq!(p.coordinates(0), vec![6.0, 3.0]);
+        assert_eq!(p.coordinates(2), vec![6.0, 4.0]);
+        assert_eq!(p.coordinates(3), vec![7.0, 3.0]);
+        assert_eq!(p.params(4).l, 7.0);
+        assert_eq!(p.params(4).d, 3.5);
+        assert_eq!(p.params(4).d1, 2.5, "d1 stays fixed without cg_fraction");
+    }
+
+    #[test]
+    fn count_ranges_end_exactly_on_to() {
+        let p = Plan::from_str(
+            r#"{"name": "g", "axes": {"L": {"from": 6, "to": 12, "count": 41}}}"#,
+            "g",
+            100,
+        )
+        .unwrap();
+        let v = &p.axes[0].values;
+        assert_eq!((v[0], v[40], v.len()), (6.0, 12.0, 41));
+        assert_eq!(v[20], 6.0 + 20.0 * (6.0 / 40.0));
+    }
+
+    #[test]
+    fn fingerprint_follows_the_resolved_spec() {
+        let a = Plan::from_str(r#"{"name": "g", "base": {"L": 8}}"#, "g", 10).unwrap();
+        let b = Plan::from_str(r#"{"name": "g"}"#, "g", 10).unwrap();
+        let c = Plan::from_str(r#"{"name": "g", "base": {"L": 9}}"#, "g", 10).unwrap();
+        assert_eq!(a.fingerprint(), b.fingerprint(), "L = 8 is Table 1's value");
+        assert_ne!(a.fingerprint(), c.fingerprint());
+    }
+}

@@ -162,3 +162,97 @@ pub fn run<E: Evaluator, S: Sink>(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ParamError;
+
+    /// Answers instantly: fails on L > 9, panics on L = 7, else a summary whose metric is L·d.
+    struct Mock;
+
+    impl Evaluator for Mock {
+        fn evaluate(&self, p: &Params, _: Options) -> Result<Summary, SimError> {
+            if p.l > 9.0 {
+                return Err(SimError::Invalid(ParamError::FrontShoeOff {
+                    sum: 0.0,
+                    l: p.l,
+                }));
+            }
+            assert!(p.l != 7.0, "mock panic");
+            let mut s = crate::simulate(
+                &Params {
+                    n: 1,
+                    dt: 1e-3,
+                    ..Params::default()
+                },
+                Options::default(),
+            )?;
+            s.max_pitch_rate = p.l * p.d;
+            Ok(s)
+        }
+    }
+
+    struct Collect(Vec<Row>);
+
+    impl Sink for Collect {
+        fn write(&mut self, rows: &[Row]) -> std::io::Result<()> {
+            self.0.extend_from_slice(rows);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn rows_come_in_grid_order_with_statuses() {
+        let spec = r#"{"name": "m", "axes": {"L": {"from": 6, "to": 10, "count": 5}, "d": {"values": [3, 4]}}}"#;
+        let plan = Plan::from_str(spec, "m.json", 100).unwrap();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            let mut sink = Collect(Vec::new());
+            run(&plan, 0..plan.points, &Mock, &pool, &mut sink, |_| ()).unwrap();
+            let idx: Vec<u64> = sink.0.iter().map(|r| r.index).collect();
+            assert_eq!(idx, (0..10).collect::<Vec<_>>());
+            let status: Vec<&str> = sink.0.iter().map(|r| r.status.name()).collect();
+            assert_eq!(
+                status,
+                [
+                    "ok", "ok", "failed", "failed", "ok", "ok", "ok", "ok", "invalid", "invalid"
+                ]
+            );
+            assert!(
+                sink.0[2].reason.contains("mock panic"),
+                "{}",
+                sink.0[2].reason
+            );
+            assert_eq!(sink.0[5].summary.unwrap().max_pitch_rate, 8.0 * 4.0);
+            assert_eq!(sink.0[5].coords, vec![8.0, 4.0]);
+        }
+    }
+
+    #[test]
+    fn chunks_bound_the_rows_in_memory() {
+        let plan = Plan::from_str(
+            r#"{"name": "m", "axes": {"d": {"from": 3, "to": 4, "count": 100}}}"#,
+            "m",
+            1000,
+        )
+        .unwrap();
+        struct Sizes(Vec<usize>);
+        impl Sink for Sizes {
+            fn write(&mut self, rows: &[Row]) -> std::io::Result<()> {
+                self.0.push(rows.len());
+                Ok(())
+            }
+        }
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let mut sizes = Sizes(Vec::new());
+        run(&plan, 0..100, &Mock, &pool, &mut sizes, |_| ()).unwrap();
+        assert_eq!(sizes.0, vec![32, 32, 32, 4]);
+    }
+}

@@ -1,0 +1,160 @@
+//! `tipoff simulate` from the outside: flags, JSON output, errors and exit codes.
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin;
+
+fn tipoff() -> Command {
+    Command::new(cargo_bin!("tipoff"))
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = tipoff()
+        .args(["simulate", "--json"])
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(
+        text.trim().lines().count(),
+        1,
+        "exactly one JSON object: {text}"
+    );
+    serde_json::from_str(&text).unwrap()
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let out = tipoff().args(args).output().unwrap();
+    assert!(!out.status.success(), "{args:?} should fail");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "{args:?}: stderr lacks `{needle}`:\n{err}"
+    );
+}
+
+#[test]
+fn json_summary_has_every_field_in_si_units() {
+    let v = json(&[]);
+    for field in [
+        "t_front_off",
+        "t_rear_off",
+        "max_pitch_rate",
+        "pitch_rate_at_tipoff",
+        "pitch_at_tipoff",
+        "max_cg_displacement",
+        "exit_speed",
+        "min_rear_force",
+        "min_front_force",
+        "steps",
+    ] {
+        assert!(v[field].is_number(), "{field} missing from {v}");
+    }
+    assert!((v["t_front_off"].as_f64().unwrap() - 0.5136).abs() < 1e-4);
+    assert!((v["t_rear_off"].as_f64().unwrap() - 0.6876).abs() < 1e-4);
+}
+
+#[test]
+fn set_overrides_spec_file_and_defaults() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("p.json");
+    std::fs::write(&spec, r#"{"L": 10.0, "N": 12}"#).unwrap();
+    let spec = spec.to_str().unwrap();
+    let from_spec = json(&["--spec", spec]);
+    let overridden = json(&["--spec", spec, "--set", "L=9"]);
+    let direct = json(&["--set", "L=9", "--set", "N=12"]);
+    assert_ne!(from_spec["t_rear_off"], overridden["t_rear_off"]);
+    assert_eq!(overridden, direct);
+    // The rear shoe leaves at x = L - zeta_R in the paper convention: a longer rail, a later exit.
+    assert!(from_spec["t_rear_off"].as_f64() > overridden["t_rear_off"].as_f64());
+}
+
+#[test]
+fn rigid_consistent_and_speed_flags_change_the_run() {
+    let rigid = json(&["--rigid"]);
+    let expected =
+        1600.0 * 9.81 * 0.5f64.cos() * 2.5 / (4700.0 + 1600.0 * 6.25) * (0.6876 - 0.5136);
+    assert!((rigid["max_pitch_rate"].as_f64().unwrap() / expected - 1.0).abs() < 2e-3);
+    let consistent = json(&["--conventions", "consistent"]);
+    assert!(consistent["t_rear_off"].as_f64() > json(&[])["t_rear_off"].as_f64());
+    let speed = json(&["--speed", "20"]);
+    assert!((speed["exit_speed"].as_f64().unwrap() - 20.0).abs() < 1e-12);
+}
+
+#[test]
+fn time_history_csv_has_a_header_and_both_phases() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("h.csv");
+    tipoff()
+        .args(["simulate", "--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "t,phase,zeta,zeta_rate,cg,cg_rate,pitch,pitch_rate,pitch_acc,rear_force,front_force,contact"
+    );
+    assert!(text.contains(",two_shoe,") && text.contains(",tip_off,"));
+    assert!(text.lines().count() > 6800);
+}
+
+#[test]
+fn readable_summary_without_json() {
+    let out = tipoff().arg("simulate").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("max pitch rate") && text.contains("rad/s"),
+        "{text}"
+    );
+}
+
+#[test]
+fn bad_input_is_a_clear_error_with_nonzero_exit() {
+    fails_with(
+        &["simulate", "--set", "theta_e=0.4"],
+        "did you mean `theta_E`",
+    );
+    fails_with(
+        &["simulate", "--set", "Q=1"],
+        "valid names: EI, rho_A, xi, L, theta_E",
+    );
+    fails_with(
+        &["simulate", "--set", "EI=-5"],
+        "EI = -5: a finite number > 0",
+    );
+    fails_with(&["simulate", "--set", "xi=1.5"], "0 <= xi < 1");
+    fails_with(&["simulate", "--set", "N=0"], "a whole number of modes");
+    fails_with(
+        &["simulate", "--set", "L=3"],
+        "the front shoe would start off the guideway",
+    );
+    fails_with(
+        &["simulate", "--set", "P_max=1000"],
+        "cannot move up the guideway",
+    );
+    fails_with(
+        &["simulate", "--set", "dt=0.6"],
+        "longer than the two-shoe phase",
+    );
+    fails_with(&["simulate", "--set", "dt=1e-12"], "use a larger dt");
+    fails_with(&["simulate", "--set", "L"], "expected NAME=VALUE");
+    fails_with(
+        &["simulate", "--conventions", "odd"],
+        "valid: paper, consistent",
+    );
+    fails_with(&["simulate", "--speed=-1"], "a finite speed > 0");
+    fails_with(&["simulate", "--speed", "0"], "a finite speed > 0");
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("bad.json");
+    std::fs::write(&spec, r#"{"L": "long"}"#).unwrap();
+    fails_with(
+        &["simulate", "--spec", spec.to_str().unwrap()],
+        "bad.json: $.L: expected a number, found a string",
+    );
+}

@@ -1,0 +1,417 @@
+//! `tipoff sweep` and `tipoff plan` end to end: specs in a temp dir, results read back.
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin;
+use std::path::{Path, PathBuf};
+
+fn tipoff() -> Command {
+    Command::new(cargo_bin!("tipoff"))
+}
+
+fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn sweep(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    tipoff()
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+fn rows(out: &Path) -> Vec<csv::StringRecord> {
+    let mut r = csv::Reader::from_path(out.join("results.csv")).unwrap();
+    r.records().map(|r| r.unwrap()).collect()
+}
+
+const GRID: &str = r#"{
+  "name": "grid",
+  "base": {"N": 4, "dt": 2e-4},
+  "axes": {"L": {"from": 6.0, "to": 7.0, "count": 3}, "d": {"values": [3.0, 2.6]}}
+}"#;
+
+#[test]
+fn grid_count_order_and_exact_values() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let header = csv::Reader::from_path(out.join("results.csv"))
+        .unwrap()
+        .headers()
+        .unwrap()
+        .clone();
+    let names: Vec<&str> = header.iter().collect();
+    assert_eq!(&names[..5], ["index", "L", "d", "status", "reason"]);
+    for m in [
+        "max_pitch_rate",
+        "pitch_rate_at_tipoff",
+        "t_front_off",
+        "min_front_force",
+        "d1",
+    ] {
+        assert!(names.contains(&m), "{m}");
+    }
+    let rows = rows(&out);
+    let got: Vec<(String, String, String)> = rows
+        .iter()
+        .map(|r| (r[0].into(), r[1].into(), r[2].into()))
+        .collect();
+    let want: Vec<(String, String, String)> = [
+        ("6", "3"),
+        ("6", "2.6"),
+        ("6.5", "3"),
+        ("6.5", "2.6"),
+        ("7", "3"),
+        ("7", "2.6"),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(i, (l, d))| (i.to_string(), l.to_string(), d.to_string()))
+    .collect();
+    assert_eq!(got, want);
+    assert!(rows.iter().all(|r| &r[3] == "ok"));
+    // The results match a single simulation of the same point, to the last bit.
+    let single = tipoff()
+        .args([
+            "simulate", "--json", "--set", "N=4", "--set", "dt=2e-4", "--set", "L=6.5", "--set",
+            "d=2.6",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&single.stdout).unwrap();
+    let col = names.iter().position(|n| *n == "max_pitch_rate").unwrap();
+    assert_eq!(
+        rows[3][col].parse::<f64>().unwrap(),
+        v["max_pitch_rate"].as_f64().unwrap()
+    );
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(meta["status"], "complete");
+    assert_eq!(meta["counts"]["ok"], 6);
+    assert_eq!(meta["spec"]["base"]["N"], 4);
+    assert_eq!(meta["spec"]["base"]["EI"], 1.2e7);
+    assert!(meta["points_per_second"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn step_ranges_are_computed_by_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "s.json",
+        r#"{"name": "s", "base": {"N": 2, "dt": 5e-4}, "axes": {"xi": {"from": 0.0, "to": 0.3, "step": 0.1}}}"#,
+    );
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let xs: Vec<f64> = rows(&out).iter().map(|r| r[1].parse().unwrap()).collect();
+    // Index arithmetic, not repeated addition (0.1 + 0.1 + 0.1 would give 0.30000000000000004).
+    assert_eq!(xs, vec![0.0, 0.1, 0.2, 0.3]);
+}
+
+#[test]
+fn invalid_and_failed_points_are_rows_with_reasons() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "bad.json",
+        r#"{"name": "bad", "base": {"N": 4, "dt": 2e-4},
+            "axes": {"L": {"values": [3.0, 8.0]}, "rho_A": {"values": [150.0, 1e-300]}}}"#,
+    );
+    let out = tmp.path().join("out");
+    let result = sweep(&spec, &out, &[]);
+    let rows = rows(&out);
+    assert_eq!(rows.len(), 4);
+    assert_eq!(&rows[0][3], "invalid");
+    assert!(
+        rows[0][4].contains("front shoe would start off the guideway"),
+        "{}",
+        &rows[0][4]
+    );
+    assert_eq!(&rows[2][3], "ok");
+    assert_eq!(&rows[3][3], "failed");
+    assert!(rows[3][4].contains("non-finite"), "{}", &rows[3][4]);
+    assert_eq!(
+        result.status.code(),
+        Some(1),
+        "a failed point makes the exit code non-zero"
+    );
+    // Invalid points alone are by design: exit 0.
+    let spec = write_spec(
+        tmp.path(),
+        "inv.json",
+        r#"{"name": "inv", "base": {"N": 4, "dt": 2e-4}, "axes": {"L": {"values": [3.0, 8.0]}}}"#,
+    );
+    assert_eq!(
+        sweep(&spec, &tmp.path().join("inv"), &[]).status.code(),
+        Some(0)
+    );
+}
+
+#[test]
+fn guideway_both_and_cg_fraction_add_columns() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "b.json",
+        r#"{"name": "b", "base": {"N": 4, "dt": 2e-4}, "guideway": "both", "cg_fraction": 0.5,
+            "axes": {"d": {"values": [3.0, 4.0]}}}"#,
+    );
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let mut r = csv::Reader::from_path(out.join("results.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let rows: Vec<_> = r.records().map(|r| r.unwrap()).collect();
+    assert_eq!(&rows[1][col("d1")], "2");
+    let (e, rg, ratio): (f64, f64, f64) = (
+        rows[0][col("max_pitch_rate")].parse().unwrap(),
+        rows[0][col("rigid_max_pitch_rate")].parse().unwrap(),
+        rows[0][col("elastic_rigid_ratio")].parse().unwrap(),
+    );
+    assert_eq!(ratio, e / rg);
+}
+
+#[test]
+fn results_are_identical_for_one_and_two_threads() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "t.json",
+        r#"{"name": "t", "base": {"N": 6, "dt": 2e-4},
+            "axes": {"L": {"from": 6, "to": 9, "count": 9}, "d": {"from": 2.6, "to": 4.6, "count": 11}}}"#,
+    );
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    assert!(sweep(&spec, &a, &["--threads", "1"]).status.success());
+    assert!(sweep(&spec, &b, &["--threads", "2"]).status.success());
+    let (ra, rb) = (
+        std::fs::read(a.join("results.csv")).unwrap(),
+        std::fs::read(b.join("results.csv")).unwrap(),
+    );
+    assert_eq!(ra, rb);
+    assert_eq!(rows(&a).len(), 99);
+}
+
+#[test]
+fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "k.json",
+        r#"{"name": "k", "axes": {"L": {"from": 6, "to": 12, "count": 40}, "d": {"from": 2.6, "to": 4.6, "count": 50}}}"#,
+    );
+    let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
+    assert!(sweep(&spec, &whole, &[]).status.success());
+    let mut child = std::process::Command::new(cargo_bin!("tipoff"))
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            killed.to_str().unwrap(),
+            "--quiet",
+        ])
+        .spawn()
+        .unwrap();
+    let results = killed.join("results.csv");
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(60);
+    loop {
+        let lines = std::fs::read(&results)
+            .map(|t| t.iter().filter(|&&b| b == b'\n').count())
+            .unwrap_or(0);
+        if lines > 200 {
+            break;
+        }
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the sweep wrote nothing"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let partial = rows(&killed).len();
+    assert!(
+        partial > 0 && partial < 2000,
+        "killed mid-run ({partial} rows)"
+    );
+    let meta = std::fs::read_to_string(killed.join("sweep.json")).unwrap();
+    assert!(
+        meta.contains("\"running\""),
+        "sweep.json says the run did not finish"
+    );
+    assert!(sweep(&spec, &killed, &["--resume"]).status.success());
+    assert_eq!(
+        std::fs::read(&results).unwrap(),
+        std::fs::read(whole.join("results.csv")).unwrap()
+    );
+}
+
+#[test]
+fn resume_cuts_a_torn_last_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let full = std::fs::read(out.join("results.csv")).unwrap();
+    // Keep two rows and half of the third, as a kill during a write would.
+    let text = String::from_utf8(full.clone()).unwrap();
+    let cut: usize = text.lines().take(3).map(|l| l.len() + 1).sum::<usize>() + 10;
+    std::fs::write(out.join("results.csv"), &full[..cut]).unwrap();
+    assert!(sweep(&spec, &out, &["--resume"]).status.success());
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), full);
+}
+
+#[test]
+fn a_directory_of_another_spec_is_never_overwritten() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let other = write_spec(
+        tmp.path(),
+        "other.json",
+        &GRID.replace("\"count\": 3", "\"count\": 4"),
+    );
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    for extra in [&[][..], &["--resume"][..]] {
+        let res = sweep(&other, &out, extra);
+        assert!(!res.status.success());
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert!(err.contains("holds results of a different spec"), "{err}");
+    }
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+}
+
+#[test]
+fn spec_errors_name_file_path_and_fix() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases: &[(&str, &str)] = &[
+        (
+            "{\"name\": \"x\",\n \"axes\": {\"L\": {\"count\": 3,}}}",
+            "malformed JSON at line 2",
+        ),
+        (
+            r#"{"name": "x", "axez": {}}"#,
+            "$.axez: unknown field `axez`",
+        ),
+        (r#"{"name": "x", "axez": {}}"#, "did you mean `axes`?"),
+        (
+            r#"{"name": "x", "axes": {"Lx": {"values": [1]}}}"#,
+            "$.axes.Lx: unknown parameter `Lx`, did you mean `L`?",
+        ),
+        (
+            r#"{"name": "x", "base": {"thetaE": 1}}"#,
+            "$.base.thetaE: unknown parameter `thetaE`, did you mean `theta_E`?",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"values": []}}}"#,
+            "$.axes.L.values: empty",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"from": 6, "to": 8, "count": 0}}}"#,
+            "$.axes.L.count: 0: expected a count >= 1",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"from": 6, "to": 8, "step": 0}}}"#,
+            "$.axes.L.step: 0: expected a step > 0",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"from": 6, "to": 8, "step": 0.3}}}"#,
+            "does not reach to = 8",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"values": [6]}, "L": {"values": [7]}}}"#,
+            "duplicate key `L`",
+        ),
+        (
+            r#"{"name": "x", "base": {"L": 7}, "axes": {"L": {"values": [6]}}}"#,
+            "$.axes.L: `L` is both in `base` and in `axes`",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"from": 6, "to": 8}}}"#,
+            "needs exactly one of",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"values": ["NaN"]}}}"#,
+            "$.axes.L.values[0]: invalid type: string",
+        ),
+        (r#"{"name": "x", "base": {"N": 2.5}}"#, "$.base.N: N = 2.5"),
+        (
+            r#"{"name": "../escape"}"#,
+            "$.name: `../escape` is not a valid sweep name",
+        ),
+        (
+            r#"{"name": "x", "guideway": "soft"}"#,
+            "$.guideway: unknown variant `soft`",
+        ),
+        (
+            r#"{"name": "x", "cg_fraction": 2}"#,
+            "$.cg_fraction: 2: expected 0 <= cg_fraction <= 1",
+        ),
+        (
+            r#"{"name": "x", "axes": {"L": {"from": 6, "to": 9, "count": 3000}, "d": {"from": 2.6, "to": 4.6, "count": 4000}}}"#,
+            "more than the limit 10000000; use fewer values or raise the limit with --max-points",
+        ),
+    ];
+    for (i, (text, needle)) in cases.iter().enumerate() {
+        let spec = write_spec(tmp.path(), &format!("case{i}.json"), text);
+        let res = sweep(&spec, &tmp.path().join(format!("o{i}")), &[]);
+        assert!(!res.status.success(), "case {i} should fail");
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert!(
+            err.contains(&format!("case{i}.json")),
+            "case {i}: no file name in {err}"
+        );
+        assert!(err.contains(needle), "case {i}: `{needle}` not in {err}");
+        assert!(
+            !tmp.path().join(format!("o{i}")).exists(),
+            "case {i}: nothing is written for a bad spec"
+        );
+    }
+    let spec = write_spec(tmp.path(), "cap.json", GRID);
+    let res = sweep(&spec, &tmp.path().join("cap"), &["--max-points", "5"]);
+    assert!(String::from_utf8_lossy(&res.stderr).contains("more than the limit 5"));
+}
+
+#[test]
+fn plan_prints_axes_points_and_estimate_and_runs_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tipoff()
+        .current_dir(tmp.path())
+        .args(["plan", "grid.json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("6 points"), "{text}");
+    assert!(
+        text.contains("L") && text.contains("3 values from 6 to 7"),
+        "{text}"
+    );
+    assert!(text.contains("estimated run time"), "{text}");
+    assert!(!tmp.path().join("results").exists());
+    drop(spec);
+}
+
+#[test]
+fn default_directory_is_results_slash_name() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_spec(tmp.path(), "grid.json", GRID);
+    tipoff()
+        .current_dir(tmp.path())
+        .args(["sweep", "grid.json", "--quiet"])
+        .assert()
+        .success();
+    assert!(tmp.path().join("results/grid/results.csv").exists());
+    assert!(tmp.path().join("results/grid/sweep.json").exists());
+}
