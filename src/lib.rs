@@ -10,6 +10,7 @@
 // Numerical loops over parallel per-mode arrays read best indexed.
 #![allow(clippy::needless_range_loop)]
 
+pub mod chart;
 pub mod cli;
 pub mod input;
 pub mod model;

@@ -1,6 +1,7 @@
 //! The command line: clap definitions and one module per command. Each command reads as a short
 //! pipeline from parsed flags to library calls; anyhow lives here and nowhere else.
 
+mod plot;
 mod simulate;
 mod sweep;
 
@@ -23,6 +24,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Show a sweep spec's grid, point count and estimated run time, without running it.
     Plan(sweep::PlanArgs),
+    /// Redraw a sweep's charts from DIR/results.csv.
+    Plot(plot::PlotArgs),
 }
 
 /// Parses the arguments, runs the command and returns the process exit code.
@@ -32,5 +35,6 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run_sweep(args),
         Command::Plan(args) => sweep::run_plan(args),
+        Command::Plot(args) => plot::run(args),
     }
 }

@@ -61,6 +61,13 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         shard: None,
     };
     let outcome = execute(&plan, &cfg, &Engine)?;
+    let table = crate::sweep::table::ResultsTable::read(&cfg.dir)?;
+    let charts = crate::chart::figures::draw_sweep(&table, "max_pitch_rate")?;
+    let print_charts = || {
+        charts
+            .iter()
+            .for_each(|c| eprintln!("chart: {}", c.display()))
+    };
     if !args.quiet {
         let t = &outcome.tally;
         eprintln!(
@@ -87,6 +94,7 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
                 coords.join(", ")
             );
         }
+        print_charts();
     }
     Ok(if outcome.tally.failed > 0 { 1 } else { 0 })
 }

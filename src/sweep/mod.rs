@@ -7,6 +7,7 @@ pub mod plan;
 pub mod runner;
 pub mod spec;
 pub mod store;
+pub mod table;
 
 pub use plan::{Axis, DEFAULT_MAX_POINTS, Plan, SpecError};
 pub use runner::{Engine, Evaluator, Row, Status};

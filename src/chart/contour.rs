@@ -1,0 +1,414 @@
+//! Filled contour charts of a metric over two swept axes (the paper's Figure 14), alone or as
+//! small multiples over further axes. Bands and isolines come from the `contour` crate's
+//! marching squares; this module only maps, clips and paints them.
+
+use super::geometry::{clip_line, clip_ring, interp, keyhole};
+use super::{DrawResult, FONT, Figure, nice_levels, viridis};
+use crate::sweep::table::{short, titled};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Colour of invalid points.
+const INVALID: RGBColor = RGBColor(200, 200, 200);
+/// Colour of failed points.
+const FAILED: RGBColor = RGBColor(230, 120, 120);
+
+/// What a grid point holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Cell {
+    /// A value of the metric.
+    Value(f64),
+    /// The point's inputs were invalid.
+    Invalid,
+    /// The simulation failed (or the point has not been run).
+    Failed,
+}
+
+/// A metric over two axes; cell (ix, iy) is `cells[ix * ny + iy]` (the first axis slowest, as
+/// results.csv orders them).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// x axis name and values.
+    pub x: (String, Vec<f64>),
+    /// y axis name and values.
+    pub y: (String, Vec<f64>),
+    /// The cells.
+    pub cells: Vec<Cell>,
+}
+
+impl Grid {
+    fn at(&self, ix: usize, iy: usize) -> Cell {
+        self.cells[ix * self.y.1.len() + iy]
+    }
+
+    /// Least and greatest value.
+    pub fn range(&self) -> Option<(f64, f64)> {
+        let vals = self.cells.iter().filter_map(|c| {
+            if let Cell::Value(v) = c {
+                Some(*v)
+            } else {
+                None
+            }
+        });
+        vals.fold(None, |acc, v| match acc {
+            None => Some((v, v)),
+            Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+        })
+    }
+
+    /// The grid point with the least value: (x, y, value).
+    pub fn minimum(&self) -> Option<(f64, f64, f64)> {
+        let (nx, ny) = (self.x.1.len(), self.y.1.len());
+        (0..nx)
+            .flat_map(|ix| (0..ny).map(move |iy| (ix, iy)))
+            .filter_map(|(ix, iy)| match self.at(ix, iy) {
+                Cell::Value(v) => Some((self.x.1[ix], self.y.1[iy], v)),
+                _ => None,
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+    }
+
+    /// Values padded by one replicated cell on each side, holes filled from the nearest value,
+    /// in the contour crate's layout (x fastest).
+    fn padded_values(&self) -> (usize, usize, Vec<f64>) {
+        let (nx, ny) = (self.x.1.len(), self.y.1.len());
+        let mut v: Vec<Option<f64>> = (0..ny)
+            .flat_map(|iy| (0..nx).map(move |ix| (ix, iy)))
+            .map(|(ix, iy)| {
+                if let Cell::Value(z) = self.at(ix, iy) {
+                    Some(z)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        // Multi-source breadth-first fill: each hole takes a nearest valid value, so holes
+        // create no isolines of their own (they are painted over as invalid).
+        let mut frontier: Vec<usize> = (0..v.len()).filter(|&i| v[i].is_some()).collect();
+        while !frontier.is_empty() {
+            let mut next = Vec::new();
+            for i in frontier {
+                let (ix, iy) = (i % nx, i / nx);
+                let around = [
+                    (ix > 0).then(|| i - 1),
+                    (ix + 1 < nx).then(|| i + 1),
+                    (iy > 0).then(|| i - nx),
+                    (iy + 1 < ny).then(|| i + nx),
+                ];
+                for j in around.into_iter().flatten() {
+                    if v[j].is_none() {
+                        v[j] = v[i];
+                        next.push(j);
+                    }
+                }
+            }
+            frontier = next;
+        }
+        let (px, py) = (nx + 2, ny + 2);
+        let mut out = vec![0.0; px * py];
+        for jy in 0..py {
+            for jx in 0..px {
+                let (ix, iy) = (
+                    jx.saturating_sub(1).min(nx - 1),
+                    jy.saturating_sub(1).min(ny - 1),
+                );
+                out[jx + jy * px] = v[ix + iy * nx].unwrap_or(0.0);
+            }
+        }
+        (px, py, out)
+    }
+}
+
+/// One contour panel: a grid, drawn with given levels and colour range.
+#[derive(Debug, Clone)]
+pub struct ContourPanel {
+    /// Panel title (the fixed values of further axes, or empty).
+    pub title: String,
+    /// The data.
+    pub grid: Grid,
+}
+
+/// A contour chart of one or more panels sharing one colour scale.
+#[derive(Debug, Clone)]
+pub struct ContourFigure {
+    /// Main title.
+    pub title: String,
+    /// Second title line (the parameters held fixed).
+    pub subtitle: String,
+    /// Metric name (colour bar title).
+    pub metric: String,
+    /// Panels, drawn row by row.
+    pub panels: Vec<ContourPanel>,
+    /// Panels per row.
+    pub columns: usize,
+    /// Mark each panel's minimum.
+    pub mark_minimum: bool,
+}
+
+impl ContourFigure {
+    /// Contour levels shared by all panels, and the colour range.
+    pub fn levels(&self) -> (Vec<f64>, f64, f64) {
+        let (lo, hi) = self
+            .panels
+            .iter()
+            .filter_map(|p| p.grid.range())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (a, b)| {
+                (l.min(a), h.max(b))
+            });
+        if !(lo.is_finite() && hi.is_finite()) {
+            return (vec![], 0.0, 1.0);
+        }
+        let hi = if hi > lo {
+            hi
+        } else {
+            lo + lo.abs().max(1e-12) * 1e-6
+        };
+        let levels = nice_levels(lo, hi, 10);
+        let (first, last) = (levels[0].min(lo), levels[levels.len() - 1].max(hi));
+        (levels, first, last)
+    }
+}
+
+impl Figure for ContourFigure {
+    fn size(&self) -> (u32, u32) {
+        let rows = self.panels.len().div_ceil(self.columns.max(1)) as u32;
+        let cols = self.columns.max(1) as u32;
+        if self.panels.len() == 1 {
+            (1000, 760)
+        } else {
+            (160 + 380 * cols, 110 + 330 * rows)
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let (w, h) = root.dim_in_pixel();
+        let (header, body) = root.split_vertically(70);
+        header.draw(&Text::new(
+            self.title.clone(),
+            (20, 10),
+            (FONT, 24).into_font().style(FontStyle::Bold),
+        ))?;
+        header.draw(&Text::new(self.subtitle.clone(), (20, 44), (FONT, 13)))?;
+        let (plots, bar) = body.split_horizontally(w - 150);
+        let (levels, lo, hi) = self.levels();
+        let cols = self.columns.max(1);
+        let rows = self.panels.len().div_ceil(cols);
+        let areas = plots.split_evenly((rows, cols));
+        for (panel, area) in self.panels.iter().zip(&areas) {
+            draw_panel(
+                area,
+                panel,
+                &levels,
+                lo,
+                hi,
+                self.mark_minimum,
+                self.panels.len() == 1,
+            )?;
+        }
+        let (bar, legend) = bar.split_vertically(h.saturating_sub(70 + 60));
+        draw_colour_bar(&bar.margin(10, 10, 10, 10), &self.metric, &levels, lo, hi)?;
+        for (k, (label, colour)) in [("invalid", INVALID), ("failed", FAILED)]
+            .into_iter()
+            .enumerate()
+        {
+            let y = 10 + 18 * k as i32;
+            legend.draw(&Rectangle::new([(12, y), (26, y + 12)], colour.filled()))?;
+            legend.draw(&Text::new(label, (32, y), (FONT, 12)))?;
+        }
+        Ok(())
+    }
+}
+
+fn band_colour(lo_edge: f64, hi_edge: f64, lo: f64, hi: f64) -> RGBColor {
+    viridis((0.5 * (lo_edge + hi_edge) - lo) / (hi - lo))
+}
+
+/// The band edges: the levels, widened to the colour range.
+fn band_edges(levels: &[f64], lo: f64, hi: f64) -> Vec<f64> {
+    let mut t: Vec<f64> = levels.to_vec();
+    if t.first().is_none_or(|&f| f > lo) {
+        t.insert(0, lo);
+    }
+    if t.last().is_none_or(|&l| l < hi) {
+        t.push(hi);
+    }
+    // The contour crate's upper band edge is exclusive: lift the top so the maximum is inside.
+    if let Some(last) = t.last_mut() {
+        *last += (hi - lo).abs().max(1e-300) * 1e-9;
+    }
+    t
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panel: &ContourPanel,
+    levels: &[f64],
+    lo: f64,
+    hi: f64,
+    mark_minimum: bool,
+    large: bool,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    let g = &panel.grid;
+    let (xs, ys) = (&g.x.1, &g.y.1);
+    let (nx, ny) = (xs.len(), ys.len());
+    let span = |v: &[f64]| {
+        (
+            v.iter().cloned().fold(f64::INFINITY, f64::min),
+            v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        )
+    };
+    let ((x0, x1), (y0, y1)) = (span(xs), span(ys));
+    let font = if large { 16 } else { 12 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(panel.title.clone(), (FONT, font + 2))
+        .margin(8)
+        .x_label_area_size(if large { 50 } else { 36 })
+        .y_label_area_size(if large { 70 } else { 52 })
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(titled(&g.x.0))
+        .y_desc(titled(&g.y.0))
+        .label_style((FONT, font))
+        .axis_desc_style((FONT, font + 1))
+        .draw()?;
+    let to_axes = |(px, py): (f64, f64)| (interp(xs, px), interp(ys, py));
+    let (w, h) = ((nx - 1) as f64, (ny - 1) as f64);
+    // Contour coordinates put grid value (i, j) at (i + 0.5, j + 0.5); padding shifts by one.
+    let to_index = |c: &GeoCoord| (c.x - 1.5, c.y - 1.5);
+    if nx >= 2 && ny >= 2 && !levels.is_empty() {
+        let (px, py, values) = g.padded_values();
+        let builder = contour::ContourBuilder::new(px, py, true);
+        let edges = band_edges(levels, lo, hi);
+        for band in builder.isobands(&values, &edges)? {
+            let colour = band_colour(band.min_v(), band.max_v(), lo, hi);
+            for poly in band.geometry().0.iter() {
+                let outer: Vec<(f64, f64)> = poly.exterior().0.iter().map(to_index).collect();
+                let holes: Vec<Vec<(f64, f64)>> = poly
+                    .interiors()
+                    .iter()
+                    .map(|r| r.0.iter().map(to_index).collect())
+                    .collect();
+                let ring = clip_ring(&keyhole(&outer, &holes), w, h);
+                if ring.len() >= 3 {
+                    let pts: Vec<(f64, f64)> = ring.into_iter().map(to_axes).collect();
+                    chart.draw_series(std::iter::once(Polygon::new(pts, colour.filled())))?;
+                }
+            }
+        }
+        let inside: Vec<f64> = levels
+            .iter()
+            .copied()
+            .filter(|l| *l > lo && *l < hi)
+            .collect();
+        for line in builder.lines(&values, &inside)? {
+            let mut longest: Vec<(f64, f64)> = Vec::new();
+            for ls in line.geometry().0.iter() {
+                let pts: Vec<(f64, f64)> = ls.0.iter().map(to_index).collect();
+                for piece in clip_line(&pts, w, h) {
+                    let piece: Vec<(f64, f64)> = piece.into_iter().map(to_axes).collect();
+                    if piece.len() > longest.len() {
+                        longest = piece.clone();
+                    }
+                    chart.draw_series(std::iter::once(PathElement::new(
+                        piece,
+                        BLACK.mix(0.7).stroke_width(1),
+                    )))?;
+                }
+            }
+            if longest.len() >= 2 {
+                let at = longest[longest.len() / 2];
+                chart.draw_series(std::iter::once(Text::new(
+                    short(line.threshold()),
+                    at,
+                    (FONT, font - 1).into_font().color(&BLACK),
+                )))?;
+            }
+        }
+    }
+    // Invalid and failed points: the cell around each, half-way to its neighbours.
+    let half = |v: &[f64], i: usize| {
+        let lo = if i == 0 {
+            v[0]
+        } else {
+            0.5 * (v[i - 1] + v[i])
+        };
+        let hi = if i + 1 == v.len() {
+            v[i]
+        } else {
+            0.5 * (v[i] + v[i + 1])
+        };
+        (lo, hi)
+    };
+    for ix in 0..nx {
+        for iy in 0..ny {
+            let colour = match g.at(ix, iy) {
+                Cell::Value(_) => continue,
+                Cell::Invalid => INVALID,
+                Cell::Failed => FAILED,
+            };
+            let ((ax, bx), (ay, by)) = (half(xs, ix), half(ys, iy));
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(ax, ay), (bx, by)],
+                colour.filled(),
+            )))?;
+        }
+    }
+    if mark_minimum && let Some((x, y, v)) = g.minimum() {
+        let label = format!(
+            "min {} at {}={}, {}={}",
+            short(v),
+            g.x.0,
+            short(x),
+            g.y.0,
+            short(y)
+        );
+        super::draw_marker(&mut chart, (x, y), label, font)?;
+    }
+    Ok(())
+}
+
+/// The contour crate's coordinate type.
+type GeoCoord = geo_types::Coord<f64>;
+
+fn draw_colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    metric: &str,
+    levels: &[f64],
+    lo: f64,
+    hi: f64,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    if levels.is_empty() {
+        return Ok(());
+    }
+    let mut chart = ChartBuilder::on(area)
+        .caption(titled(metric), (FONT, 13))
+        .y_label_area_size(0)
+        .right_y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?
+        .set_secondary_coord(0.0..1.0, lo..hi);
+    let edges = band_edges(levels, lo, hi);
+    chart.draw_series(edges.windows(2).map(|e| {
+        Rectangle::new(
+            [(0.0, e[0]), (1.0, e[1].min(hi))],
+            band_colour(e[0], e[1], lo, hi).filled(),
+        )
+    }))?;
+    chart
+        .configure_secondary_axes()
+        .y_labels(levels.len())
+        .label_style((FONT, 12))
+        .y_label_formatter(&|v| short(*v))
+        .draw()?;
+    Ok(())
+}

@@ -1,0 +1,229 @@
+//! Which charts a sweep gets, from the shape of its grid: a line chart for one axis, a contour
+//! chart (and lines, when an axis has few values) for two, small multiples for three or four.
+
+use super::contour::{Cell, ContourFigure, ContourPanel, Grid};
+use super::line::{LineFigure, Series};
+use super::{ChartError, save};
+use crate::sweep::Status;
+use crate::sweep::table::{ResultsTable, short};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// At most this many values on an axis for it to get one line per value.
+pub const MAX_LINES: usize = 6;
+
+/// The metric columns a chart can show for this table.
+pub fn metric_columns(table: &ResultsTable) -> Vec<String> {
+    table
+        .columns
+        .iter()
+        .filter(|c| c.as_str() != "steps")
+        .cloned()
+        .collect()
+}
+
+/// Checks that `metric` is a column of the table.
+pub fn check_metric(table: &ResultsTable, metric: &str) -> Result<(), ChartError> {
+    if metric_columns(table).iter().any(|c| c == metric) {
+        Ok(())
+    } else {
+        Err(ChartError {
+            path: table.dir.join("results.csv"),
+            message: format!(
+                "no metric `{metric}`; valid: {}",
+                metric_columns(table).join(", ")
+            ),
+        })
+    }
+}
+
+/// The cell of every grid index, by index (missing rows are not yet run: drawn as failed).
+fn cells(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
+    table
+        .rows
+        .iter()
+        .map(|r| {
+            let cell = match (r.status, table.value(r, metric)) {
+                (Status::Ok, Some(v)) => Cell::Value(v),
+                (Status::Invalid, _) => Cell::Invalid,
+                _ => Cell::Failed,
+            };
+            (r.index, cell)
+        })
+        .collect()
+}
+
+/// Grid index of axis indices `idx` (first axis slowest).
+fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
+    idx.iter()
+        .zip(&table.axes)
+        .fold(0u64, |acc, (&i, a)| acc * a.values.len() as u64 + i as u64)
+}
+
+/// Draws every chart for the table into its directory; returns the files written.
+pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, ChartError> {
+    check_metric(table, metric)?;
+    let cells = cells(table, metric);
+    let cell = |idx: &[usize]| {
+        cells
+            .get(&flat(table, idx))
+            .copied()
+            .unwrap_or(Cell::Failed)
+    };
+    let title = format!("{}: {metric}", table.name);
+    let subtitle = format!("fixed: {}", table.fixed_description());
+    let mut files = Vec::new();
+    let axes = &table.axes;
+    match axes.len() {
+        0 => {}
+        1 => {
+            let a = &axes[0];
+            let mut series = vec![Series {
+                label: if table.guideway == "both" {
+                    "elastic".into()
+                } else {
+                    metric.to_string()
+                },
+                points: (0..a.values.len())
+                    .map(|i| (a.values[i], value(cell(&[i]))))
+                    .collect(),
+            }];
+            if table.guideway == "both" && metric == "max_pitch_rate" {
+                let rigid = cells_of(table, "rigid_max_pitch_rate");
+                series.push(Series {
+                    label: "rigid".into(),
+                    points: (0..a.values.len())
+                        .map(|i| (a.values[i], rigid.get(&(i as u64)).copied().and_then(value)))
+                        .collect(),
+                });
+            }
+            let fig = LineFigure {
+                title,
+                subtitle,
+                x: a.name.clone(),
+                y: metric.to_string(),
+                series,
+                mark_minimum: true,
+            };
+            files.extend(save(
+                &fig,
+                &table.dir.join(format!("{metric}-vs-{}", a.name)),
+            )?);
+        }
+        2 => {
+            let (ax, ay) = (&axes[0], &axes[1]);
+            if ax.values.len() >= 2 && ay.values.len() >= 2 {
+                let grid = Grid {
+                    x: (ax.name.clone(), ax.values.clone()),
+                    y: (ay.name.clone(), ay.values.clone()),
+                    cells: (0..ax.values.len())
+                        .flat_map(|i| (0..ay.values.len()).map(move |j| (i, j)))
+                        .map(|(i, j)| cell(&[i, j]))
+                        .collect(),
+                };
+                let fig = ContourFigure {
+                    title: title.clone(),
+                    subtitle: subtitle.clone(),
+                    metric: metric.to_string(),
+                    panels: vec![ContourPanel {
+                        title: String::new(),
+                        grid,
+                    }],
+                    columns: 1,
+                    mark_minimum: true,
+                };
+                files.extend(save(&fig, &table.dir.join(format!("{metric}-contour")))?);
+            }
+            // One line per value of the axis with few values (the shorter, if both are).
+            let few = [0usize, 1]
+                .into_iter()
+                .filter(|&k| axes[k].values.len() <= MAX_LINES)
+                .min_by_key(|&k| axes[k].values.len());
+            if let Some(k) = few {
+                let (fixed, along) = (&axes[k], &axes[1 - k]);
+                let series = (0..fixed.values.len())
+                    .map(|f| Series {
+                        label: format!("{} = {}", fixed.name, short(fixed.values[f])),
+                        points: (0..along.values.len())
+                            .map(|i| {
+                                let idx = if k == 0 { [f, i] } else { [i, f] };
+                                (along.values[i], value(cell(&idx)))
+                            })
+                            .collect(),
+                    })
+                    .collect();
+                let fig = LineFigure {
+                    title,
+                    subtitle,
+                    x: along.name.clone(),
+                    y: metric.to_string(),
+                    series,
+                    mark_minimum: false,
+                };
+                files.extend(save(&fig, &table.dir.join(format!("{metric}-lines")))?);
+            }
+        }
+        _ => {
+            // Contours over the last two axes; one panel per combination of the others.
+            let n = axes.len();
+            let (ax, ay) = (&axes[n - 2], &axes[n - 1]);
+            let extra = &axes[..n - 2];
+            let combos: usize = extra.iter().map(|a| a.values.len()).product();
+            let columns = extra.last().map_or(1, |a| a.values.len()).clamp(1, 6);
+            let panels = (0..combos)
+                .map(|c| {
+                    let mut fixed = vec![0usize; extra.len()];
+                    let mut rest = c;
+                    for (k, a) in extra.iter().enumerate().rev() {
+                        fixed[k] = rest % a.values.len();
+                        rest /= a.values.len();
+                    }
+                    let title = extra
+                        .iter()
+                        .zip(&fixed)
+                        .map(|(a, &i)| format!("{} = {}", a.name, short(a.values[i])))
+                        .collect::<Vec<_>>()
+                        .join(", ");
+                    let cells = (0..ax.values.len())
+                        .flat_map(|i| (0..ay.values.len()).map(move |j| (i, j)))
+                        .map(|(i, j)| {
+                            let mut idx = fixed.clone();
+                            idx.extend([i, j]);
+                            cell(&idx)
+                        })
+                        .collect();
+                    ContourPanel {
+                        title,
+                        grid: Grid {
+                            x: (ax.name.clone(), ax.values.clone()),
+                            y: (ay.name.clone(), ay.values.clone()),
+                            cells,
+                        },
+                    }
+                })
+                .collect();
+            let fig = ContourFigure {
+                title,
+                subtitle,
+                metric: metric.to_string(),
+                panels,
+                columns,
+                mark_minimum: true,
+            };
+            files.extend(save(&fig, &table.dir.join(format!("{metric}-panels")))?);
+        }
+    }
+    Ok(files)
+}
+
+fn value(c: Cell) -> Option<f64> {
+    if let Cell::Value(v) = c {
+        Some(v)
+    } else {
+        None
+    }
+}
+
+fn cells_of(table: &ResultsTable, column: &str) -> BTreeMap<u64, Cell> {
+    cells(table, column)
+}

@@ -1,0 +1,111 @@
+//! Time histories of one launch (the paper's Figures 9–12): elastic and rigid overlaid, with
+//! the instants the shoes leave the rail marked.
+
+use super::{DrawResult, FONT, Figure, series_color};
+use crate::model::Sample;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Time histories of the elastic and the rigid guideway.
+#[derive(Debug, Clone)]
+pub struct HistoryFigure {
+    /// Title.
+    pub title: String,
+    /// Elastic-guideway samples.
+    pub elastic: Vec<Sample>,
+    /// Rigid-guideway samples.
+    pub rigid: Vec<Sample>,
+    /// t_F and t_R, s.
+    pub t_front_off: f64,
+    /// t_R, s.
+    pub t_rear_off: f64,
+}
+
+type Pick = fn(&Sample) -> Option<f64>;
+
+const PANELS: [(&str, &str, Pick); 6] = [
+    ("CG displacement ȳ", "m", |s| Some(s.cg)),
+    ("CG velocity dȳ/dt", "m/s", |s| Some(s.cg_rate)),
+    ("pitch angle θ", "rad", |s| Some(s.pitch)),
+    ("pitch rate dθ/dt", "rad/s", |s| Some(s.pitch_rate)),
+    ("rear contact force R (R* after t_F)", "N", |s| {
+        Some(s.rear_force)
+    }),
+    ("front contact force F", "N", |s| s.front_force),
+];
+
+impl Figure for HistoryFigure {
+    fn size(&self) -> (u32, u32) {
+        (1300, 1000)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let (header, body) = root.split_vertically(50);
+        header.draw(&Text::new(
+            self.title.clone(),
+            (20, 12),
+            (FONT, 22).into_font().style(FontStyle::Bold),
+        ))?;
+        let t1 = self
+            .elastic
+            .last()
+            .map_or(self.t_rear_off, |s| s.t)
+            .max(self.rigid.last().map_or(0.0, |s| s.t));
+        for (area, (name, unit, pick)) in body.split_evenly((3, 2)).iter().zip(PANELS) {
+            let values = || self.elastic.iter().chain(&self.rigid).filter_map(pick);
+            let (lo, hi) = values().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+            if !lo.is_finite() {
+                continue;
+            }
+            let pad = ((hi - lo) * 0.08).max(hi.abs().max(1e-9) * 1e-3);
+            let mut chart = ChartBuilder::on(area)
+                .caption(name, (FONT, 16))
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(75)
+                .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))?;
+            chart
+                .configure_mesh()
+                .x_desc("t (s)")
+                .y_desc(unit)
+                .label_style((FONT, 12))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()?;
+            for (k, (label, samples)) in [("elastic", &self.elastic), ("rigid", &self.rigid)]
+                .into_iter()
+                .enumerate()
+            {
+                let colour = series_color(k);
+                let pts: Vec<(f64, f64)> = samples
+                    .iter()
+                    .filter_map(|s| Some((s.t, pick(s)?)))
+                    .collect();
+                chart
+                    .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
+                    .label(label)
+                    .legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+            for (t, label) in [(self.t_front_off, "t_F"), (self.t_rear_off, "t_R")] {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    [(t, lo - pad), (t, hi + pad)],
+                    BLACK.mix(0.5),
+                )))?;
+                chart.draw_series(std::iter::once(Text::new(label, (t, hi + pad), (FONT, 12))))?;
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 12))
+                .draw()?;
+        }
+        Ok(())
+    }
+}

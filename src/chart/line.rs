@@ -1,0 +1,118 @@
+//! Line charts: a metric against one swept axis (the paper's Figure 13), one line per series.
+
+use super::{DrawResult, FONT, Figure, series_color};
+use crate::sweep::table::{short, titled};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One line: (x, y) with gaps where y is missing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// The points; None where the point is invalid or failed.
+    pub points: Vec<(f64, Option<f64>)>,
+}
+
+/// A line chart.
+#[derive(Debug, Clone)]
+pub struct LineFigure {
+    /// Main title.
+    pub title: String,
+    /// Second title line.
+    pub subtitle: String,
+    /// x quantity name.
+    pub x: String,
+    /// y quantity name.
+    pub y: String,
+    /// The lines.
+    pub series: Vec<Series>,
+    /// Mark the least value of the first series.
+    pub mark_minimum: bool,
+}
+
+impl Figure for LineFigure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let (header, body) = root.split_vertically(70);
+        header.draw(&Text::new(
+            self.title.clone(),
+            (20, 10),
+            (FONT, 24).into_font().style(FontStyle::Bold),
+        ))?;
+        header.draw(&Text::new(self.subtitle.clone(), (20, 44), (FONT, 13)))?;
+        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+        let (y0, y1) = pts()
+            .filter_map(|p| p.1)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                (a.min(y), b.max(y))
+            });
+        if !(x0.is_finite() && y0.is_finite()) {
+            body.draw(&Text::new("no valid points to draw", (40, 40), (FONT, 18)))?;
+            return Ok(());
+        }
+        let pad = ((y1 - y0) * 0.08).max(y1.abs().max(1e-12) * 1e-3);
+        let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+        let mut chart = ChartBuilder::on(&body)
+            .margin(15)
+            .x_label_area_size(50)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
+        chart
+            .configure_mesh()
+            .x_desc(titled(&self.x))
+            .y_desc(titled(&self.y))
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 15))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (k, s) in self.series.iter().enumerate() {
+            let colour = series_color(k);
+            // Split at gaps so a missing point is not bridged.
+            let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+            for &(x, y) in &s.points {
+                match y {
+                    Some(y) => runs.last_mut().expect("non-empty").push((x, y)),
+                    None => runs.push(Vec::new()),
+                }
+            }
+            let mut first = true;
+            for run in runs.into_iter().filter(|r| !r.is_empty()) {
+                let series =
+                    chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(2)))?;
+                if first {
+                    series.label(s.label.clone()).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+                    first = false;
+                }
+                chart.draw_series(run.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?;
+            }
+        }
+        if self.mark_minimum
+            && let Some((x, y)) = self.series.first().and_then(|s| {
+                s.points
+                    .iter()
+                    .filter_map(|&(x, y)| Some((x, y?)))
+                    .min_by(|a, b| a.1.total_cmp(&b.1))
+            })
+        {
+            let label = format!("min {} at {}={}", short(y), self.x, short(x));
+            super::draw_marker(&mut chart, (x, y), label, 14)?;
+        }
+        if self.series.len() > 1 {
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK)
+                .label_font((FONT, 14))
+                .draw()?;
+        }
+        Ok(())
+    }
+}
