@@ -14,6 +14,7 @@ pub mod chart;
 pub mod cli;
 pub mod input;
 pub mod model;
+pub mod optimum;
 pub mod response;
 pub mod solver;
 pub mod sweep;

@@ -1,6 +1,7 @@
 //! The command line: clap definitions and one module per command. Each command reads as a short
 //! pipeline from parsed flags to library calls; anyhow lives here and nowhere else.
 
+mod optimum;
 mod plot;
 mod simulate;
 mod sweep;
@@ -26,6 +27,8 @@ enum Command {
     Plan(sweep::PlanArgs),
     /// Redraw a sweep's charts from DIR/results.csv.
     Plot(plot::PlotArgs),
+    /// Rank a sweep's designs, best d for each L, and refine between grid points.
+    Optimum(optimum::OptimumArgs),
 }
 
 /// Parses the arguments, runs the command and returns the process exit code.
@@ -36,5 +39,6 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Sweep(args) => sweep::run_sweep(args),
         Command::Plan(args) => sweep::run_plan(args),
         Command::Plot(args) => plot::run(args),
+        Command::Optimum(args) => optimum::run(args),
     }
 }

@@ -30,6 +30,13 @@ pub struct Args {
     /// Write the time history as CSV.
     #[arg(long, value_name = "FILE.csv")]
     out: Option<PathBuf>,
+    /// Draw the time histories (this run and the other guideway overlaid) into DIR, with their
+    /// CSV files and summaries.
+    #[arg(long, value_name = "DIR")]
+    plot: Option<PathBuf>,
+    /// Write every K-th row of time histories (the first, last and t_F rows always).
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    stride: usize,
 }
 
 pub fn run(args: Args) -> anyhow::Result<i32> {
@@ -61,7 +68,11 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         (crate::simulate(&params, options)?, None)
     };
     if let (Some(path), Some(history)) = (&args.out, &history) {
-        write_history(path, history).with_context(|| format!("cannot write {}", path.display()))?;
+        write_history(path, history, args.stride)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if let Some(dir) = &args.plot {
+        plot_histories(dir, &params, options, args.stride)?;
     }
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
@@ -71,12 +82,82 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     Ok(0)
 }
 
-/// Writes a time history as CSV with a header row.
-pub fn write_history(path: &std::path::Path, history: &History) -> anyhow::Result<()> {
+/// Runs the launch on both guideways and writes their histories, summaries and chart to `dir`.
+fn plot_histories(
+    dir: &std::path::Path,
+    params: &Params,
+    options: Options,
+    stride: usize,
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut runs = Vec::new();
+    for guideway in [Guideway::Elastic, Guideway::Rigid] {
+        let (summary, history) = crate::simulate_with_history(
+            params,
+            Options {
+                guideway,
+                ..options
+            },
+        )?;
+        let name = match guideway {
+            Guideway::Elastic => "elastic",
+            Guideway::Rigid => "rigid",
+        };
+        write_history(&dir.join(format!("history-{name}.csv")), &history, stride)?;
+        runs.push((name, summary, history));
+    }
+    let summaries: serde_json::Map<String, serde_json::Value> = runs
+        .iter()
+        .map(|(n, s, _)| {
+            (
+                n.to_string(),
+                serde_json::to_value(s).expect("a summary serializes"),
+            )
+        })
+        .collect();
+    let json = serde_json::json!({ "params": params, "conventions": options.conventions, "summary": summaries });
+    std::fs::write(
+        dir.join("summary.json"),
+        serde_json::to_string_pretty(&json)? + "\n",
+    )?;
+    let fig = crate::chart::HistoryFigure {
+        title: format!(
+            "Time histories, {} conventions (t_F = {:.4} s, t_R = {:.4} s)",
+            options.conventions, runs[0].1.t_front_off, runs[0].1.t_rear_off
+        ),
+        t_front_off: runs[0].1.t_front_off,
+        t_rear_off: runs[0].1.t_rear_off,
+        elastic: runs[0].2.samples.clone(),
+        rigid: runs[1].2.samples.clone(),
+    };
+    for f in crate::chart::save(&fig, &dir.join("time-history"))? {
+        eprintln!("chart: {}", f.display());
+    }
+    Ok(())
+}
+
+/// Writes every `stride`-th row of a time history as CSV with a header row (the first and
+/// last rows and both rows at t_F always).
+pub fn write_history(
+    path: &std::path::Path,
+    history: &History,
+    stride: usize,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(stride >= 1, "--stride must be at least 1");
     let mut w = csv::Writer::from_path(path)?;
     w.write_record(HISTORY_COLUMNS)?;
-    for s in &history.samples {
-        w.write_record(History::row(s))?;
+    let last = history.samples.len().saturating_sub(1);
+    let mut prev_phase = None;
+    for (i, s) in history.samples.iter().enumerate() {
+        let switch = prev_phase.is_some_and(|p| p != s.phase)
+            || history
+                .samples
+                .get(i + 1)
+                .is_some_and(|n| n.phase != s.phase);
+        prev_phase = Some(s.phase);
+        if i % stride == 0 || i == last || switch {
+            w.write_record(History::row(s))?;
+        }
     }
     w.flush()?;
     Ok(())

@@ -1,0 +1,138 @@
+//! `tipoff optimum`: the best designs of a finished sweep.
+
+use crate::chart::{LineFigure, Series, save};
+use crate::optimum::{Constraint, EngineObjective, constraint_names, rank, refine};
+use crate::sweep::table::{ResultsTable, short};
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct OptimumArgs {
+    /// A sweep results directory.
+    dir: PathBuf,
+    /// The metric to minimize.
+    #[arg(long, default_value = "max_pitch_rate", value_name = "M")]
+    metric: String,
+    /// A constraint NAME OP NUMBER on a parameter or metric, e.g. L<=10 (repeatable).
+    #[arg(long = "where", value_name = "EXPR")]
+    constraints: Vec<String>,
+    /// How many of the best points to list.
+    #[arg(long, default_value_t = 10, value_name = "K")]
+    top: usize,
+    /// Improve on the grid by re-simulating between the best grid points.
+    #[arg(long)]
+    refine: bool,
+    /// Print the result as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
+    let table = ResultsTable::read(&args.dir)?;
+    let names = constraint_names(&table);
+    let constraints = args
+        .constraints
+        .iter()
+        .map(|c| Constraint::parse(c, &names))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut opt = rank(&table, &args.metric, &constraints, args.top.max(1))?;
+    if args.refine {
+        let objective = EngineObjective::new(&table, &args.metric, &constraints)?;
+        let starts: Vec<_> = opt.top.iter().take(3).cloned().collect();
+        opt.refined = refine(&table, &starts, &objective, 14);
+    }
+    let mut json = serde_json::to_value(&opt)?;
+    if let Some(top) = json.get_mut("top").and_then(|t| t.as_array_mut()) {
+        top.iter_mut()
+            .for_each(|d| drop(d.as_object_mut().map(|o| o.remove("metric"))));
+    }
+    let text = serde_json::to_string_pretty(&json)? + "\n";
+    std::fs::write(table.dir.join("optimum.json"), &text)?;
+    if !opt.best_d_per_l.is_empty() {
+        let fig = LineFigure {
+            title: format!("{}: least {} over d, for each L", table.name, args.metric),
+            subtitle: format!(
+                "the best d at each L is in optimum.json; fixed: {}",
+                table.fixed_description()
+            ),
+            x: "L".into(),
+            y: args.metric.clone(),
+            series: vec![Series {
+                label: "best d".into(),
+                points: opt
+                    .best_d_per_l
+                    .iter()
+                    .map(|t| (t.l, Some(t.value)))
+                    .collect(),
+            }],
+            mark_minimum: true,
+        };
+        save(
+            &fig,
+            &table.dir.join(format!("{}-best-d-per-L", args.metric)),
+        )?;
+    }
+    if args.json {
+        print!("{text}");
+        return Ok(0);
+    }
+    let axes: Vec<&str> = table.axes.iter().map(|a| a.name.as_str()).collect();
+    println!(
+        "lowest {} among ok points{}:",
+        args.metric,
+        if constraints.is_empty() {
+            String::new()
+        } else {
+            format!(" with {}", args.constraints.join(", "))
+        }
+    );
+    println!(
+        "  {:>4}  {:>8}  {}  {:>10}",
+        "rank",
+        "index",
+        axes.iter()
+            .chain(["d1"].iter())
+            .map(|a| format!("{a:>9}"))
+            .collect::<String>(),
+        args.metric
+    );
+    for (k, d) in opt.top.iter().enumerate() {
+        let cols: String = axes
+            .iter()
+            .chain(["d1"].iter())
+            .map(|a| format!("{:>9}", d.params.get(*a).map_or("-".into(), |v| short(*v))))
+            .collect();
+        println!(
+            "  {:>4}  {:>8}  {cols}  {:>10.6}",
+            k + 1,
+            d.index.unwrap_or(0),
+            d.value
+        );
+    }
+    if !opt.best_d_per_l.is_empty() {
+        println!("best d for each L:");
+        for t in &opt.best_d_per_l {
+            println!(
+                "  L = {:>8}  d = {:>8}  {} = {:.6}",
+                short(t.l),
+                short(t.d),
+                args.metric,
+                t.value
+            );
+        }
+    }
+    if let Some(r) = &opt.refined {
+        let params: Vec<String> = r
+            .params
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.6}"))
+            .collect();
+        println!(
+            "refined: {} = {:.6} at {} (grid best {:.6})",
+            args.metric,
+            r.value,
+            params.join(", "),
+            opt.best.value
+        );
+    }
+    Ok(0)
+}

@@ -1,0 +1,480 @@
+//! Picking designs from a finished sweep: rank the grid under constraints, the best shoe spacing
+//! for each guideway length, and a bounded local refinement between grid points that
+//! re-simulates (the one place after a sweep that runs the engine).
+
+use crate::model::{Conventions, Guideway, Options, PARAM_NAMES, Params};
+use crate::sweep::Status;
+use crate::sweep::table::{ResultRow, ResultsTable};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use thiserror::Error;
+
+/// A bad request to the optimum.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum OptimumError {
+    /// A `--where` that does not parse.
+    #[error("--where {text}: {message}")]
+    Constraint {
+        /// The text given.
+        text: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// An unknown metric.
+    #[error("no metric `{metric}` in the results; valid: {valid}")]
+    Metric {
+        /// The name given.
+        metric: String,
+        /// The valid names.
+        valid: String,
+    },
+    /// Nothing satisfies the constraints.
+    #[error("no ok point satisfies the constraints")]
+    Empty,
+}
+
+/// Comparison operators of a constraint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Op {
+    /// <
+    Lt,
+    /// <=
+    Le,
+    /// >
+    Gt,
+    /// >=
+    Ge,
+    /// =
+    Eq,
+}
+
+/// `NAME OP NUMBER`, e.g. `L<=10`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constraint {
+    /// Parameter or metric name.
+    pub name: String,
+    /// Comparison.
+    pub op: Op,
+    /// The number compared with.
+    pub value: f64,
+}
+
+impl Constraint {
+    /// Parses a constraint; `names` are the parameters and metrics it may name.
+    pub fn parse(text: &str, names: &[String]) -> Result<Self, OptimumError> {
+        let bad = |message: String| OptimumError::Constraint {
+            text: text.to_string(),
+            message,
+        };
+        let ops = [
+            ("<=", Op::Le),
+            (">=", Op::Ge),
+            ("<", Op::Lt),
+            (">", Op::Gt),
+            ("==", Op::Eq),
+            ("=", Op::Eq),
+        ];
+        let (at, sym, op) = ops
+            .iter()
+            .filter_map(|(sym, op)| text.find(sym).map(|at| (at, *sym, *op)))
+            .min_by_key(|(at, sym, _)| (*at, std::cmp::Reverse(sym.len())))
+            .ok_or_else(|| {
+                bad("expected NAME OP NUMBER with OP one of <, <=, >, >=, = (e.g. L<=10)".into())
+            })?;
+        let name = text[..at].trim();
+        let rhs = text[at + sym.len()..].trim();
+        if !names.iter().any(|n| n == name) {
+            return Err(bad(format!(
+                "unknown name `{name}`; valid: {}",
+                names.join(", ")
+            )));
+        }
+        let value: f64 = rhs
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| bad(format!("`{rhs}` is not a finite number")))?;
+        Ok(Constraint {
+            name: name.to_string(),
+            op,
+            value,
+        })
+    }
+
+    /// Whether `x` satisfies it.
+    pub fn holds(&self, x: f64) -> bool {
+        match self.op {
+            Op::Lt => x < self.value,
+            Op::Le => x <= self.value,
+            Op::Gt => x > self.value,
+            Op::Ge => x >= self.value,
+            Op::Eq => x == self.value,
+        }
+    }
+}
+
+/// A design: every swept parameter and its metric.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// Swept parameter values (and d1).
+    #[serde(flatten)]
+    pub params: BTreeMap<String, f64>,
+    /// The metric's name.
+    pub metric: String,
+    /// Its value.
+    pub value: f64,
+    /// The grid index (absent for refined designs).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub index: Option<u64>,
+}
+
+/// The best shoe spacing for one guideway length.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TradeOff {
+    /// Guideway length, m.
+    #[serde(rename = "L")]
+    pub l: f64,
+    /// Best shoe spacing, m.
+    pub d: f64,
+    /// The metric there.
+    pub value: f64,
+}
+
+/// The optimum's findings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Optimum {
+    /// The best grid point.
+    pub best: Design,
+    /// The best K grid points, best first.
+    pub top: Vec<Design>,
+    /// Best d for each L (sweeps over L and d).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub best_d_per_l: Vec<TradeOff>,
+    /// The refined design, if asked for.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub refined: Option<Design>,
+}
+
+/// Every name a constraint may use for a table: parameters and metric columns.
+pub fn constraint_names(table: &ResultsTable) -> Vec<String> {
+    PARAM_NAMES
+        .iter()
+        .map(|s| s.to_string())
+        .chain(table.columns.iter().cloned())
+        .collect()
+}
+
+/// The value of a parameter or column at a row.
+fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
+    if let Some(k) = table.axes.iter().position(|a| a.name == name) {
+        return Some(row.coords[k]);
+    }
+    row.values
+        .get(name)
+        .copied()
+        .or_else(|| table.base.get(name))
+}
+
+fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> Design {
+    let mut params: BTreeMap<String, f64> = table
+        .axes
+        .iter()
+        .zip(&row.coords)
+        .map(|(a, &x)| (a.name.clone(), x))
+        .collect();
+    if let Some(d1) = row.values.get("d1") {
+        params.insert("d1".into(), *d1);
+    }
+    Design {
+        params,
+        metric: metric.to_string(),
+        value,
+        index: Some(row.index),
+    }
+}
+
+/// Ranks the ok points of `table` by `metric` (lowest first) under `constraints`.
+pub fn rank(
+    table: &ResultsTable,
+    metric: &str,
+    constraints: &[Constraint],
+    top: usize,
+) -> Result<Optimum, OptimumError> {
+    if !table.columns.iter().any(|c| c == metric) {
+        return Err(OptimumError::Metric {
+            metric: metric.into(),
+            valid: table.columns.join(", "),
+        });
+    }
+    let mut ok: Vec<(&ResultRow, f64)> = table
+        .rows
+        .iter()
+        .filter(|r| r.status == Status::Ok)
+        .filter(|r| {
+            constraints
+                .iter()
+                .all(|c| lookup(table, r, &c.name).is_some_and(|x| c.holds(x)))
+        })
+        .filter_map(|r| Some((r, r.values.get(metric).copied().filter(|v| v.is_finite())?)))
+        .collect();
+    // Ties go to the lower grid index, so the ranking is deterministic.
+    ok.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.index.cmp(&b.0.index)));
+    let (best_row, best_value) = *ok.first().ok_or(OptimumError::Empty)?;
+    let mut best_d_per_l = Vec::new();
+    if let (Some(kl), Some(kd)) = (
+        table.axes.iter().position(|a| a.name == "L"),
+        table.axes.iter().position(|a| a.name == "d"),
+    ) {
+        let mut per_l: BTreeMap<u64, (f64, f64, f64)> = BTreeMap::new();
+        for &(r, v) in &ok {
+            let (l, d) = (r.coords[kl], r.coords[kd]);
+            per_l
+                .entry(l.to_bits())
+                .and_modify(|e| {
+                    if v < e.2 {
+                        *e = (l, d, v)
+                    }
+                })
+                .or_insert((l, d, v));
+        }
+        let mut rows: Vec<TradeOff> = per_l
+            .into_values()
+            .map(|(l, d, value)| TradeOff { l, d, value })
+            .collect();
+        rows.sort_by(|a, b| a.l.total_cmp(&b.l));
+        best_d_per_l = rows;
+    }
+    Ok(Optimum {
+        best: design(table, best_row, metric, best_value),
+        top: ok
+            .iter()
+            .take(top)
+            .map(|&(r, v)| design(table, r, metric, v))
+            .collect(),
+        best_d_per_l,
+        refined: None,
+    })
+}
+
+/// How a refinement re-simulates a design.
+pub trait Objective {
+    /// The metric at these swept values, or None if the design is invalid or fails.
+    fn value(&self, coords: &[f64]) -> Option<f64>;
+}
+
+/// The engine as an objective: the table's base parameters with the swept values replaced.
+pub struct EngineObjective<'a> {
+    table: &'a ResultsTable,
+    metric: String,
+    constraints: Vec<Constraint>,
+}
+
+impl<'a> EngineObjective<'a> {
+    /// An objective for `metric` of `table`'s sweep; only the engine's own summary metrics
+    /// can be refined.
+    pub fn new(
+        table: &'a ResultsTable,
+        metric: &str,
+        constraints: &[Constraint],
+    ) -> Result<Self, OptimumError> {
+        if !crate::response::METRICS.contains(&metric) {
+            return Err(OptimumError::Metric {
+                metric: metric.into(),
+                valid: crate::response::METRICS.join(", "),
+            });
+        }
+        Ok(EngineObjective {
+            table,
+            metric: metric.into(),
+            constraints: constraints.to_vec(),
+        })
+    }
+
+    fn params(&self, coords: &[f64]) -> Option<Params> {
+        let mut p = self.table.base;
+        for (a, &x) in self.table.axes.iter().zip(coords) {
+            p.set(&a.name, x).ok()?;
+        }
+        if let Some(f) = self.table.cg_fraction {
+            p.d1 = f * p.d;
+        }
+        Some(p)
+    }
+}
+
+impl Objective for EngineObjective<'_> {
+    fn value(&self, coords: &[f64]) -> Option<f64> {
+        let p = self.params(coords)?;
+        let conventions = if self.table.conventions == "consistent" {
+            Conventions::Consistent
+        } else {
+            Conventions::Paper
+        };
+        let guideway = if self.table.guideway == "rigid" {
+            Guideway::Rigid
+        } else {
+            Guideway::Elastic
+        };
+        let s = crate::simulate(
+            &p,
+            Options {
+                conventions,
+                guideway,
+                ..Options::default()
+            },
+        )
+        .ok()?;
+        let mut values: BTreeMap<String, f64> = crate::response::METRICS
+            .iter()
+            .filter_map(|m| Some((m.to_string(), s.metric(m)?)))
+            .collect();
+        for (a, &x) in self.table.axes.iter().zip(coords) {
+            values.insert(a.name.clone(), x);
+        }
+        let holds = self.constraints.iter().all(|c| {
+            values
+                .get(&c.name)
+                .copied()
+                .or_else(|| p.get(&c.name))
+                .is_some_and(|x| c.holds(x))
+        });
+        holds.then(|| s.metric(&self.metric)).flatten()
+    }
+}
+
+/// Golden-section refinement, axis by axis, around the `starts` grid designs: each axis moves
+/// within the neighbouring grid cells of its start (and never outside the axis range). Whole-
+/// number axes (N) stay on the grid. The result is never worse than the best start.
+pub fn refine(
+    table: &ResultsTable,
+    starts: &[Design],
+    objective: &impl Objective,
+    evaluations_per_axis: usize,
+) -> Option<Design> {
+    let best = starts.first()?;
+    let mut winner = (best.clone(), best.value);
+    for start in starts {
+        let mut x: Vec<f64> = table.axes.iter().map(|a| start.params[&a.name]).collect();
+        let mut fx = start.value;
+        for _round in 0..2 {
+            for (k, axis) in table.axes.iter().enumerate() {
+                if axis.name == "N" || axis.values.len() < 2 {
+                    continue;
+                }
+                let mut sorted = axis.values.clone();
+                sorted.sort_by(f64::total_cmp);
+                let i = sorted
+                    .iter()
+                    .position(|v| *v >= x[k])
+                    .unwrap_or(sorted.len() - 1);
+                let (lo, hi) = (
+                    sorted[i.saturating_sub(1)],
+                    sorted[(i + 1).min(sorted.len() - 1)],
+                );
+                let mut eval = |t: f64| {
+                    let mut y = x.clone();
+                    y[k] = t;
+                    objective.value(&y).unwrap_or(f64::INFINITY)
+                };
+                let (t, ft) = golden(lo, hi, evaluations_per_axis, &mut eval);
+                if ft < fx {
+                    x[k] = t;
+                    fx = ft;
+                }
+            }
+        }
+        if fx < winner.1 {
+            let mut params: BTreeMap<String, f64> = table
+                .axes
+                .iter()
+                .zip(&x)
+                .map(|(a, &v)| (a.name.clone(), v))
+                .collect();
+            if let Some(f) = table.cg_fraction {
+                params.insert(
+                    "d1".into(),
+                    f * params.get("d").copied().unwrap_or(table.base.d),
+                );
+            } else {
+                params.insert(
+                    "d1".into(),
+                    params.get("d1").copied().unwrap_or(table.base.d1),
+                );
+            }
+            winner = (
+                Design {
+                    params,
+                    metric: best.metric.clone(),
+                    value: fx,
+                    index: None,
+                },
+                fx,
+            );
+        }
+    }
+    Some(winner.0)
+}
+
+/// Golden-section search for a minimum of f on [a, b] with `n` evaluations; returns the best
+/// point seen.
+fn golden(mut a: f64, mut b: f64, n: usize, f: &mut impl FnMut(f64) -> f64) -> (f64, f64) {
+    const R: f64 = 0.618_033_988_749_894_9;
+    let (mut c, mut d) = (b - R * (b - a), a + R * (b - a));
+    let (mut fc, mut fd) = (f(c), f(d));
+    let mut best = if fc <= fd { (c, fc) } else { (d, fd) };
+    for _ in 2..n.max(2) {
+        if fc <= fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - R * (b - a);
+            fc = f(c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + R * (b - a);
+            fd = f(d);
+        }
+        for (x, fx) in [(c, fc), (d, fd)] {
+            if fx < best.1 {
+                best = (x, fx);
+            }
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constraints_parse_and_hold() {
+        let names: Vec<String> = ["L", "d", "max_pitch_rate"].map(String::from).to_vec();
+        let c = Constraint::parse("L<=10", &names).unwrap();
+        assert_eq!((c.name.as_str(), c.op, c.value), ("L", Op::Le, 10.0));
+        assert!(c.holds(10.0) && !c.holds(10.5));
+        assert_eq!(Constraint::parse("d >= 3.0", &names).unwrap().op, Op::Ge);
+        assert_eq!(Constraint::parse("d=3", &names).unwrap().op, Op::Eq);
+        assert_eq!(
+            Constraint::parse("max_pitch_rate<0.3", &names).unwrap().op,
+            Op::Lt
+        );
+        for bad in ["L", "L<=", "L<=x", "Q<3", "L!=3", "<3", "L<=inf"] {
+            assert!(Constraint::parse(bad, &names).is_err(), "{bad}");
+        }
+        let msg = Constraint::parse("Q<3", &names).unwrap_err().to_string();
+        assert!(
+            msg.contains("unknown name `Q`; valid: L, d, max_pitch_rate"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn golden_section_finds_a_parabola_minimum() {
+        let (x, fx) = golden(0.0, 4.0, 40, &mut |x| (x - 1.3).powi(2) + 2.0);
+        assert!((x - 1.3).abs() < 1e-6 && (fx - 2.0).abs() < 1e-10);
+    }
+}
