@@ -68,6 +68,39 @@ impl Grid {
             .min_by(|a, b| a.2.total_cmp(&b.2))
     }
 
+    /// The isolines at `levels`, as polylines in axis coordinates clipped to the grid's range.
+    pub fn isolines(
+        &self,
+        levels: &[f64],
+    ) -> Result<Vec<(f64, Vec<Vec<(f64, f64)>>)>, contour::Error> {
+        let (xs, ys) = (&self.x.1, &self.y.1);
+        let (w, h) = ((xs.len() - 1) as f64, (ys.len() - 1) as f64);
+        let (px, py, values) = self.padded_values();
+        let lines = contour::ContourBuilder::new(px, py, true).lines(&values, levels)?;
+        Ok(lines
+            .iter()
+            .map(|line| {
+                let pieces = line
+                    .geometry()
+                    .0
+                    .iter()
+                    .flat_map(|ls| {
+                        let pts: Vec<(f64, f64)> =
+                            ls.0.iter().map(|c| (c.x - 1.5, c.y - 1.5)).collect();
+                        clip_line(&pts, w, h)
+                    })
+                    .map(|piece| {
+                        piece
+                            .into_iter()
+                            .map(|(px, py)| (interp(xs, px), interp(ys, py)))
+                            .collect()
+                    })
+                    .collect();
+                (line.threshold(), pieces)
+            })
+            .collect())
+    }
+
     /// Values padded by one replicated cell on each side, holes filled from the nearest value,
     /// in the contour crate's layout (x fastest).
     fn padded_values(&self) -> (usize, usize, Vec<f64>) {
@@ -308,25 +341,21 @@ where
             .copied()
             .filter(|l| *l > lo && *l < hi)
             .collect();
-        for line in builder.lines(&values, &inside)? {
-            let mut longest: Vec<(f64, f64)> = Vec::new();
-            for ls in line.geometry().0.iter() {
-                let pts: Vec<(f64, f64)> = ls.0.iter().map(to_index).collect();
-                for piece in clip_line(&pts, w, h) {
-                    let piece: Vec<(f64, f64)> = piece.into_iter().map(to_axes).collect();
-                    if piece.len() > longest.len() {
-                        longest = piece.clone();
-                    }
-                    chart.draw_series(std::iter::once(PathElement::new(
-                        piece,
-                        BLACK.mix(0.7).stroke_width(1),
-                    )))?;
+        for (level, pieces) in g.isolines(&inside)? {
+            let mut longest: &[(f64, f64)] = &[];
+            for piece in &pieces {
+                if piece.len() > longest.len() {
+                    longest = piece;
                 }
+                chart.draw_series(std::iter::once(PathElement::new(
+                    piece.clone(),
+                    BLACK.mix(0.7).stroke_width(1),
+                )))?;
             }
             if longest.len() >= 2 {
                 let at = longest[longest.len() / 2];
                 chart.draw_series(std::iter::once(Text::new(
-                    short(line.threshold()),
+                    short(level),
                     at,
                     (FONT, font - 1).into_font().color(&BLACK),
                 )))?;

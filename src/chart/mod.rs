@@ -8,7 +8,7 @@ mod geometry;
 mod history;
 mod line;
 
-pub use contour::{ContourFigure, ContourPanel, Grid};
+pub use contour::{Cell, ContourFigure, ContourPanel, Grid};
 pub use history::HistoryFigure;
 pub use line::{LineFigure, Series};
 

@@ -1,0 +1,364 @@
+//! Charts and the optimum, end to end: files drawn for each sweep shape, isolines where an
+//! analytic field puts them, and the optimum checked against results.csv itself.
+
+use assert_cmd::Command;
+use assert_cmd::cargo::cargo_bin;
+use std::path::Path;
+use tipoff::chart::{Cell, Grid};
+
+fn tipoff() -> Command {
+    Command::new(cargo_bin!("tipoff"))
+}
+
+fn run_sweep(dir: &Path, name: &str, axes: &str) -> std::path::PathBuf {
+    let spec = dir.join(format!("{name}.json"));
+    std::fs::write(
+        &spec,
+        format!(r#"{{"name": "{name}", "base": {{"N": 4, "dt": 5e-4}}, "axes": {axes}}}"#),
+    )
+    .unwrap();
+    let out = dir.join(name);
+    tipoff()
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .assert()
+        .success();
+    out
+}
+
+/// A PNG of a useful size with more than a handful of colours, and an SVG with drawing in it.
+fn check_chart(stem: &Path) {
+    let png = stem.with_extension("png");
+    let img = image::open(&png)
+        .unwrap_or_else(|e| panic!("{}: {e}", png.display()))
+        .to_rgb8();
+    assert!(
+        img.width() >= 800 && img.height() >= 600,
+        "{}: {}x{}",
+        png.display(),
+        img.width(),
+        img.height()
+    );
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    colours.sort();
+    colours.dedup();
+    assert!(
+        colours.len() > 20,
+        "{} looks blank ({} colours)",
+        png.display(),
+        colours.len()
+    );
+    let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+        "{}",
+        stem.display()
+    );
+    assert!(
+        svg.matches("<polygon").count()
+            + svg.matches("<polyline").count()
+            + svg.matches("<path").count()
+            > 10
+    );
+    assert!(svg.contains("<text"), "axis labels are text");
+}
+
+#[test]
+fn every_sweep_shape_gets_its_charts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = run_sweep(
+        tmp.path(),
+        "one",
+        r#"{"d": {"from": 2.6, "to": 4.0, "count": 8}}"#,
+    );
+    check_chart(&one.join("max_pitch_rate-vs-d"));
+    let two = run_sweep(
+        tmp.path(),
+        "two",
+        r#"{"L": {"from": 6, "to": 9, "count": 7}, "d": {"values": [2.6, 3.2, 3.8]}}"#,
+    );
+    check_chart(&two.join("max_pitch_rate-contour"));
+    check_chart(&two.join("max_pitch_rate-lines"));
+    let four = run_sweep(
+        tmp.path(),
+        "four",
+        r#"{"xi": {"values": [0.02, 0.04]}, "theta_E": {"values": [0.4, 0.6]}, "L": {"from": 6, "to": 8, "count": 4}, "d": {"values": [2.6, 3.0, 3.4]}}"#,
+    );
+    check_chart(&four.join("max_pitch_rate-panels"));
+    // `plot` redraws from the results, for any metric column.
+    std::fs::remove_file(two.join("max_pitch_rate-contour.png")).unwrap();
+    tipoff()
+        .args(["plot", two.to_str().unwrap()])
+        .assert()
+        .success();
+    check_chart(&two.join("max_pitch_rate-contour"));
+    tipoff()
+        .args(["plot", two.to_str().unwrap(), "--metric", "pitch_at_tipoff"])
+        .assert()
+        .success();
+    check_chart(&two.join("pitch_at_tipoff-contour"));
+    let bad = tipoff()
+        .args(["plot", two.to_str().unwrap(), "--metric", "speed"])
+        .output()
+        .unwrap();
+    assert!(!bad.status.success());
+    assert!(
+        String::from_utf8_lossy(&bad.stderr).contains("no metric `speed`; valid: max_pitch_rate")
+    );
+}
+
+#[test]
+fn plot_reads_results_and_runs_no_simulation() {
+    // A results directory written by hand: values no simulation produced, including an invalid
+    // and a failed point.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    let spec = r#"{"name": "hand", "base": {"N": 4}, "axes": {"L": {"values": [6, 7, 8]}, "d": {"values": [2.6, 3.0, 3.4]}}}"#;
+    let plan = tipoff::sweep::Plan::from_str(spec, "hand.json", 100).unwrap();
+    let meta = serde_json::json!({"tool": "tipoff", "fingerprint": plan.fingerprint(), "spec": plan, "status": "complete"});
+    std::fs::write(dir.join("sweep.json"), meta.to_string()).unwrap();
+    let header = tipoff::sweep::store::header(&plan).join(",");
+    let mut csv = header + "\n";
+    for i in 0..9u64 {
+        let c = plan.coordinates(i);
+        let (status, value) = match i {
+            4 => ("invalid", String::new()),
+            5 => ("failed", String::new()),
+            _ => ("ok", format!("{}", c[0] * 0.1 + c[1])),
+        };
+        let empty = if value.is_empty() {
+            ",".repeat(9)
+        } else {
+            format!("{value},1,1,1,1,1,1,1,1,1")
+        };
+        csv += &format!("{i},{},{},{status},,{empty},2.5\n", c[0], c[1]);
+    }
+    std::fs::write(dir.join("results.csv"), csv).unwrap();
+    tipoff()
+        .args(["plot", dir.to_str().unwrap()])
+        .assert()
+        .success();
+    check_chart(&dir.join("max_pitch_rate-contour"));
+}
+
+#[test]
+fn isolines_of_an_analytic_field_lie_where_the_field_says() {
+    // f = 2x + y is linear, so interpolated isolines are exact; uneven x spacing on purpose.
+    let xs = vec![0.0, 0.5, 1.5, 2.0, 3.5, 4.0];
+    let ys: Vec<f64> = (0..9).map(|j| j as f64 * 0.5).collect();
+    let f = |x: f64, y: f64| 2.0 * x + y;
+    let cells = xs
+        .iter()
+        .flat_map(|&x| ys.iter().map(move |&y| Cell::Value(f(x, y))))
+        .collect();
+    let grid = Grid {
+        x: ("x".into(), xs.clone()),
+        y: ("y".into(), ys.clone()),
+        cells,
+    };
+    let levels = [1.0, 3.0, 5.5, 8.0];
+    let lines = grid.isolines(&levels).unwrap();
+    assert_eq!(lines.len(), levels.len());
+    for (level, pieces) in &lines {
+        let pts: Vec<&(f64, f64)> = pieces.iter().flatten().collect();
+        assert!(pts.len() >= 2, "level {level} has a line");
+        for &&(x, y) in &pts {
+            assert!(
+                (f(x, y) - level).abs() < 1e-9,
+                "level {level}: f({x}, {y}) = {}",
+                f(x, y)
+            );
+            assert!(
+                (0.0..=4.0).contains(&x) && (0.0..=4.0).contains(&y),
+                "inside the grid"
+            );
+        }
+    }
+    // A curved field: isolines of x² + y² are circles, to within the interpolation error.
+    let xs: Vec<f64> = (0..41).map(|i| i as f64 * 0.1).collect();
+    let cells = xs
+        .iter()
+        .flat_map(|&x| xs.iter().map(move |&y| Cell::Value(x * x + y * y)))
+        .collect();
+    let grid = Grid {
+        x: ("x".into(), xs.clone()),
+        y: ("y".into(), xs.clone()),
+        cells,
+    };
+    for (level, pieces) in grid.isolines(&[4.0, 9.0]).unwrap() {
+        for &(x, y) in pieces.iter().flatten() {
+            assert!(
+                ((x * x + y * y).sqrt() - level.sqrt()).abs() < 0.01,
+                "r({x}, {y}) vs {}",
+                level.sqrt()
+            );
+        }
+    }
+}
+
+fn optimum_json(dir: &Path, extra: &[&str]) -> serde_json::Value {
+    let out = tipoff()
+        .args(["optimum", dir.to_str().unwrap(), "--json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn optimum_is_the_true_minimum_of_results_under_constraints() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_sweep(
+        tmp.path(),
+        "opt",
+        r#"{"L": {"from": 6, "to": 10, "count": 9}, "d": {"from": 2.6, "to": 4.2, "count": 9}}"#,
+    );
+    let mut r = csv::Reader::from_path(dir.join("results.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+    let rows: Vec<(f64, f64, f64)> = r
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| &r[col("status")] == "ok")
+        .map(|r| {
+            (
+                r[1].parse().unwrap(),
+                r[2].parse().unwrap(),
+                r[col("max_pitch_rate")].parse().unwrap(),
+            )
+        })
+        .collect();
+    for (constraints, keep) in [
+        (
+            vec![],
+            Box::new(|_: f64, _: f64| true) as Box<dyn Fn(f64, f64) -> bool>,
+        ),
+        (
+            vec!["--where", "L>=8", "--where", "d<3.5"],
+            Box::new(|l, d| l >= 8.0 && d < 3.5),
+        ),
+    ] {
+        let v = optimum_json(&dir, &constraints);
+        let want = rows
+            .iter()
+            .filter(|r| keep(r.0, r.1))
+            .map(|r| r.2)
+            .fold(f64::INFINITY, f64::min);
+        assert_eq!(v["best"]["value"].as_f64().unwrap(), want);
+        assert_eq!(v["best"]["metric"], "max_pitch_rate");
+        assert!(keep(
+            v["best"]["L"].as_f64().unwrap(),
+            v["best"]["d"].as_f64().unwrap()
+        ));
+        let top: Vec<f64> = v["top"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d["value"].as_f64().unwrap())
+            .collect();
+        assert!(
+            top.windows(2).all(|w| w[0] <= w[1]),
+            "top is sorted: {top:?}"
+        );
+        // The best d for each L is the minimum over d at that L.
+        for t in v["best_d_per_l"].as_array().unwrap() {
+            let l = t["L"].as_f64().unwrap();
+            let m = rows
+                .iter()
+                .filter(|r| r.0 == l && keep(r.0, r.1))
+                .map(|r| r.2)
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(t["value"].as_f64().unwrap(), m);
+        }
+    }
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("optimum.json")).unwrap()).unwrap();
+    assert!(written["best"].is_object());
+    check_chart(&dir.join("max_pitch_rate-best-d-per-L"));
+}
+
+#[test]
+fn refinement_is_never_worse_and_stays_in_bounds() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_sweep(
+        tmp.path(),
+        "ref",
+        r#"{"L": {"from": 6, "to": 9, "count": 7}, "d": {"from": 2.6, "to": 3.8, "count": 7}}"#,
+    );
+    for extra in [
+        &["--refine"][..],
+        &["--refine", "--where", "L<=7.2", "--where", "d>=3.0"][..],
+    ] {
+        let v = optimum_json(&dir, extra);
+        let (best, refined) = (&v["best"], &v["refined"]);
+        assert!(refined["value"].as_f64().unwrap() <= best["value"].as_f64().unwrap());
+        let (l, d) = (
+            refined["L"].as_f64().unwrap(),
+            refined["d"].as_f64().unwrap(),
+        );
+        assert!(
+            (6.0..=9.0).contains(&l) && (2.6..=3.8).contains(&d),
+            "inside the axes: L={l} d={d}"
+        );
+        if extra.len() > 1 {
+            assert!(l <= 7.2 && d >= 3.0, "inside the constraints: L={l} d={d}");
+        }
+        // The refined value is what the engine gives at that design.
+        let sim = tipoff()
+            .args(["simulate", "--json", "--set", "N=4", "--set", "dt=5e-4"])
+            .args(["--set", &format!("L={l}"), "--set", &format!("d={d}")])
+            .output()
+            .unwrap();
+        let s: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
+        assert_eq!(s["max_pitch_rate"].as_f64(), refined["value"].as_f64());
+    }
+}
+
+#[test]
+fn a_bad_where_is_a_clear_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_sweep(tmp.path(), "w", r#"{"d": {"values": [2.6, 3.0]}}"#);
+    for (expr, needle) in [
+        ("d<<3", "`<3` is not a finite number"),
+        ("speed<3", "unknown name `speed`; valid: EI"),
+        ("d 3", "expected NAME OP NUMBER"),
+        ("d>=x", "`x` is not a finite number"),
+    ] {
+        let out = tipoff()
+            .args(["optimum", dir.to_str().unwrap(), "--where", expr])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{expr}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{expr}: {err}");
+    }
+    let out = tipoff()
+        .args(["optimum", dir.to_str().unwrap(), "--where", "d>9"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no ok point satisfies the constraints"));
+}
+
+#[test]
+fn simulate_plot_draws_time_histories() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("th");
+    tipoff()
+        .args(["simulate", "--plot", dir.to_str().unwrap(), "--set", "N=4"])
+        .assert()
+        .success();
+    check_chart(&dir.join("time-history"));
+    for f in ["history-elastic.csv", "history-rigid.csv", "summary.json"] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+}
