@@ -13,6 +13,9 @@ const INVALID: RGBColor = RGBColor(200, 200, 200);
 /// Colour of failed points.
 const FAILED: RGBColor = RGBColor(230, 120, 120);
 
+/// One level's isoline: the level and its pieces, each a polyline in axis coordinates.
+pub type Isoline = (f64, Vec<Vec<(f64, f64)>>);
+
 /// What a grid point holds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Cell {
@@ -69,10 +72,7 @@ impl Grid {
     }
 
     /// The isolines at `levels`, as polylines in axis coordinates clipped to the grid's range.
-    pub fn isolines(
-        &self,
-        levels: &[f64],
-    ) -> Result<Vec<(f64, Vec<Vec<(f64, f64)>>)>, contour::Error> {
+    pub fn isolines(&self, levels: &[f64]) -> Result<Vec<Isoline>, contour::Error> {
         let (xs, ys) = (&self.x.1, &self.y.1);
         let (w, h) = ((xs.len() - 1) as f64, (ys.len() - 1) as f64);
         let (px, py, values) = self.padded_values();
