@@ -74,16 +74,22 @@ impl Figure for HistoryFigure {
                 .x_desc("t (s)")
                 .y_desc(unit)
                 .label_style((FONT, 12))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(RGBColor(240, 240, 240))
+                .max_light_lines(2)
                 .draw()?;
             for (k, (label, samples)) in [("elastic", &self.elastic), ("rigid", &self.rigid)]
                 .into_iter()
                 .enumerate()
             {
                 let colour = series_color(k);
+                // About 1500 points a line: finer than the pixels, and a small SVG.
+                let stride = samples.len().div_ceil(1500).max(1);
+                let last = samples.len().saturating_sub(1);
                 let pts: Vec<(f64, f64)> = samples
                     .iter()
-                    .filter_map(|s| Some((s.t, pick(s)?)))
+                    .enumerate()
+                    .filter(|(i, _)| i % stride == 0 || *i == last)
+                    .filter_map(|(_, s)| Some((s.t, pick(s)?)))
                     .collect();
                 chart
                     .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?

@@ -69,7 +69,8 @@ impl Figure for LineFigure {
             .y_desc(titled(&self.y))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 15))
-            .light_line_style(RGBColor(235, 235, 235))
+            .light_line_style(RGBColor(240, 240, 240))
+            .max_light_lines(2)
             .draw()?;
         for (k, s) in self.series.iter().enumerate() {
             let colour = series_color(k);

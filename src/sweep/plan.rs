@@ -293,7 +293,7 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
                         if i == *count - 1 {
                             to
                         } else {
-                            from + i as f64 * step
+                            snap(from + i as f64 * step)
                         }
                     })
                     .collect()
@@ -347,7 +347,13 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
             }
             let n = n as u64;
             (0..=n)
-                .map(|i| if i == n { to } else { from + i as f64 * step })
+                .map(|i| {
+                    if i == n {
+                        to
+                    } else {
+                        snap(from + i as f64 * step)
+                    }
+                })
                 .collect()
         }
         _ => {
@@ -372,6 +378,12 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
         ));
     }
     Ok(values)
+}
+
+/// A grid value rounded to 12 significant digits, so that 2.6 + 2 × 0.1 is written 2.8, not
+/// 2.8000000000000003 (far below any grid spacing; repeated values are refused after this).
+fn snap(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
 }
 
 /// Names that are safe as a single directory component under `results/`.
@@ -447,7 +459,18 @@ mod tests {
         .unwrap();
         let v = &p.axes[0].values;
         assert_eq!((v[0], v[40], v.len()), (6.0, 12.0, 41));
-        assert_eq!(v[20], 6.0 + 20.0 * (6.0 / 40.0));
+        assert_eq!(v[20], 9.0);
+        let p = Plan::from_str(
+            r#"{"name": "g", "axes": {"d": {"from": 2.6, "to": 5.6, "step": 0.1}}}"#,
+            "g",
+            100,
+        )
+        .unwrap();
+        assert_eq!(
+            p.axes[0].values[2], 2.8,
+            "not 2.6 + 2 * 0.1 = 2.8000000000000003"
+        );
+        assert_eq!(p.axes[0].values.len(), 31);
     }
 
     #[test]

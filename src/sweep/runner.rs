@@ -134,7 +134,7 @@ pub trait Sink {
 
 /// Points per chunk for a pool of `threads`.
 pub fn chunk_size(threads: usize) -> u64 {
-    (threads as u64 * 16).max(32)
+    (threads as u64 * 64).max(64)
 }
 
 /// Runs the grid points in `range` on `pool`, writing each finished chunk to `sink`;
@@ -253,6 +253,6 @@ mod tests {
             .unwrap();
         let mut sizes = Sizes(Vec::new());
         run(&plan, 0..100, &Mock, &pool, &mut sizes, |_| ()).unwrap();
-        assert_eq!(sizes.0, vec![32, 32, 32, 4]);
+        assert_eq!(sizes.0, vec![64, 36]);
     }
 }

@@ -1,0 +1,37 @@
+//! Whole sweeps of Table-1-sized runs through the real runner and results writer: a small grid
+//! on 1 and 2 threads (the scaling), and the 41 × 41 L–d grid of Figure 14.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use tipoff::sweep::exec::{RunConfig, execute};
+use tipoff::sweep::{Engine, Plan};
+
+fn plan(n: u64) -> Plan {
+    let spec = format!(
+        r#"{{"name": "bench", "axes": {{"L": {{"from": 6, "to": 12, "count": {n}}}, "d": {{"from": 2.6, "to": 4.6, "count": {n}}}}}}}"#
+    );
+    Plan::from_str(&spec, "bench.json", 1_000_000).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let tmp = tempfile::tempdir().unwrap();
+    for (n, threads) in [(11, 1), (11, 2), (41, 2)] {
+        let plan = plan(n);
+        let cfg = RunConfig {
+            dir: tmp.path().join(format!("{n}-{threads}")),
+            threads,
+            resume: false,
+            progress: false,
+            shard: None,
+        };
+        c.bench_function(&format!("sweep/{n}x{n}/threads={threads}"), |b| {
+            b.iter(|| execute(&plan, &cfg, &Engine).unwrap())
+        });
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots().sample_size(10).measurement_time(std::time::Duration::from_secs(5));
+    targets = bench
+}
+criterion_main!(benches);
