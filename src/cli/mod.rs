@@ -1,6 +1,7 @@
 //! The command line: clap definitions and one module per command. Each command reads as a short
 //! pipeline from parsed flags to library calls; anyhow lives here and nowhere else.
 
+mod cluster;
 mod optimum;
 mod plot;
 mod simulate;
@@ -29,6 +30,10 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Rank a sweep's designs, best d for each L, and refine between grid points.
     Optimum(optimum::OptimumArgs),
+    /// Join the shards of a sweep (DIR/shard-K-of-N/) into DIR/results.csv.
+    Merge(cluster::MergeArgs),
+    /// Write (and with --submit, submit) Slurm job-array scripts for a sweep.
+    Slurm(cluster::SlurmArgs),
 }
 
 /// Parses the arguments, runs the command and returns the process exit code.
@@ -40,5 +45,7 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Plan(args) => sweep::run_plan(args),
         Command::Plot(args) => plot::run(args),
         Command::Optimum(args) => optimum::run(args),
+        Command::Merge(args) => cluster::run_merge(args),
+        Command::Slurm(args) => cluster::run_slurm(args),
     }
 }

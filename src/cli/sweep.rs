@@ -23,6 +23,9 @@ pub struct SweepArgs {
     /// Refuse grids with more points than this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS)]
     max_points: u64,
+    /// Run only shard K of N of the grid, into DIR/shard-K-of-N/ (see `tipoff merge`).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
 }
 
 #[derive(Debug, clap::Args)]
@@ -32,6 +35,12 @@ pub struct PlanArgs {
     /// Threads the estimate assumes (default: all cores).
     #[arg(long, value_name = "N")]
     threads: Option<usize>,
+    /// Wall time one Slurm array task may take: prints how many tasks the sweep needs.
+    #[arg(long, value_name = "HH:MM:SS")]
+    target_time: Option<String>,
+    /// CPUs per array task the task count assumes.
+    #[arg(long, default_value_t = 1, value_name = "C")]
+    cpus_per_task: u32,
     /// Refuse grids with more points than this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS)]
     max_points: u64,
@@ -58,11 +67,21 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         threads: threads(args.threads)?,
         resume: args.resume,
         progress: !args.quiet,
-        shard: None,
+        shard: args
+            .shard
+            .as_deref()
+            .map(crate::sweep::exec::parse_shard)
+            .transpose()
+            .map_err(anyhow::Error::msg)?,
     };
     let outcome = execute(&plan, &cfg, &Engine)?;
-    let table = crate::sweep::table::ResultsTable::read(&cfg.dir)?;
-    let charts = crate::chart::figures::draw_sweep(&table, "max_pitch_rate")?;
+    // A shard is part of a grid: its charts are drawn by `tipoff merge`.
+    let charts = if cfg.shard.is_none() {
+        let table = crate::sweep::table::ResultsTable::read(&cfg.dir)?;
+        crate::chart::figures::draw_sweep(&table, "max_pitch_rate")?
+    } else {
+        Vec::new()
+    };
     let print_charts = || {
         charts
             .iter()
@@ -140,6 +159,21 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
         per_point * 1e3,
         samples.len()
     );
+    if let Some(target) = &args.target_time {
+        let secs = crate::sweep::slurm::parse_duration(target)
+            .map_err(|e| anyhow::anyhow!("--target-time {e}"))?;
+        let cpus = args.cpus_per_task.max(1) as f64;
+        let tasks = (per_point * plan.points as f64 / (secs * cpus))
+            .ceil()
+            .max(1.0) as u64;
+        println!(
+            "for {target} per task with {} CPUs each: {tasks} Slurm array task{} (tipoff slurm {} --array {tasks} --cpus-per-task {})",
+            args.cpus_per_task,
+            if tasks == 1 { "" } else { "s" },
+            args.spec.display(),
+            args.cpus_per_task
+        );
+    }
     Ok(0)
 }
 

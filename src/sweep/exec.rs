@@ -117,10 +117,69 @@ pub fn execute<E: Evaluator>(
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     save("complete", &writer.tally, wall, computed)?;
+    // One line per finished run: what a resume kept and what it computed.
+    let log = dir.join("runs.log");
+    let line = serde_json::json!({"part": part, "kept": kept, "computed": computed, "threads": cfg.threads, "wall_time_s": wall});
+    let mut f = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&log)
+        .map_err(|source| StoreError::Io {
+            path: log.display().to_string(),
+            source,
+        })?;
+    std::io::Write::write_all(&mut f, format!("{line}\n").as_bytes()).map_err(|source| {
+        StoreError::Io {
+            path: log.display().to_string(),
+            source,
+        }
+    })?;
     Ok(Outcome {
         tally: writer.tally.clone(),
         computed,
         wall_time_s: wall,
         results: path,
     })
+}
+
+/// Parses `K/N` (0 ≤ K < N).
+pub fn parse_shard(text: &str) -> Result<(u64, u64), String> {
+    let bad = || format!("--shard {text}: expected K/N with 0 <= K < N, e.g. --shard 0/4");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (u64, u64) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_partition_the_grid_in_order() {
+        for (points, n) in [(10, 3), (7, 7), (3, 5), (1_000_003, 16)] {
+            let ranges: Vec<_> = (0..n).map(|k| shard_range(points, k, n)).collect();
+            assert_eq!(ranges[0].start, 0);
+            assert_eq!(ranges[n as usize - 1].end, points);
+            assert!(ranges.windows(2).all(|w| w[0].end == w[1].start));
+            let sizes: Vec<u64> = ranges.iter().map(|r| r.end - r.start).collect();
+            assert!(
+                sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1,
+                "{sizes:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn shard_syntax() {
+        assert_eq!(parse_shard("2/4"), Ok((2, 4)));
+        for bad in ["4/4", "1", "a/3", "1/0", "-1/3"] {
+            assert!(parse_shard(bad).is_err(), "{bad}");
+        }
+    }
 }

@@ -3,8 +3,10 @@
 //! knows nothing of the physics beyond calling the engine through [`runner::Evaluator`].
 
 pub mod exec;
+pub mod merge;
 pub mod plan;
 pub mod runner;
+pub mod slurm;
 pub mod spec;
 pub mod store;
 pub mod table;

@@ -4,7 +4,7 @@
 
 use super::spec::{AxisSpec, GuidewayChoice, SpecFile};
 use crate::model::{Conventions, PARAM_NAMES, Params, suggest};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
 
@@ -24,7 +24,7 @@ pub struct SpecError {
 }
 
 /// One swept parameter and its values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
     /// Parameter name.
     pub name: String,
@@ -32,8 +32,8 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
-/// A validated sweep.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// A validated sweep (it round-trips through sweep.json, which is how a merge rebuilds it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
     /// Sweep name (safe as a directory name).
     pub name: String,
