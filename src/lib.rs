@@ -29,10 +29,10 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum SimError {
     /// The inputs do not describe a launch the model can run.
-    #[error("invalid parameters: {0}")]
+    #[error(transparent)]
     Invalid(#[from] ParamError),
     /// The solution went wrong while running.
-    #[error("simulation failed: {0}")]
+    #[error(transparent)]
     Failed(#[from] SolveError),
 }
 

@@ -359,7 +359,7 @@ fn spec_errors_name_file_path_and_fix() {
         ),
         (
             r#"{"name": "x", "axes": {"L": {"from": 6, "to": 9, "count": 3000}, "d": {"from": 2.6, "to": 4.6, "count": 4000}}}"#,
-            "more than the limit 10000000; use fewer values or raise the limit with --max-points",
+            "larger than the limit of 10000000 points (at most 3333 here); use fewer values or raise the limit with --max-points",
         ),
     ];
     for (i, (text, needle)) in cases.iter().enumerate() {
@@ -379,7 +379,7 @@ fn spec_errors_name_file_path_and_fix() {
     }
     let spec = write_spec(tmp.path(), "cap.json", GRID);
     let res = sweep(&spec, &tmp.path().join("cap"), &["--max-points", "5"]);
-    assert!(String::from_utf8_lossy(&res.stderr).contains("more than the limit 5"));
+    assert!(String::from_utf8_lossy(&res.stderr).contains("larger than the limit of 5 points"));
 }
 
 #[test]

@@ -79,6 +79,9 @@ pub const PARAM_NAMES: [&str; 15] = [
 
 /// Most modes a run may use; more is refused up front rather than run for hours.
 pub const MAX_MODES: usize = 2000;
+/// Why the mode limit is where it is, and how to move it.
+const MODES_LIMIT: &str = "(the limit tipoff::model::MAX_MODES: Table 1 converges by N = 20; raise the constant and rebuild for more)";
+
 /// Most time steps a run may take.
 pub const MAX_STEPS: f64 = 1e8;
 
@@ -137,7 +140,10 @@ pub enum ParamError {
         length: f64,
     },
     /// The run would take absurdly many steps.
-    #[error("dt = {dt} s would take about {steps:.3e} steps (limit {limit:.0e}); use a larger dt")]
+    #[error(
+        "dt = {dt} s would take about {steps:.3e} steps, more than the limit of {limit:.0e} \
+         (tipoff::model::MAX_STEPS; raise it and rebuild); use a larger dt"
+    )]
     TooManySteps {
         /// dt.
         dt: f64,
@@ -167,18 +173,20 @@ impl Params {
             "g" => self.g = value,
             "dt" => self.dt = value,
             "N" => {
-                if !(value.is_finite() && value >= 1.0 && value.fract() == 0.0) {
+                if !(value.is_finite()
+                    && value >= 1.0
+                    && value.fract() == 0.0
+                    && value <= MAX_MODES as f64)
+                {
                     return Err(ParamError::OutOfRange {
                         name: "N",
                         value,
-                        expected: format!("a whole number of modes from 1 to {MAX_MODES}"),
+                        expected: format!(
+                            "a whole number of modes from 1 to {MAX_MODES} {MODES_LIMIT}"
+                        ),
                     });
                 }
-                self.n = if value > MAX_MODES as f64 {
-                    MAX_MODES + 1
-                } else {
-                    value as usize
-                };
+                self.n = value as usize;
             }
             _ => {
                 return Err(ParamError::UnknownName {
@@ -256,7 +264,7 @@ impl Params {
             return Err(ParamError::OutOfRange {
                 name: "N",
                 value: self.n as f64,
-                expected: format!("a whole number of modes from 1 to {MAX_MODES}"),
+                expected: format!("a whole number of modes from 1 to {MAX_MODES} {MODES_LIMIT}"),
             });
         }
         if self.zeta_r + self.d >= self.l {

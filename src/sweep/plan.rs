@@ -130,8 +130,12 @@ impl Plan {
                     "`d1` cannot be swept when `cg_fraction` sets it; drop one".into(),
                 ));
             }
-            let values =
-                axis_values(a, name).map_err(|(field, m)| err(format!("{here}{field}"), m))?;
+            // The most values this axis may have before the grid passes the cap: refused before
+            // anything is allocated.
+            let so_far: u64 = axes.iter().map(|a: &Axis| a.values.len() as u64).product();
+            let limit = (max_points / so_far.max(1)).min(MAX_AXIS_VALUES);
+            let values = axis_values(a, name, limit, max_points)
+                .map_err(|(field, m)| err(format!("{here}{field}"), m))?;
             axes.push(Axis {
                 name: name.clone(),
                 values,
@@ -161,7 +165,7 @@ impl Plan {
                 return Err(err(
                     "$.axes".into(),
                     format!(
-                        "the grid has {total:.3e} points, more than the limit {max_points}; use fewer values or raise the limit with --max-points"
+                        "the grid has {total:.3e} points, larger than the limit of {max_points} points; use fewer values or raise the limit with --max-points"
                     ),
                 ));
             }
@@ -231,7 +235,21 @@ impl Plan {
 /// Most values one axis may have.
 const MAX_AXIS_VALUES: u64 = 10_000_000;
 
-fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
+fn axis_values(
+    a: &AxisSpec,
+    name: &str,
+    limit: u64,
+    max_points: u64,
+) -> Result<Vec<f64>, (String, String)> {
+    let too_many = |field: &str, n: f64| {
+        (
+            format!(".{field}"),
+            format!(
+                "{n:.3e} values make the grid larger than the limit of {max_points} points \
+                 (at most {limit} here); use fewer values or raise the limit with --max-points"
+            ),
+        )
+    };
     let finite = |field: &str, v: f64| {
         if v.is_finite() {
             Ok(v)
@@ -250,6 +268,9 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
             },
             Some(values),
         ) => {
+            if values.len() as u64 > limit {
+                return Err(too_many("values", values.len() as f64));
+            }
             if values.is_empty() {
                 return Err((".values".into(), "empty: give at least one value".into()));
             }
@@ -272,11 +293,8 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
             if *count < 1 {
                 return Err((".count".into(), format!("{count}: expected a count >= 1")));
             }
-            if *count > MAX_AXIS_VALUES {
-                return Err((
-                    ".count".into(),
-                    format!("{count} values is more than {MAX_AXIS_VALUES} on one axis"),
-                ));
+            if *count > limit {
+                return Err(too_many("count", *count as f64));
             }
             if *count == 1 {
                 if from != to {
@@ -324,14 +342,8 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
                 ));
             }
             let spans = (to - from) / step;
-            if spans + 1.0 > MAX_AXIS_VALUES as f64 {
-                return Err((
-                    ".step".into(),
-                    format!(
-                        "{:.3e} values is more than {MAX_AXIS_VALUES} on one axis",
-                        spans + 1.0
-                    ),
-                ));
+            if !(spans + 1.0 <= limit as f64) {
+                return Err(too_many("step", spans + 1.0));
             }
             let n = spans.round();
             if (spans - n).abs() > 1e-9 * spans.max(1.0) {
@@ -366,8 +378,24 @@ fn axis_values(a: &AxisSpec, name: &str) -> Result<Vec<f64>, (String, String)> {
             ));
         }
     };
-    if name == "N" && values.iter().any(|v| v.fract() != 0.0 || *v < 1.0) {
-        return Err((String::new(), "N takes whole numbers of modes >= 1".into()));
+    if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
+        return Err((
+            String::new(),
+            format!("the range produces {bad}: keep from, to and step within ±1e300"),
+        ));
+    }
+    if name == "N"
+        && values
+            .iter()
+            .any(|v| v.fract() != 0.0 || *v < 1.0 || *v > crate::model::MAX_MODES as f64)
+    {
+        return Err((
+            String::new(),
+            format!(
+                "N takes whole numbers of modes from 1 to {}",
+                crate::model::MAX_MODES
+            ),
+        ));
     }
     let mut sorted = values.clone();
     sorted.sort_by(f64::total_cmp);
