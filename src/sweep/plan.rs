@@ -342,7 +342,7 @@ fn axis_values(
                 ));
             }
             let spans = (to - from) / step;
-            if !(spans + 1.0 <= limit as f64) {
+            if spans.is_nan() || spans + 1.0 > limit as f64 {
                 return Err(too_many("step", spans + 1.0));
             }
             let n = spans.round();
