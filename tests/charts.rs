@@ -362,3 +362,45 @@ fn simulate_plot_draws_time_histories() {
         assert!(dir.join(f).exists(), "{f}");
     }
 }
+
+#[test]
+fn reproduce_regenerates_the_shipped_results() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("results");
+    tipoff()
+        .args([
+            "reproduce",
+            "--sweeps",
+            repo.join("sweeps").to_str().unwrap(),
+            "--results",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    for file in [
+        "fig14-L-d/results.csv",
+        "fig14-L-d/optimum.json",
+        "fig13-d/results.csv",
+        "table1/results.csv",
+        "table1-history/history-elastic.csv",
+        "table1-history/history-rigid.csv",
+        "table1-history/summary.json",
+    ] {
+        let (got, want) = (
+            std::fs::read(out.join(file)).unwrap(),
+            std::fs::read(repo.join("results").join(file)).unwrap(),
+        );
+        assert!(
+            got == want,
+            "results/{file} differs from a fresh `tipoff reproduce`"
+        );
+    }
+    for chart in [
+        "fig14-L-d/max_pitch_rate-contour",
+        "fig13-d/max_pitch_rate-vs-d",
+        "table1-history/time-history",
+    ] {
+        check_chart(&out.join(chart));
+    }
+}

@@ -4,6 +4,7 @@
 mod cluster;
 mod optimum;
 mod plot;
+mod reproduce;
 mod simulate;
 mod sweep;
 
@@ -20,6 +21,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The main job: regenerate results/ (Figures 13-14 sweeps, Table 1, optimum, time histories).
+    Reproduce(reproduce::ReproduceArgs),
     /// Run one simulation and print its summary.
     Simulate(simulate::Args),
     /// Run a sweep spec: every grid point, in parallel, into a results directory.
@@ -40,6 +43,7 @@ enum Command {
 pub fn run() -> anyhow::Result<i32> {
     let cli = Cli::parse();
     match cli.command {
+        Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run_sweep(args),
         Command::Plan(args) => sweep::run_plan(args),

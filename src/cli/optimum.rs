@@ -8,22 +8,22 @@ use std::path::PathBuf;
 #[derive(Debug, clap::Args)]
 pub struct OptimumArgs {
     /// A sweep results directory.
-    dir: PathBuf,
+    pub(super) dir: PathBuf,
     /// The metric to minimize.
     #[arg(long, default_value = "max_pitch_rate", value_name = "M")]
-    metric: String,
+    pub(super) metric: String,
     /// A constraint NAME OP NUMBER on a parameter or metric, e.g. L<=10 (repeatable).
     #[arg(long = "where", value_name = "EXPR")]
-    constraints: Vec<String>,
+    pub(super) constraints: Vec<String>,
     /// How many of the best points to list.
     #[arg(long, default_value_t = 10, value_name = "K")]
-    top: usize,
+    pub(super) top: usize,
     /// Improve on the grid by re-simulating between the best grid points.
     #[arg(long)]
-    refine: bool,
+    pub(super) refine: bool,
     /// Print the result as JSON.
     #[arg(long)]
-    json: bool,
+    pub(super) json: bool,
 }
 
 pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {

@@ -10,33 +10,33 @@ use std::path::PathBuf;
 pub struct Args {
     /// JSON object of parameter values, e.g. {"L": 10, "d": 3.2}.
     #[arg(long, value_name = "FILE.json")]
-    spec: Option<PathBuf>,
+    pub(super) spec: Option<PathBuf>,
     /// Override one parameter (repeatable): EI, rho_A, xi, L, theta_E, m, J, d, d1, zeta_R,
     /// t_b, P_max, g, dt, N.
     #[arg(long = "set", value_name = "NAME=VALUE")]
-    set: Vec<String>,
+    pub(super) set: Vec<String>,
     /// Rigid guideway (Y ≡ 0), the Yao & Zhang comparison model.
     #[arg(long)]
-    rigid: bool,
+    pub(super) rigid: bool,
     /// Which reading of the paper to follow.
     #[arg(long, default_value = "paper", value_name = "paper|consistent")]
-    conventions: Conventions,
+    pub(super) conventions: Conventions,
     /// Constant speed V (m/s) from t = 0 instead of the thrust curve.
     #[arg(long, value_name = "V")]
-    speed: Option<f64>,
+    pub(super) speed: Option<f64>,
     /// Print exactly one JSON object with the summary on stdout.
     #[arg(long)]
-    json: bool,
+    pub(super) json: bool,
     /// Write the time history as CSV.
     #[arg(long, value_name = "FILE.csv")]
-    out: Option<PathBuf>,
+    pub(super) out: Option<PathBuf>,
     /// Draw the time histories (this run and the other guideway overlaid) into DIR, with their
     /// CSV files and summaries.
     #[arg(long, value_name = "DIR")]
-    plot: Option<PathBuf>,
+    pub(super) plot: Option<PathBuf>,
     /// Write every K-th row of time histories (the first, last and t_F rows always).
     #[arg(long, value_name = "K", default_value_t = 1)]
-    stride: usize,
+    pub(super) stride: usize,
 }
 
 pub fn run(args: Args) -> anyhow::Result<i32> {

@@ -7,25 +7,25 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, clap::Args)]
 pub struct SweepArgs {
     /// The sweep spec (JSON), e.g. sweeps/fig14-L-d.json.
-    spec: PathBuf,
+    pub(super) spec: PathBuf,
     /// Results directory (default: results/<name>/).
     #[arg(long, value_name = "DIR")]
-    out: Option<PathBuf>,
+    pub(super) out: Option<PathBuf>,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "N")]
-    threads: Option<usize>,
+    pub(super) threads: Option<usize>,
     /// Keep the rows already in DIR and run only the missing points.
     #[arg(long)]
-    resume: bool,
+    pub(super) resume: bool,
     /// No progress bar and no summary.
     #[arg(long)]
-    quiet: bool,
+    pub(super) quiet: bool,
     /// Refuse grids with more points than this.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_POINTS)]
-    max_points: u64,
+    pub(super) max_points: u64,
     /// Run only shard K of N of the grid, into DIR/shard-K-of-N/ (see `tipoff merge`).
     #[arg(long, value_name = "K/N")]
-    shard: Option<String>,
+    pub(super) shard: Option<String>,
 }
 
 #[derive(Debug, clap::Args)]

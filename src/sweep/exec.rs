@@ -74,6 +74,10 @@ pub fn execute<E: Evaluator>(
         })?;
     let (mut writer, kept) =
         ResultsWriter::open(&dir, "results.csv", plan, range.clone(), cfg.resume)?;
+    if !cfg.resume {
+        // A fresh start: the history of earlier runs no longer describes these rows.
+        let _ = std::fs::remove_file(dir.join("runs.log"));
+    }
     let save = |status, tally: &Tally, wall: f64, computed: u64| {
         let meta = SweepMeta {
             tool: "tipoff",

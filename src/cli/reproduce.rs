@@ -1,0 +1,61 @@
+//! `tipoff reproduce`: the main job. Regenerates everything shipped in results/: the Figure 14
+//! and Figure 13 sweeps with their charts, the Table 1 point on both guideways, the Figure 14
+//! optimum, and the Table 1 time histories.
+
+use super::{optimum, simulate, sweep};
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct ReproduceArgs {
+    /// Where the sweep specs are.
+    #[arg(long, default_value = "sweeps", value_name = "DIR")]
+    sweeps: PathBuf,
+    /// Where results go.
+    #[arg(long, default_value = "results", value_name = "DIR")]
+    results: PathBuf,
+}
+
+pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
+    let mut code = 0;
+    for name in ["fig14-L-d", "fig13-d", "table1"] {
+        let spec = args.sweeps.join(format!("{name}.json"));
+        anyhow::ensure!(
+            spec.exists(),
+            "{} is missing: run from the repository root, or give --sweeps DIR",
+            spec.display()
+        );
+        eprintln!("== sweep {}", spec.display());
+        code = code.max(sweep::run_sweep(sweep::SweepArgs {
+            spec,
+            out: Some(args.results.join(name)),
+            threads: None,
+            resume: false,
+            quiet: false,
+            max_points: crate::sweep::DEFAULT_MAX_POINTS,
+            shard: None,
+        })?);
+    }
+    eprintln!("== optimum of {}", args.results.join("fig14-L-d").display());
+    optimum::run(optimum::OptimumArgs {
+        dir: args.results.join("fig14-L-d"),
+        metric: "max_pitch_rate".into(),
+        constraints: Vec::new(),
+        top: 5,
+        refine: true,
+        json: false,
+    })?;
+    let history: PathBuf = args.results.join("table1-history");
+    eprintln!("== Table 1 time histories in {}", history.display());
+    simulate::run(simulate::Args {
+        spec: None,
+        set: Vec::new(),
+        rigid: false,
+        conventions: Default::default(),
+        speed: None,
+        json: false,
+        out: None,
+        plot: Some(history),
+        stride: 10,
+    })?;
+    Ok(code)
+}
