@@ -94,10 +94,13 @@ pub struct RunEnd {
 /// walks a handful of arrays.
 #[derive(Debug, Clone, Copy, Default)]
 struct Work {
-    yt: Lanes,
-    vt: Lanes,
-    rd: Lanes,
+    /// D⁻¹ r of the current step.
+    dr: Lanes,
+    /// Per phase: D⁻¹, and the damping and inertia coefficients of r folded with the
+    /// predictors (r = Q − ω² Y − e_v Ẏ − e_a Ÿ).
     dinv: Lanes,
+    e_v: Lanes,
+    e_a: Lanes,
     /// 2ξω_i.
     damp: Lanes,
     /// ω_i².
@@ -193,7 +196,8 @@ impl Stepper {
         }
     }
 
-    /// Prepares the diagonal of the effective matrix for steps of length h.
+    /// Prepares the per-phase coefficients for steps of length h: the diagonal of the effective
+    /// matrix, and the predictors folded into the right-hand side.
     pub fn set_step(&mut self, h: f64) {
         let Alpha {
             am,
@@ -201,9 +205,18 @@ impl Stepper {
             gamma,
             beta,
         } = self.alpha;
+        let (hv, ha, hb) = (
+            (1.0 - af) * h,
+            (1.0 - af) * h * h * (0.5 - beta),
+            (1.0 - af) * h * (1.0 - gamma),
+        );
         for w in &mut self.work {
             let d = (1.0 - am) + (1.0 - af) * (h * gamma * w.damp + h * h * beta * w.stiff);
             w.dinv = Lanes::ONE / d;
+            // y_α = Y + hv Ẏ + ha Ÿ and v_α = Ẏ + hb Ÿ, so
+            // −C_d v_α − K_d y_α − α_m Ÿ = −ω² Y − (c + ω² hv) Ẏ − (α_m + c hb + ω² ha) Ÿ.
+            w.e_v = w.damp + w.stiff * hv;
+            w.e_a = am + w.damp * hb + w.stiff * ha;
         }
     }
 
@@ -212,8 +225,11 @@ impl Stepper {
     /// the new state's projections onto `probe`, the shapes under the shoes at t + h, computed
     /// in the same pass as the update.
     ///
-    /// Every loop runs over groups of [`LANES`] modes as SIMD vectors with one accumulator per
-    /// lane; the summation order is fixed, so results do not depend on the CPU.
+    /// Two passes over the modes: the first forms D⁻¹r and every sum the rank-two solve needs
+    /// (the capacitance matrix Wᵀ D⁻¹ U does not depend on the state, so it is summed at once),
+    /// the second updates the state. Each pass runs on groups of [`LANES`] modes as SIMD vectors
+    /// with one accumulator per lane; the summation order is fixed, so results do not depend on
+    /// the CPU.
     #[inline]
     pub fn step(
         &mut self,
@@ -237,20 +253,22 @@ impl Stepper {
         );
         let o = &self.ops;
         let (hg, hhb) = (h * gamma, h * h * beta);
-        let (cor, cen, slo) = (
-            Lanes::splat(o.coriolis),
-            Lanes::splat(o.centripetal),
-            Lanes::splat(o.slope),
+        let splat = Lanes::splat;
+        let (cor, cen, slo) = (splat(o.coriolis), splat(o.centripetal), splat(o.slope));
+        let (l0, l1) = (splat(o.load[0]), splat(o.load[1]));
+        let (hv, ha, hb) = (
+            splat((1.0 - af) * h),
+            splat((1.0 - af) * h * h * (0.5 - beta)),
+            splat((1.0 - af) * h * (1.0 - gamma)),
         );
-        let (l0, l1) = (Lanes::splat(o.load[0]), Lanes::splat(o.load[1]));
-        let (cy, ca, cv) = (
-            Lanes::splat(h),
-            Lanes::splat(h * h * (0.5 - beta)),
-            Lanes::splat(h * (1.0 - gamma)),
-        );
-        let (one_af, af_, am_) = (Lanes::splat(1.0 - af), Lanes::splat(af), Lanes::splat(am));
-        // Predictors, and the coupled part of the right-hand side: p = Uᵀ(α_m a) + Vᵀ v_α + Gᵀ y_α.
-        let mut p = [Lanes::ZERO; 2];
+        let am_ = splat(am);
+        // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
+        let wb = splat((1.0 - af) * (hg * o.coriolis + hhb * o.slope));
+        let wk = splat((1.0 - af) * hhb * o.centripetal);
+        let one_am = splat(1.0 - am);
+        // p = Uᵀ(α_m Ÿ) + Vᵀ v_α + Gᵀ y_α, q' = Wᵀ D⁻¹ r₀ and P = Wᵀ D⁻¹ U, where r₀ is the
+        // right-hand side before its coupled part −U B p.
+        let mut acc = [Lanes::ZERO; 8];
         for ((m, sh), w) in self
             .state
             .groups
@@ -258,51 +276,43 @@ impl Stepper {
             .zip(&o.shapes.groups)
             .zip(&mut self.work)
         {
-            let yt = m.y + cy * m.v + ca * m.a;
-            let vt = m.v + cv * m.a;
-            w.yt = yt;
-            w.vt = vt;
-            let ya = one_af * yt + af_ * m.y;
-            let va = one_af * vt + af_ * m.v;
-            let ama = am_ * m.a;
+            let ya = m.y + hv * m.v + ha * m.a;
+            let va = m.v + hb * m.a;
             let slope_part = cor * va + slo * ya;
-            let flat = ama - cen * w.k2 * ya;
-            p[0] += sh.s[0] * flat + sh.kc[0] * slope_part;
-            p[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
-            w.rd = l0 * sh.s[0] + l1 * sh.s[1] - ama - w.damp * va - w.stiff * ya;
-        }
-        let bp = mat_vec(&o.b, p.map(lane_sum));
-        let (bp0, bp1) = (Lanes::splat(bp[0]), Lanes::splat(bp[1]));
-        // D⁻¹ r, and the 2×2 capacitance system Wᵀ D⁻¹ U of the rank-two update, with
-        // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
-        let wb = Lanes::splat((1.0 - af) * (hg * o.coriolis + hhb * o.slope));
-        let wk = Lanes::splat((1.0 - af) * hhb * o.centripetal);
-        let one_am = Lanes::splat(1.0 - am);
-        let mut acc = [Lanes::ZERO; 6];
-        for (sh, w) in o.shapes.groups.iter().zip(&mut self.work) {
-            let r = (w.rd - (sh.s[0] * bp0 + sh.s[1] * bp1)) * w.dinv;
-            w.rd = r;
+            let flat = am_ * m.a - cen * w.k2 * ya;
+            acc[0] += sh.s[0] * flat + sh.kc[0] * slope_part;
+            acc[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
+            let r0 = l0 * sh.s[0] + l1 * sh.s[1] - w.stiff * m.y - w.e_v * m.v - w.e_a * m.a;
+            let dr = w.dinv * r0;
+            w.dr = dr;
             let wa = one_am - wk * w.k2;
             let w0 = wa * sh.s[0] + wb * sh.kc[0];
             let w1 = wa * sh.s[1] + wb * sh.kc[1];
             let (ds0, ds1) = (w.dinv * sh.s[0], w.dinv * sh.s[1]);
-            acc[0] += w0 * r;
-            acc[1] += w1 * r;
-            acc[2] += w0 * ds0;
-            acc[3] += w0 * ds1;
-            acc[4] += w1 * ds0;
-            acc[5] += w1 * ds1;
+            acc[2] += w0 * dr;
+            acc[3] += w1 * dr;
+            acc[4] += w0 * ds0;
+            acc[5] += w0 * ds1;
+            acc[6] += w1 * ds0;
+            acc[7] += w1 * ds1;
         }
-        let [q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
-        let bz = mat_vec(
-            &o.b,
-            solve_capacitance([[p00, p01], [p10, p11]], o.b, [q0, q1]),
-        );
-        let (bz0, bz1, hg, hhb) = (
-            Lanes::splat(bz[0]),
-            Lanes::splat(bz[1]),
-            Lanes::splat(hg),
-            Lanes::splat(hhb),
+        let [p0, p1, q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
+        let pm = [[p00, p01], [p10, p11]];
+        let bp = mat_vec(&o.b, [p0, p1]);
+        // q = Wᵀ D⁻¹ (r₀ − U B p) = q' − P (B p).
+        let q = [
+            q0 - (p00 * bp[0] + p01 * bp[1]),
+            q1 - (p10 * bp[0] + p11 * bp[1]),
+        ];
+        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, q));
+        // Ÿ = D⁻¹ (r₀ − U (B p + B z)).
+        let (c0, c1) = (splat(bp[0] + bz[0]), splat(bp[1] + bz[1]));
+        let (h_, a_, b_, hg, hhb) = (
+            splat(h),
+            splat(h * h * (0.5 - beta)),
+            splat(h * (1.0 - gamma)),
+            splat(hg),
+            splat(hhb),
         );
         let mut proj = ProjectionSums::default();
         let groups = self
@@ -312,10 +322,10 @@ impl Stepper {
             .zip(&o.shapes.groups)
             .zip(&self.work);
         for (((m, sh), w), pr) in groups.zip(&probe.groups) {
-            let x = w.rd - w.dinv * (sh.s[0] * bz0 + sh.s[1] * bz1);
+            let x = w.dr - w.dinv * (sh.s[0] * c0 + sh.s[1] * c1);
+            m.y = m.y + h_ * m.v + a_ * m.a + hhb * x;
+            m.v = m.v + b_ * m.a + hg * x;
             m.a = x;
-            m.y = w.yt + hhb * x;
-            m.v = w.vt + hg * x;
             project_group(&mut proj, m, pr, w.k2);
         }
         finish_projections(proj)
