@@ -1,5 +1,5 @@
-//! Whole sweeps of Table-1-sized runs through the real runner and results writer: a small grid
-//! on 1 and 2 threads (the scaling), and the 41 × 41 L–d grid of Figure 14.
+//! Whole sweeps of Table-1-sized runs through the real runner and results writer: the 41 × 41
+//! L–d grid of Figure 14 on 1 and on 2 threads (the time, and how it scales with cores).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tipoff::sweep::exec::{RunConfig, execute};
@@ -14,7 +14,7 @@ fn plan(n: u64) -> Plan {
 
 fn bench(c: &mut Criterion) {
     let tmp = tempfile::tempdir().unwrap();
-    for (n, threads) in [(11, 1), (11, 2), (41, 2)] {
+    for (n, threads) in [(41, 1), (41, 2)] {
         let plan = plan(n);
         let cfg = RunConfig {
             dir: tmp.path().join(format!("{n}-{threads}")),
