@@ -106,12 +106,12 @@ impl Modes {
         if delta.is_nan() || delta.abs() >= 0.05 {
             return self.shapes_pair(x, offset, out);
         }
+        // Horner forms of the Taylor series, with the reciprocals as constants (no divisions).
+        const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
+        const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
         let d2 = delta * delta;
-        let sd =
-            delta * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0 * (1.0 - d2 / 72.0))));
-        let cd = 1.0
-            - d2 / 2.0
-                * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0 * (1.0 - d2 / 90.0))));
+        let sd = delta * (1.0 - d2 * S[0] * (1.0 - d2 * S[1] * (1.0 - d2 * S[2] * (1.0 - d2 * S[3]))));
+        let cd = 1.0 - d2 * C[0] * (1.0 - d2 * C[1] * (1.0 - d2 * C[2] * (1.0 - d2 * C[3] * (1.0 - d2 * C[4]))));
         let (s0, c0) = near.sc;
         self.shapes_pair_at(x, (s0 * cd + c0 * sd, c0 * cd - s0 * sd), offset, out);
     }
