@@ -218,13 +218,7 @@ impl Figure for ContourFigure {
         DB::ErrorType: 'static,
     {
         let (w, h) = root.dim_in_pixel();
-        let (header, body) = root.split_vertically(70);
-        header.draw(&Text::new(
-            self.title.clone(),
-            (20, 10),
-            (FONT, 24).into_font().style(FontStyle::Bold),
-        ))?;
-        header.draw(&Text::new(self.subtitle.clone(), (20, 44), (FONT, 13)))?;
+        let body = super::draw_header(root, &self.title, &self.subtitle)?;
         let (plots, bar) = body.split_horizontally(w - 150);
         let (levels, lo, hi) = self.levels();
         let cols = self.columns.max(1);

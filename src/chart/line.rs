@@ -36,13 +36,7 @@ impl Figure for LineFigure {
     where
         DB::ErrorType: 'static,
     {
-        let (header, body) = root.split_vertically(70);
-        header.draw(&Text::new(
-            self.title.clone(),
-            (20, 10),
-            (FONT, 24).into_font().style(FontStyle::Bold),
-        ))?;
-        header.draw(&Text::new(self.subtitle.clone(), (20, 44), (FONT, 13)))?;
+        let body = super::draw_header(root, &self.title, &self.subtitle)?;
         let pts = || self.series.iter().flat_map(|s| s.points.iter());
         let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.0), b.max(p.0))

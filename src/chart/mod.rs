@@ -88,6 +88,25 @@ pub fn save(fig: &impl Figure, stem: &Path) -> Result<[PathBuf; 2], ChartError> 
     Ok([png, svg])
 }
 
+/// Draws the title and subtitle lines across the top of `root`; returns the area below them.
+pub fn draw_header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    subtitle: &str,
+) -> Result<DrawingArea<DB, Shift>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (header, body) = root.split_vertically(70);
+    header.draw(&Text::new(
+        title.to_string(),
+        (20, 10),
+        (FONT, 24).into_font().style(FontStyle::Bold),
+    ))?;
+    header.draw(&Text::new(subtitle.to_string(), (20, 44), (FONT, 13)))?;
+    Ok(body)
+}
+
 /// Draws a red cross at a data point with a label beside it on a white box (the optimum).
 pub fn draw_marker<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,

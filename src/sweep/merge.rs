@@ -4,7 +4,7 @@
 
 use super::exec::shard_range;
 use super::plan::Plan;
-use super::store::{ResultsWriter, StoreError, SweepMeta, recorded_fingerprint, write_meta};
+use super::store::{ResultsWriter, StoreError, SweepMeta, ensure_same_spec, write_meta};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -119,17 +119,7 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
         }
         wall += meta["wall_time_s"].as_f64().unwrap_or(0.0);
     }
-    if let Some((found, name)) = recorded_fingerprint(dir)?
-        && found != fingerprint
-    {
-        return Err(StoreError::OtherSpec {
-            dir: dir.display().to_string(),
-            name,
-            found,
-            expected: fingerprint,
-        }
-        .into());
-    }
+    ensure_same_spec(dir, &fingerprint)?;
     // Header once, then each shard's rows in order; written aside and renamed into place.
     let tmp = dir.join(".results.csv.tmp");
     let mut out = Vec::new();

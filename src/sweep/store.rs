@@ -173,6 +173,20 @@ pub fn write_meta(dir: &Path, meta: &SweepMeta) -> Result<(), StoreError> {
     std::fs::rename(&tmp, &path).map_err(io(&path))
 }
 
+/// Refuses a directory whose sweep.json records another spec's fingerprint: finished results
+/// of a different spec are never overwritten.
+pub fn ensure_same_spec(dir: &Path, fingerprint: &str) -> Result<(), StoreError> {
+    match recorded_fingerprint(dir)? {
+        Some((found, name)) if found != fingerprint => Err(StoreError::OtherSpec {
+            dir: dir.display().to_string(),
+            name,
+            found,
+            expected: fingerprint.to_string(),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// Reads the fingerprint and name recorded in DIR/sweep.json, if there is one.
 pub fn recorded_fingerprint(dir: &Path) -> Result<Option<(String, String)>, StoreError> {
     let path = dir.join("sweep.json");
@@ -202,17 +216,7 @@ impl ResultsWriter {
         resume: bool,
     ) -> Result<(Self, u64), StoreError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
-        let fingerprint = plan.fingerprint();
-        if let Some((found, name)) = recorded_fingerprint(dir)?
-            && found != fingerprint
-        {
-            return Err(StoreError::OtherSpec {
-                dir: dir.display().to_string(),
-                name,
-                found,
-                expected: fingerprint,
-            });
-        }
+        ensure_same_spec(dir, &plan.fingerprint())?;
         let path = dir.join(file);
         let head = csv_line(&header(plan));
         let mut tally = Tally::default();
