@@ -326,8 +326,14 @@ pub type ProjectionSums = [[Lanes; 6]; 2];
 
 /// Accumulates the projections of one group of modes onto one group of shapes, lane by lane.
 #[inline(always)]
-pub fn project_group(acc: &mut ProjectionSums, m: &ModalGroup, sh: &ShapeGroup, k2: Lanes) {
-    for (col, acc) in acc.iter_mut().enumerate() {
+pub fn project_group<const FRONT: bool>(
+    acc: &mut ProjectionSums,
+    m: &ModalGroup,
+    sh: &ShapeGroup,
+    k2: Lanes,
+) {
+    // Without a front shoe (tip-off) only the rear shoe's projections are formed.
+    for (col, acc) in acc.iter_mut().enumerate().take(if FRONT { 2 } else { 1 }) {
         let (s, kc) = (sh.s[col], sh.kc[col]);
         acc[0] += s * m.y;
         acc[1] += s * m.v;
@@ -362,7 +368,7 @@ impl Launch {
             .zip(&shapes.groups)
             .zip(&self.modes.k2_groups)
         {
-            project_group(&mut acc, m, sh, *k2);
+            project_group::<true>(&mut acc, m, sh, *k2);
         }
         finish_projections(acc)
     }

@@ -239,6 +239,27 @@ impl Stepper {
         h: f64,
         probe: &ShoeShapes,
     ) -> Projections {
+        // The tip-off phase has no front shoe, the paper convention no ζ̈ term: each gets a copy
+        // of the kernel with those terms compiled out (they are exact zeros, so the results are
+        // the same to the bit).
+        let slope = launch.options.conventions == crate::model::Conventions::Consistent;
+        match (phase, slope) {
+            (Phase::TwoShoe, false) => self.kernel::<true, false>(launch, phase, t, h, probe),
+            (Phase::TwoShoe, true) => self.kernel::<true, true>(launch, phase, t, h, probe),
+            (Phase::TipOff, false) => self.kernel::<false, false>(launch, phase, t, h, probe),
+            (Phase::TipOff, true) => self.kernel::<false, true>(launch, phase, t, h, probe),
+        }
+    }
+
+    #[inline(always)]
+    fn kernel<const FRONT: bool, const SLOPE: bool>(
+        &mut self,
+        launch: &Launch,
+        phase: Phase,
+        t: f64,
+        h: f64,
+        probe: &ShoeShapes,
+    ) -> Projections {
         let Alpha {
             am,
             af,
@@ -263,7 +284,14 @@ impl Stepper {
         );
         let am_ = splat(am);
         // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
-        let wb = splat((1.0 - af) * (hg * o.coriolis + hhb * o.slope));
+        let wb = splat(
+            (1.0 - af)
+                * if SLOPE {
+                    hg * o.coriolis + hhb * o.slope
+                } else {
+                    hg * o.coriolis
+                },
+        );
         let wk = splat((1.0 - af) * hhb * o.centripetal);
         let one_am = splat(1.0 - am);
         // p = Uᵀ(α_m Ÿ) + Vᵀ v_α + Gᵀ y_α, q' = Wᵀ D⁻¹ r₀ and P = Wᵀ D⁻¹ U, where r₀ is the
@@ -278,23 +306,31 @@ impl Stepper {
         {
             let ya = m.y + hv * m.v + ha * m.a;
             let va = m.v + hb * m.a;
-            let slope_part = cor * va + slo * ya;
+            let slope_part = if SLOPE { cor * va + slo * ya } else { cor * va };
             let flat = am_ * m.a - cen * w.k2 * ya;
             acc[0] += sh.s[0] * flat + sh.kc[0] * slope_part;
-            acc[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
-            let r0 = l0 * sh.s[0] + l1 * sh.s[1] - w.stiff * m.y - w.e_v * m.v - w.e_a * m.a;
+            let load = if FRONT {
+                l0 * sh.s[0] + l1 * sh.s[1]
+            } else {
+                l0 * sh.s[0]
+            };
+            let r0 = load - w.stiff * m.y - w.e_v * m.v - w.e_a * m.a;
             let dr = w.dinv * r0;
             w.dr = dr;
             let wa = one_am - wk * w.k2;
             let w0 = wa * sh.s[0] + wb * sh.kc[0];
-            let w1 = wa * sh.s[1] + wb * sh.kc[1];
-            let (ds0, ds1) = (w.dinv * sh.s[0], w.dinv * sh.s[1]);
+            let ds0 = w.dinv * sh.s[0];
             acc[2] += w0 * dr;
-            acc[3] += w1 * dr;
             acc[4] += w0 * ds0;
-            acc[5] += w0 * ds1;
-            acc[6] += w1 * ds0;
-            acc[7] += w1 * ds1;
+            if FRONT {
+                acc[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
+                let w1 = wa * sh.s[1] + wb * sh.kc[1];
+                let ds1 = w.dinv * sh.s[1];
+                acc[3] += w1 * dr;
+                acc[5] += w0 * ds1;
+                acc[6] += w1 * ds0;
+                acc[7] += w1 * ds1;
+            }
         }
         let [p0, p1, q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
         let pm = [[p00, p01], [p10, p11]];
@@ -322,11 +358,15 @@ impl Stepper {
             .zip(&o.shapes.groups)
             .zip(&self.work);
         for (((m, sh), w), pr) in groups.zip(&probe.groups) {
-            let x = w.dr - w.dinv * (sh.s[0] * c0 + sh.s[1] * c1);
+            let x = if FRONT {
+                w.dr - w.dinv * (sh.s[0] * c0 + sh.s[1] * c1)
+            } else {
+                w.dr - w.dinv * (sh.s[0] * c0)
+            };
             m.y = m.y + h_ * m.v + a_ * m.a + hhb * x;
             m.v = m.v + b_ * m.a + hg * x;
             m.a = x;
-            project_group(&mut proj, m, pr, w.k2);
+            project_group::<FRONT>(&mut proj, m, pr, w.k2);
         }
         finish_projections(proj)
     }
