@@ -270,7 +270,7 @@ fn args() -> impl Strategy<Value = Vec<String>> {
 #[test]
 fn generated_argument_lists_never_panic() {
     let mut runner = TestRunner::new(Config {
-        cases: 20_000,
+        cases: 100_000,
         failure_persistence: None,
         ..Config::default()
     });

@@ -415,3 +415,82 @@ fn default_directory_is_results_slash_name() {
     assert!(tmp.path().join("results/grid/results.csv").exists());
     assert!(tmp.path().join("results/grid/sweep.json").exists());
 }
+
+/// sweep.json without its timing fields.
+fn meta_without_timing(dir: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
+    let o = v.as_object_mut().unwrap();
+    o.remove("wall_time_s");
+    o.remove("points_per_second");
+    v
+}
+
+#[test]
+fn shards_merge_into_the_bytes_of_an_unsharded_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "sh.json",
+        r#"{"name": "sh", "base": {"N": 4, "dt": 5e-4}, "axes": {"L": {"values": [3.0, 6, 7, 8]}, "d": {"from": 2.6, "to": 4.6, "count": 5}}}"#,
+    );
+    let (whole, parts) = (tmp.path().join("whole"), tmp.path().join("parts"));
+    assert!(sweep(&spec, &whole, &[]).status.success());
+    for k in 0..3 {
+        assert!(
+            sweep(&spec, &parts, &["--shard", &format!("{k}/3")])
+                .status
+                .success()
+        );
+        assert!(
+            !parts.join("results.csv").exists(),
+            "a shard writes only its own part"
+        );
+        if k == 1 {
+            let out = tipoff()
+                .args(["merge", parts.to_str().unwrap()])
+                .output()
+                .unwrap();
+            assert!(!out.status.success());
+            assert!(
+                String::from_utf8_lossy(&out.stderr).contains("missing shards 2/3"),
+                "{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+    }
+    tipoff()
+        .args(["merge", parts.to_str().unwrap()])
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read(parts.join("results.csv")).unwrap(),
+        std::fs::read(whole.join("results.csv")).unwrap()
+    );
+    assert_eq!(meta_without_timing(&parts), meta_without_timing(&whole));
+    assert!(parts.join("max_pitch_rate-contour.png").exists());
+    // A shard of another spec is named and refused.
+    let other = write_spec(
+        tmp.path(),
+        "other.json",
+        &std::fs::read_to_string(&spec)
+            .unwrap()
+            .replace("\"count\": 5", "\"count\": 6"),
+    );
+    let mixed = tmp.path().join("mixed");
+    for (k, s) in [(0, &spec), (1, &other)] {
+        assert!(
+            sweep(s, &mixed, &["--shard", &format!("{k}/2")])
+                .status
+                .success()
+        );
+    }
+    let out = tipoff()
+        .args(["merge", mixed.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("shard 1/2 was written by a different spec")
+    );
+}
