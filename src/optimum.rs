@@ -2,7 +2,7 @@
 //! for each guideway length, and a bounded local refinement between grid points that
 //! re-simulates (the one place after a sweep that runs the engine).
 
-use crate::model::{Conventions, Guideway, Options, PARAM_NAMES, Params};
+use crate::model::{Conventions, Guideway, Options, PARAM_NAMES};
 use crate::sweep::Status;
 use crate::sweep::table::{ResultRow, ResultsTable};
 use serde::Serialize;
@@ -290,22 +290,11 @@ impl<'a> EngineObjective<'a> {
             constraints: constraints.to_vec(),
         })
     }
-
-    fn params(&self, coords: &[f64]) -> Option<Params> {
-        let mut p = self.table.base;
-        for (a, &x) in self.table.axes.iter().zip(coords) {
-            p.set(&a.name, x).ok()?;
-        }
-        if let Some(f) = self.table.cg_fraction {
-            p.d1 = f * p.d;
-        }
-        Some(p)
-    }
 }
 
 impl Objective for EngineObjective<'_> {
     fn value(&self, coords: &[f64]) -> Option<f64> {
-        let p = self.params(coords)?;
+        let p = self.table.plan.params_at(coords)?;
         let conventions = if self.table.conventions == "consistent" {
             Conventions::Consistent
         } else {

@@ -204,17 +204,22 @@ impl Plan {
 
     /// The parameters of grid point `index` (not yet validated: an invalid point is a result).
     pub fn params(&self, index: u64) -> Params {
+        // Names and N values were checked when the plan was built.
+        self.params_at(&self.coordinates(index))
+            .unwrap_or(Params { n: 0, ..self.base })
+    }
+
+    /// The parameters at arbitrary swept values (axis order), on or between grid points; None
+    /// if a value cannot be set (a fractional N).
+    pub fn params_at(&self, coords: &[f64]) -> Option<Params> {
         let mut p = self.base;
-        for (a, x) in self.axes.iter().zip(self.coordinates(index)) {
-            // Names were checked when the plan was built; N values are checked here.
-            if p.set(&a.name, x).is_err() {
-                p.n = 0;
-            }
+        for (a, &x) in self.axes.iter().zip(coords) {
+            p.set(&a.name, x).ok()?;
         }
         if let Some(f) = self.cg_fraction {
             p.d1 = f * p.d;
         }
-        p
+        Some(p)
     }
 
     /// A hash of everything that determines the results (not timing): a resume or a merge

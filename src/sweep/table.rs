@@ -68,6 +68,8 @@ pub struct ResultsTable {
     pub rows: Vec<ResultRow>,
     /// The total number of grid points of the spec.
     pub points: u64,
+    /// The resolved spec the results were written from.
+    pub plan: super::Plan,
 }
 
 impl ResultsTable {
@@ -87,8 +89,9 @@ impl ResultsTable {
         let meta: serde_json::Value =
             serde_json::from_str(&text).map_err(|e| err(&meta_path, e.to_string()))?;
         let spec = &meta["spec"];
-        let base: Params = serde_json::from_value(spec["base"].clone())
-            .map_err(|e| err(&meta_path, format!("spec.base: {e}")))?;
+        let plan: super::Plan = serde_json::from_value(spec.clone())
+            .map_err(|e| err(&meta_path, format!("spec: {e}")))?;
+        let base: Params = plan.base;
         let axes: Vec<AxisInfo> = spec["axes"]
             .as_array()
             .ok_or_else(|| err(&meta_path, "spec.axes is missing".into()))?
@@ -155,7 +158,8 @@ impl ResultsTable {
             axes,
             columns,
             rows,
-            points: spec["points"].as_u64().unwrap_or(0),
+            points: plan.points,
+            plan,
         })
     }
 
