@@ -131,22 +131,25 @@ impl Modes {
         out.sc = (sa, ca);
         let (so, co) = offset;
         let start = [(sa, ca), (sa * co + ca * so, ca * co - sa * so)];
-        for (col, (s1, c1)) in start.into_iter().enumerate() {
-            // Modes 1..=LANES by single-angle steps, then whole groups by LANES·θ steps.
+        // Modes 1..=LANES of each shoe by single-angle steps, then whole groups by LANES·θ
+        // steps, both shoes in one loop (two independent recurrences).
+        let first = start.map(|(s1, c1)| {
             let (mut sl, mut cl) = ([s1; LANES], [c1; LANES]);
             for l in 1..LANES {
                 sl[l] = sl[l - 1] * c1 + cl[l - 1] * s1;
                 cl[l] = cl[l - 1] * c1 - sl[l - 1] * s1;
             }
-            let (sg, cg) = (Lanes::splat(sl[LANES - 1]), Lanes::splat(cl[LANES - 1]));
-            let (mut sl, mut cl) = (Lanes::new(sl), Lanes::new(cl));
-            for (g, k) in out.groups.iter_mut().zip(&self.k_groups) {
-                g.s[col] = sl;
-                g.kc[col] = *k * cl;
-                let next = sl * cg + cl * sg;
-                cl = cl * cg - sl * sg;
-                sl = next;
-            }
+            (sl, cl)
+        });
+        let step = first.map(|(sl, cl)| (Lanes::splat(sl[LANES - 1]), Lanes::splat(cl[LANES - 1])));
+        let [(mut s0, mut c0), (mut s1, mut c1)] =
+            first.map(|(sl, cl)| (Lanes::new(sl), Lanes::new(cl)));
+        let [(sg0, cg0), (sg1, cg1)] = step;
+        for (g, k) in out.groups.iter_mut().zip(&self.k_groups) {
+            g.s = [s0, s1];
+            g.kc = [*k * c0, *k * c1];
+            (s0, c0) = (s0 * cg0 + c0 * sg0, c0 * cg0 - s0 * sg0);
+            (s1, c1) = (s1 * cg1 + c1 * sg1, c1 * cg1 - s1 * sg1);
         }
         // Padding modes carry no shape (their k, hence their slope, is already zero).
         if let Some(last) = out.groups.last_mut() {
