@@ -104,8 +104,14 @@ pub fn execute<E: Evaluator>(
         ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden())
     };
     bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {per_sec}  ETA {eta}")
-            .expect("a valid template"),
+        ProgressStyle::with_template("{bar:40} {pos}/{len} points  {rate}  ETA {eta}")
+            .expect("a valid template")
+            .with_key(
+                "rate",
+                |s: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let _ = write!(w, "{:.0} points/s", s.per_sec());
+                },
+            ),
     );
     bar.set_position(kept);
     let start = Instant::now();
