@@ -1,7 +1,7 @@
 //! Parameter values given by users, as `NAME=VALUE` or a JSON object of names to numbers.
 //! Errors name where the value came from, its JSON path, and what would be valid.
 
-use crate::model::{PARAM_NAMES, ParamError, Params};
+use crate::model::{PARAM_NAMES, Params};
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -112,17 +112,6 @@ pub fn apply_value(
             .map_err(|e| field(here, e.to_string()))?;
     }
     Ok(())
-}
-
-/// Checks a whole parameter set, locating the first bad value at `path` in `source`.
-pub fn validate_at(params: &Params, path: &str, source: &ParamSource) -> Result<(), InputError> {
-    params
-        .validate()
-        .map_err(|e: ParamError| InputError::Field {
-            source_name: source.to_string(),
-            path: path.to_string(),
-            message: e.to_string(),
-        })
 }
 
 /// A short description of a JSON value's type.

@@ -38,7 +38,7 @@ pub fn check_metric(table: &ResultsTable, metric: &str) -> Result<(), ChartError
 }
 
 /// The cell of every grid index, by index (missing rows are not yet run: drawn as failed).
-fn cells(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
+fn cells_by_index(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
     table
         .rows
         .iter()
@@ -63,7 +63,7 @@ fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
 /// Draws every chart for the table into its directory; returns the files written.
 pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, ChartError> {
     check_metric(table, metric)?;
-    let cells = cells(table, metric);
+    let cells = cells_by_index(table, metric);
     let cell = |idx: &[usize]| {
         cells
             .get(&flat(table, idx))
@@ -89,7 +89,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                     .collect(),
             }];
             if table.guideway == "both" && metric == "max_pitch_rate" {
-                let rigid = cells_of(table, "rigid_max_pitch_rate");
+                let rigid = cells_by_index(table, "rigid_max_pitch_rate");
                 series.push(Series {
                     label: "rigid".into(),
                     points: (0..a.values.len())
@@ -222,8 +222,4 @@ fn value(c: Cell) -> Option<f64> {
     } else {
         None
     }
-}
-
-fn cells_of(table: &ResultsTable, column: &str) -> BTreeMap<u64, Cell> {
-    cells(table, column)
 }
