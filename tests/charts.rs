@@ -90,6 +90,19 @@ fn every_sweep_shape_gets_its_charts() {
         r#"{"xi": {"values": [0.02, 0.04]}, "theta_E": {"values": [0.4, 0.6]}, "L": {"from": 6, "to": 8, "count": 4}, "d": {"values": [2.6, 3.0, 3.4]}}"#,
     );
     check_chart(&four.join("max_pitch_rate-panels"));
+    // An axis with a single value is a fixed parameter: two varying axes make a contour chart.
+    let pinned = run_sweep(
+        tmp.path(),
+        "pinned",
+        r#"{"xi": {"values": [0.02, 0.04]}, "L": {"from": 6, "to": 8, "count": 4}, "d": {"values": [3.0]}}"#,
+    );
+    check_chart(&pinned.join("max_pitch_rate-contour"));
+    assert!(!pinned.join("max_pitch_rate-panels.png").exists());
+    assert!(
+        std::fs::read_to_string(pinned.join("max_pitch_rate-contour.svg"))
+            .unwrap()
+            .contains("d=3")
+    );
     // `plot` redraws from the results, for any metric column.
     std::fs::remove_file(two.join("max_pitch_rate-contour.png")).unwrap();
     tipoff()

@@ -64,16 +64,39 @@ fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
 pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, ChartError> {
     check_metric(table, metric)?;
     let cells = cells_by_index(table, metric);
-    let cell = |idx: &[usize]| {
-        cells
-            .get(&flat(table, idx))
-            .copied()
-            .unwrap_or(Cell::Failed)
+    // Axes with a single value are fixed parameters as far as the chart's shape goes.
+    let varying: Vec<usize> = (0..table.axes.len())
+        .filter(|&k| table.axes[k].values.len() >= 2)
+        .collect();
+    let index_of = |idx: &[usize]| {
+        let mut full = vec![0; table.axes.len()];
+        for (&k, &i) in varying.iter().zip(idx) {
+            full[k] = i;
+        }
+        flat(table, &full)
     };
+    let cell_in = |map: &BTreeMap<u64, Cell>, idx: &[usize]| {
+        map.get(&index_of(idx)).copied().unwrap_or(Cell::Failed)
+    };
+    let cell = |idx: &[usize]| cell_in(&cells, idx);
     let title = format!("{}: {metric}", table.name);
-    let subtitle = format!("fixed: {}", table.fixed_description());
+    let single: Vec<String> = table
+        .axes
+        .iter()
+        .filter(|a| a.values.len() == 1)
+        .map(|a| format!("{}={}", a.name, short(a.values[0])))
+        .collect();
+    let subtitle = format!(
+        "fixed: {}",
+        single
+            .into_iter()
+            .chain([table.fixed_description()])
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    let axes: Vec<&crate::sweep::table::AxisInfo> =
+        varying.iter().map(|&k| &table.axes[k]).collect();
     let mut files = Vec::new();
-    let axes = &table.axes;
     match axes.len() {
         0 => {}
         1 => {
@@ -93,7 +116,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                 series.push(Series {
                     label: "rigid".into(),
                     points: (0..a.values.len())
-                        .map(|i| (a.values[i], rigid.get(&(i as u64)).copied().and_then(value)))
+                        .map(|i| (a.values[i], value(cell_in(&rigid, &[i]))))
                         .collect(),
                 });
             }
