@@ -167,17 +167,18 @@ pub fn constraint_names(table: &ResultsTable) -> Vec<String> {
 
 /// The value of a parameter or column at a row.
 fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
-    if let Some(k) = table.axes.iter().position(|a| a.name == name) {
+    if let Some(k) = table.plan.axes.iter().position(|a| a.name == name) {
         return Some(row.coords[k]);
     }
     row.values
         .get(name)
         .copied()
-        .or_else(|| table.base.get(name))
+        .or_else(|| table.plan.base.get(name))
 }
 
 fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> Design {
     let mut params: BTreeMap<String, f64> = table
+        .plan
         .axes
         .iter()
         .zip(&row.coords)
@@ -223,8 +224,8 @@ pub fn rank(
     let (best_row, best_value) = *ok.first().ok_or(OptimumError::Empty)?;
     let mut best_d_per_l = Vec::new();
     if let (Some(kl), Some(kd)) = (
-        table.axes.iter().position(|a| a.name == "L"),
-        table.axes.iter().position(|a| a.name == "d"),
+        table.plan.axes.iter().position(|a| a.name == "L"),
+        table.plan.axes.iter().position(|a| a.name == "d"),
     ) {
         let mut per_l: BTreeMap<u64, (f64, f64, f64)> = BTreeMap::new();
         for &(r, v) in &ok {
@@ -295,12 +296,12 @@ impl<'a> EngineObjective<'a> {
 impl Objective for EngineObjective<'_> {
     fn value(&self, coords: &[f64]) -> Option<f64> {
         let p = self.table.plan.params_at(coords)?;
-        let conventions = if self.table.conventions == "consistent" {
+        let conventions = if self.table.plan.conventions == Conventions::Consistent {
             Conventions::Consistent
         } else {
             Conventions::Paper
         };
-        let guideway = if self.table.guideway == "rigid" {
+        let guideway = if self.table.plan.guideway == crate::sweep::spec::GuidewayChoice::Rigid {
             Guideway::Rigid
         } else {
             Guideway::Elastic
@@ -318,7 +319,7 @@ impl Objective for EngineObjective<'_> {
             .iter()
             .filter_map(|m| Some((m.to_string(), s.metric(m)?)))
             .collect();
-        for (a, &x) in self.table.axes.iter().zip(coords) {
+        for (a, &x) in self.table.plan.axes.iter().zip(coords) {
             values.insert(a.name.clone(), x);
         }
         let holds = self.constraints.iter().all(|c| {
@@ -344,10 +345,15 @@ pub fn refine(
     let best = starts.first()?;
     let mut winner = (best.clone(), best.value);
     for start in starts {
-        let mut x: Vec<f64> = table.axes.iter().map(|a| start.params[&a.name]).collect();
+        let mut x: Vec<f64> = table
+            .plan
+            .axes
+            .iter()
+            .map(|a| start.params[&a.name])
+            .collect();
         let mut fx = start.value;
         for _round in 0..2 {
-            for (k, axis) in table.axes.iter().enumerate() {
+            for (k, axis) in table.plan.axes.iter().enumerate() {
                 if axis.name == "N" || axis.values.len() < 2 {
                     continue;
                 }
@@ -375,20 +381,21 @@ pub fn refine(
         }
         if fx < winner.1 {
             let mut params: BTreeMap<String, f64> = table
+                .plan
                 .axes
                 .iter()
                 .zip(&x)
                 .map(|(a, &v)| (a.name.clone(), v))
                 .collect();
-            if let Some(f) = table.cg_fraction {
+            if let Some(f) = table.plan.cg_fraction {
                 params.insert(
                     "d1".into(),
-                    f * params.get("d").copied().unwrap_or(table.base.d),
+                    f * params.get("d").copied().unwrap_or(table.plan.base.d),
                 );
             } else {
                 params.insert(
                     "d1".into(),
-                    params.get("d1").copied().unwrap_or(table.base.d1),
+                    params.get("d1").copied().unwrap_or(table.plan.base.d1),
                 );
             }
             winner = (

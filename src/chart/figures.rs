@@ -56,7 +56,7 @@ fn cells_by_index(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
 /// Grid index of axis indices `idx` (first axis slowest).
 fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
     idx.iter()
-        .zip(&table.axes)
+        .zip(&table.plan.axes)
         .fold(0u64, |acc, (&i, a)| acc * a.values.len() as u64 + i as u64)
 }
 
@@ -65,11 +65,11 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
     check_metric(table, metric)?;
     let cells = cells_by_index(table, metric);
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
-    let varying: Vec<usize> = (0..table.axes.len())
-        .filter(|&k| table.axes[k].values.len() >= 2)
+    let varying: Vec<usize> = (0..table.plan.axes.len())
+        .filter(|&k| table.plan.axes[k].values.len() >= 2)
         .collect();
     let index_of = |idx: &[usize]| {
-        let mut full = vec![0; table.axes.len()];
+        let mut full = vec![0; table.plan.axes.len()];
         for (&k, &i) in varying.iter().zip(idx) {
             full[k] = i;
         }
@@ -79,8 +79,9 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
         map.get(&index_of(idx)).copied().unwrap_or(Cell::Failed)
     };
     let cell = |idx: &[usize]| cell_in(&cells, idx);
-    let title = format!("{}: {metric}", table.name);
+    let title = format!("{}: {metric}", table.plan.name);
     let single: Vec<String> = table
+        .plan
         .axes
         .iter()
         .filter(|a| a.values.len() == 1)
@@ -94,15 +95,14 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
             .collect::<Vec<_>>()
             .join(" ")
     );
-    let axes: Vec<&crate::sweep::table::AxisInfo> =
-        varying.iter().map(|&k| &table.axes[k]).collect();
+    let axes: Vec<&crate::sweep::Axis> = varying.iter().map(|&k| &table.plan.axes[k]).collect();
     let mut files = Vec::new();
     match axes.len() {
         0 => {}
         1 => {
             let a = &axes[0];
             let mut series = vec![Series {
-                label: if table.guideway == "both" {
+                label: if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both {
                     "elastic".into()
                 } else {
                     metric.to_string()
@@ -111,7 +111,9 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                     .map(|i| (a.values[i], value(cell(&[i]))))
                     .collect(),
             }];
-            if table.guideway == "both" && metric == "max_pitch_rate" {
+            if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both
+                && metric == "max_pitch_rate"
+            {
                 let rigid = cells_by_index(table, "rigid_max_pitch_rate");
                 series.push(Series {
                     label: "rigid".into(),

@@ -49,7 +49,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     std::fs::write(table.dir.join("optimum.json"), &text)?;
     if !opt.best_d_per_l.is_empty() {
         let fig = LineFigure {
-            title: format!("{}: least {} over d, for each L", table.name, args.metric),
+            title: format!(
+                "{}: least {} over d, for each L",
+                table.plan.name, args.metric
+            ),
             subtitle: format!(
                 "the best d at each L is in optimum.json; fixed: {}",
                 table.fixed_description()
@@ -75,7 +78,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         print!("{text}");
         return Ok(0);
     }
-    let axes: Vec<&str> = table.axes.iter().map(|a| a.name.as_str()).collect();
+    let axes: Vec<&str> = table.plan.axes.iter().map(|a| a.name.as_str()).collect();
     println!(
         "lowest {} among ok points{}:",
         args.metric,

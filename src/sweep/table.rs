@@ -2,7 +2,6 @@
 //! the rows of results.csv. Charts and the optimum work from this and nothing else.
 
 use super::runner::Status;
-use crate::model::Params;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -19,15 +18,6 @@ pub enum TableError {
         /// What went wrong.
         message: String,
     },
-}
-
-/// One swept axis as recorded.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AxisInfo {
-    /// Parameter name.
-    pub name: String,
-    /// Grid values.
-    pub values: Vec<f64>,
 }
 
 /// One row of results.csv.
@@ -50,26 +40,12 @@ pub struct ResultRow {
 pub struct ResultsTable {
     /// The directory.
     pub dir: PathBuf,
-    /// Sweep name.
-    pub name: String,
-    /// The base parameters in force.
-    pub base: Params,
-    /// `paper` or `consistent`.
-    pub conventions: String,
-    /// `elastic`, `rigid` or `both`.
-    pub guideway: String,
-    /// cg_fraction if the spec set one.
-    pub cg_fraction: Option<f64>,
-    /// The axes.
-    pub axes: Vec<AxisInfo>,
+    /// The resolved spec the results were written from.
+    pub plan: super::Plan,
     /// Numeric column names after `reason`, in file order.
     pub columns: Vec<String>,
     /// The rows, in grid order.
     pub rows: Vec<ResultRow>,
-    /// The total number of grid points of the spec.
-    pub points: u64,
-    /// The resolved spec the results were written from.
-    pub plan: super::Plan,
 }
 
 impl ResultsTable {
@@ -91,19 +67,7 @@ impl ResultsTable {
         let spec = &meta["spec"];
         let plan: super::Plan = serde_json::from_value(spec.clone())
             .map_err(|e| err(&meta_path, format!("spec: {e}")))?;
-        let base: Params = plan.base;
-        let axes: Vec<AxisInfo> = spec["axes"]
-            .as_array()
-            .ok_or_else(|| err(&meta_path, "spec.axes is missing".into()))?
-            .iter()
-            .map(|a| AxisInfo {
-                name: a["name"].as_str().unwrap_or_default().to_string(),
-                values: a["values"]
-                    .as_array()
-                    .map(|v| v.iter().filter_map(|x| x.as_f64()).collect())
-                    .unwrap_or_default(),
-            })
-            .collect();
+        let axes = &plan.axes;
         let csv_path = dir.join("results.csv");
         let mut reader =
             csv::Reader::from_path(&csv_path).map_err(|e| err(&csv_path, e.to_string()))?;
@@ -150,15 +114,8 @@ impl ResultsTable {
         }
         Ok(ResultsTable {
             dir: dir.to_path_buf(),
-            name: spec["name"].as_str().unwrap_or_default().to_string(),
-            base,
-            conventions: spec["conventions"].as_str().unwrap_or("paper").to_string(),
-            guideway: spec["guideway"].as_str().unwrap_or("elastic").to_string(),
-            cg_fraction: spec["cg_fraction"].as_f64(),
-            axes,
             columns,
             rows,
-            points: plan.points,
             plan,
         })
     }
@@ -170,20 +127,21 @@ impl ResultsTable {
 
     /// A compact description of everything held fixed: the non-swept parameters.
     pub fn fixed_description(&self) -> String {
-        let swept: Vec<&str> = self.axes.iter().map(|a| a.name.as_str()).collect();
+        let p = &self.plan;
+        let swept: Vec<&str> = p.axes.iter().map(|a| a.name.as_str()).collect();
         let mut parts: Vec<String> = crate::model::PARAM_NAMES
             .iter()
-            .filter(|n| !(swept.contains(n) || (**n == "d1" && self.cg_fraction.is_some())))
-            .map(|n| format!("{n}={}", short(self.base.get(n).unwrap_or(f64::NAN))))
+            .filter(|n| !(swept.contains(n) || (**n == "d1" && p.cg_fraction.is_some())))
+            .map(|n| format!("{n}={}", short(p.base.get(n).unwrap_or(f64::NAN))))
             .collect();
-        if let Some(f) = self.cg_fraction {
+        if let Some(f) = p.cg_fraction {
             parts.push(format!("d1={f}·d"));
         }
         format!(
             "{}; {} conventions, {} guideway",
             parts.join(" "),
-            self.conventions,
-            self.guideway
+            p.conventions,
+            format!("{:?}", p.guideway).to_lowercase()
         )
     }
 }
