@@ -204,9 +204,17 @@ impl Plan {
 
     /// The parameters of grid point `index` (not yet validated: an invalid point is a result).
     pub fn params(&self, index: u64) -> Params {
+        self.point(index).1
+    }
+
+    /// The swept values and the parameters of grid point `index`, the coordinates computed once.
+    pub fn point(&self, index: u64) -> (Vec<f64>, Params) {
+        let coords = self.coordinates(index);
         // Names and N values were checked when the plan was built.
-        self.params_at(&self.coordinates(index))
-            .unwrap_or(Params { n: 0, ..self.base })
+        let params = self
+            .params_at(&coords)
+            .unwrap_or(Params { n: 0, ..self.base });
+        (coords, params)
     }
 
     /// The parameters at arbitrary swept values (axis order), on or between grid points; None

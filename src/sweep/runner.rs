@@ -78,7 +78,7 @@ pub struct Row {
 
 /// Evaluates grid point `index` of `plan`.
 pub fn run_point<E: Evaluator>(plan: &Plan, index: u64, eval: &E) -> Row {
-    let params = plan.params(index);
+    let (coords, params) = plan.point(index);
     let opts = |guideway| Options {
         conventions: plan.conventions,
         guideway,
@@ -117,7 +117,7 @@ pub fn run_point<E: Evaluator>(plan: &Plan, index: u64, eval: &E) -> Row {
     };
     Row {
         index,
-        coords: plan.coordinates(index),
+        coords,
         status,
         reason,
         summary,
