@@ -228,3 +228,47 @@ fn converges_in_modes_and_at_second_order_in_time() {
         "dt = 1e-4 is within 2e-4 of dt/2"
     );
 }
+
+/// The AVX2 copy of the solver (where this CPU has it) and the portable copy compute the same
+/// bits: every sample of the history, for both conventions and phases, several mode counts
+/// (whole and partial groups) and the stiff guideway.
+#[test]
+fn every_compiled_copy_of_the_solver_computes_the_same_bits() {
+    use tipoff::response::History;
+    use tipoff::solver::{Isa, simulate_on};
+    let runs = |isa: Isa| {
+        let mut out = Vec::new();
+        for conventions in [Conventions::Paper, Conventions::Consistent] {
+            for (n, ei) in [
+                (10, 1.2e7),
+                (1, 1.2e7),
+                (7, 1.2e7),
+                (25, 1.2e7),
+                (10, 1.2e15),
+            ] {
+                let p = Params {
+                    n,
+                    ei,
+                    ..Params::default()
+                };
+                let options = Options {
+                    conventions,
+                    ..Options::default()
+                };
+                let launch = Launch::new(&p, options).unwrap();
+                let mut h = History::default();
+                simulate_on(isa, &launch, &mut h).unwrap();
+                out.push(format!("{:?}", h.samples));
+            }
+        }
+        out
+    };
+    let (portable, detected) = (runs(Isa::Portable), runs(Isa::detect()));
+    for (i, (a, b)) in portable.iter().zip(&detected).enumerate() {
+        assert!(
+            a == b,
+            "run {i} differs between the portable copy and {:?}",
+            Isa::detect()
+        );
+    }
+}

@@ -6,12 +6,15 @@
 //! column); keeping it in that form, instead of assembling N×N matrices, is what lets a time
 //! step cost O(N).
 
+mod lanes;
 mod modes;
 pub mod motion;
 mod params;
 mod vehicle;
 
-pub use modes::{LANES, Lanes, Modes, ShapeGroup, ShoeShapes};
+#[cfg(target_arch = "x86_64")]
+pub(crate) use lanes::Avx;
+pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk};
 pub use motion::{Drive, Kinematics, State};
 pub use params::{MAX_MODES, MAX_STEPS, PARAM_NAMES, ParamError, Params, suggest};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
@@ -113,8 +116,6 @@ pub struct Launch {
     pub t_front_off: f64,
     /// Time the rear shoe leaves the rail (tip-off time), s.
     pub t_rear_off: f64,
-    /// (sin, cos) of π d/L.
-    offset: (f64, f64),
 }
 
 impl Launch {
@@ -185,7 +186,6 @@ impl Launch {
             options,
             kinematics,
             modes: Modes::new(p),
-            offset: (std::f64::consts::PI * p.d / p.l).sin_cos(),
             derived: Derived::new(p),
             t_front_off,
             t_rear_off,
@@ -197,6 +197,22 @@ impl Launch {
         match self.options.conventions {
             Conventions::Paper => 0.0,
             Conventions::Consistent => 1.0,
+        }
+    }
+
+    /// The shoe coupling B and the load weights of `phase` (see [`Operators`]).
+    #[inline(always)]
+    pub fn coupling(&self, phase: Phase) -> ([[f64; 2]; 2], [f64; 2]) {
+        let dv = &self.derived;
+        match phase {
+            Phase::TwoShoe => {
+                let (rm, a) = (dv.rho_m, dv.a);
+                (
+                    [[rm * a[0][0], rm * a[0][1]], [rm * a[1][0], rm * a[1][1]]],
+                    [dv.rho_f * dv.r2, dv.rho_f * dv.r1],
+                )
+            }
+            Phase::TipOff => ([[dv.rho_m_star, 0.0], [0.0, 0.0]], [dv.rho_f_star, 0.0]),
         }
     }
 }
@@ -238,35 +254,13 @@ impl Operators {
         }
     }
 
-    /// Evaluates the operators of `phase` with the vehicle in state `st`; `near`, shapes
-    /// evaluated at a nearby position, saves a sin/cos call.
-    #[inline]
-    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State, near: Option<&ShoeShapes>) {
-        match near {
-            Some(near) => {
-                launch
-                    .modes
-                    .shapes_pair_near(st.z, launch.offset, near, &mut self.shapes)
-            }
-            None => launch
-                .modes
-                .shapes_pair(st.z, launch.offset, &mut self.shapes),
-        }
+    /// Evaluates the operators of `phase` with the vehicle in state `st`.
+    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State) {
+        launch.modes.shapes_pair(st.z, &mut self.shapes);
         self.coriolis = 2.0 * st.zd;
         self.centripetal = st.zd * st.zd;
         self.slope = launch.kappa() * st.zdd;
-        let dv = &launch.derived;
-        match phase {
-            Phase::TwoShoe => {
-                let (rm, a) = (dv.rho_m, dv.a);
-                self.b = [[rm * a[0][0], rm * a[0][1]], [rm * a[1][0], rm * a[1][1]]];
-                self.load = [dv.rho_f * dv.r2, dv.rho_f * dv.r1];
-            }
-            Phase::TipOff => {
-                self.b = [[dv.rho_m_star, 0.0], [0.0, 0.0]];
-                self.load = [dv.rho_f_star, 0.0];
-            }
-        }
+        (self.b, self.load) = launch.coupling(phase);
     }
 
     /// The generalized load Q of mode i.
@@ -317,78 +311,102 @@ impl ModalState {
     }
 }
 
-/// Projections of the modal state onto the shapes under each shoe (0 rear, 1 front):
-/// [φ·Y, φ·Ẏ, φ·Ÿ, φ′·Y, φ′·Ẏ, (k²φ)·Y]. Everything the vehicle feels follows from these.
-pub type Projections = [[f64; 6]; 2];
+/// What the projections of the modal state onto the shapes under the shoes are weighted with
+/// to give the rail's motion there (the vehicle's state at that instant, as lanes).
+#[derive(Debug, Clone, Copy)]
+pub struct RailWeights<V> {
+    state: State,
+    /// 2ζ̇.
+    coriolis: V,
+    /// ζ̇².
+    centripetal: V,
+    /// ζ̈ (used by the consistent convention only).
+    slope: V,
+    /// ζ̇ (for the total derivative of the consistent convention).
+    speed: V,
+}
 
-/// Accumulators for [`Projections`], one vector of lanes per sum.
-pub type ProjectionSums = [[Lanes; 6]; 2];
-
-/// Accumulates the projections of one group of modes onto one group of shapes, lane by lane.
-#[inline(always)]
-pub fn project_group<const FRONT: bool>(
-    acc: &mut ProjectionSums,
-    m: &ModalGroup,
-    sh: &ShapeGroup,
-    k2: Lanes,
-) {
-    // Without a front shoe (tip-off) only the rear shoe's projections are formed.
-    for (col, acc) in acc.iter_mut().enumerate().take(if FRONT { 2 } else { 1 }) {
-        let (s, kc) = (sh.s[col], sh.kc[col]);
-        acc[0] += s * m.y;
-        acc[1] += s * m.v;
-        acc[2] += s * m.a;
-        acc[3] += kc * m.y;
-        acc[4] += kc * m.v;
-        acc[5] += k2 * s * m.y;
+impl<V: Vector> RailWeights<V> {
+    /// The weights with the vehicle in state `st`.
+    #[inline(always)]
+    pub fn new(st: State) -> Self {
+        RailWeights {
+            state: st,
+            coriolis: V::splat(2.0 * st.zd),
+            centripetal: V::splat(st.zd * st.zd),
+            slope: V::splat(st.zdd),
+            speed: V::splat(st.zd),
+        }
     }
 }
 
-/// Finishes [`project_group`] accumulators.
-#[inline]
-pub fn finish_projections(acc: ProjectionSums) -> Projections {
-    acc.map(|shoe| shoe.map(lane_sum))
+/// Per shoe (0 rear, 1 front), lane by lane: deflection φ·Y, its rate φ·Ẏ (+ ζ̇ φ′·Y), and the
+/// transverse acceleration φ·Ÿ + 2ζ̇ φ′·Ẏ + ζ̇² φ″·Y (+ ζ̈ φ′·Y).
+pub type RailSums<V> = [[V; 3]; 2];
+
+/// Adds one group of modes (Y, Ẏ, Ÿ as `y`, `v`, `a`) to [`RailSums`], given sin and cos of
+/// k_i x under each shoe. `FRONT`: the front shoe is on the rail (else only the rear shoe's
+/// sums are formed); `CONSISTENT`: total-derivative rates and the ζ̈ φ′ term.
+#[inline(always)]
+pub fn project_group<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
+    acc: &mut RailSums<V>,
+    [y, v, a]: [V; 3],
+    g: &ModeGroup,
+    shoes: [(V, V); 2],
+    w: &RailWeights<V>,
+) {
+    // φ″ = −k² φ and φ′ = k cos: the k's go into the per-group factors.
+    let (k, k2) = (V::load(&g.k), V::load(&g.k2));
+    let flat = a - w.centripetal * k2 * y;
+    let turn = if CONSISTENT {
+        k * (w.coriolis * v + w.slope * y)
+    } else {
+        k * (w.coriolis * v)
+    };
+    let carried = w.speed * k * y;
+    for (acc, (s, c)) in acc.iter_mut().zip(shoes).take(if FRONT { 2 } else { 1 }) {
+        acc[0] += s * y;
+        acc[1] += if CONSISTENT {
+            s * v + c * carried
+        } else {
+            s * v
+        };
+        acc[2] += s * flat + c * turn;
+    }
+}
+
+/// The rail's motion under the shoes from finished [`RailSums`].
+#[inline(always)]
+pub fn finish_rail<V: Vector>(acc: &RailSums<V>, w: &RailWeights<V>) -> ShoeMotion {
+    let sum = |c: usize, k: usize| acc[c][k].sum();
+    ShoeMotion {
+        state: w.state,
+        u: [sum(0, 0), sum(1, 0)],
+        du: [sum(0, 1), sum(1, 1)],
+        acc: [sum(0, 2), sum(1, 2)],
+    }
 }
 
 impl Launch {
-    /// The shapes under both shoes at time t, and the vehicle's state then.
-    #[inline]
-    pub fn probe(&self, t: f64, ws: &mut ShoeShapes) -> State {
+    /// The rail's motion under both shoes at time t with the guideway in modal state `state`.
+    pub fn rail_motion(&self, state: &ModalState, t: f64) -> ShoeMotion {
+        match self.options.conventions {
+            Conventions::Paper => self.rail_motion_in::<false>(state, t),
+            Conventions::Consistent => self.rail_motion_in::<true>(state, t),
+        }
+    }
+
+    fn rail_motion_in<const CONSISTENT: bool>(&self, state: &ModalState, t: f64) -> ShoeMotion {
         let st = self.kinematics.at(t);
-        self.modes.shapes_pair(st.z, self.offset, ws);
-        st
-    }
-
-    /// Projections of `state` onto shapes from [`Launch::probe`].
-    pub fn project(&self, state: &ModalState, shapes: &ShoeShapes) -> Projections {
-        let mut acc = ProjectionSums::default();
-        for ((m, sh), k2) in state
-            .groups
-            .iter()
-            .zip(&shapes.groups)
-            .zip(&self.modes.k2_groups)
-        {
-            project_group::<true>(&mut acc, m, sh, *k2);
+        let w = RailWeights::new(st);
+        let mut walk = Walk::<Lanes>::new(self.modes.sin_cos(st.z));
+        let mut acc = RailSums::default();
+        for (m, g) in state.groups.iter().zip(&self.modes.groups) {
+            let rear = walk.advance();
+            let shoes = [rear, g.ahead(rear)];
+            project_group::<_, true, CONSISTENT>(&mut acc, [m.y, m.v, m.a], g, shoes, &w);
         }
-        finish_projections(acc)
-    }
-
-    /// Deflection, deflection rate and transverse acceleration of the rail under each shoe with
-    /// the vehicle in state `st`, from the projections of the modal state onto the shapes there.
-    #[inline]
-    pub fn shoe_motion(&self, st: State, proj: &Projections) -> ShoeMotion {
-        let total = self.options.conventions == Conventions::Consistent;
-        let kappa = self.kappa();
-        let mut out = ShoeMotion {
-            state: st,
-            ..ShoeMotion::default()
-        };
-        for (col, &[sy, sv, sa, cy, cv, k2sy]) in proj.iter().enumerate() {
-            out.u[col] = sy;
-            out.du[col] = if total { sv + st.zd * cy } else { sv };
-            out.acc[col] = sa + 2.0 * st.zd * cv - st.zd * st.zd * k2sy + kappa * st.zdd * cy;
-        }
-        out
+        finish_rail(&acc, &w)
     }
 
     /// The rail under the shoes of a rigid guideway: it never moves.
@@ -403,6 +421,5 @@ impl Launch {
 /// The sum of a group's lanes, in a fixed order (results never depend on the CPU).
 #[inline]
 pub fn lane_sum(x: Lanes) -> f64 {
-    // In registers (through memory, a vector's lanes stall on store forwarding).
-    x.reduce_add()
+    x.sum()
 }

@@ -3,14 +3,30 @@
 //! transcendental call instead of 2N.
 
 use super::Params;
+pub use super::lanes::{LANES, Lanes, Vector};
 
-/// Modes are stored in groups of this many, padded with inert zero modes, so that every
-/// per-mode loop runs over whole groups and compiles to SIMD.
-pub const LANES: usize = 2;
+/// Constants of one group of [`LANES`] modes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModeGroup {
+    /// k_i, 1/m (0 for padding).
+    pub k: Lanes,
+    /// k_i², 1/m².
+    pub k2: Lanes,
+    /// cos(k_i d) and sin(k_i d): they turn the shapes under the rear shoe into those under
+    /// the front shoe, a fixed distance d ahead.
+    pub cd: Lanes,
+    /// sin(k_i d).
+    pub sd: Lanes,
+}
 
-/// One group of [`LANES`] modes' values, as a SIMD vector. Only lane-wise +, −, × are used (never
-/// fused multiply-add), so results are bit-identical on every x86-64 and ARM CPU.
-pub type Lanes = wide::f64x2;
+impl ModeGroup {
+    /// (sin, cos) of k_i (x + d) from (sin, cos) of k_i x.
+    #[inline(always)]
+    pub fn ahead<V: Vector>(&self, (s, c): (V, V)) -> (V, V) {
+        let (cd, sd) = (V::load(&self.cd), V::load(&self.sd));
+        (s * cd + c * sd, c * cd - s * sd)
+    }
+}
 
 /// Wavenumbers and circular frequencies of the first N modes (padded to a multiple of
 /// [`LANES`] with k = ω = 0).
@@ -22,18 +38,16 @@ pub struct Modes {
     pub k2: Vec<f64>,
     /// ω_i = k_i² sqrt(EI/ρA), rad/s.
     pub omega: Vec<f64>,
-    /// k in groups of [`LANES`].
-    pub k_groups: Vec<Lanes>,
-    /// k² in groups of [`LANES`].
-    pub k2_groups: Vec<Lanes>,
+    /// Per-group constants.
+    pub groups: Vec<ModeGroup>,
     /// 1 for the real modes of the last group, 0 for its padding.
-    tail_mask: Lanes,
+    pub tail_mask: Lanes,
     base: f64,
     n: usize,
 }
 
 impl Modes {
-    /// The first `p.n` modes of the guideway `p`.
+    /// The first `p.n` modes of the guideway `p`, with the shoes `p.d` apart.
     pub fn new(p: &Params) -> Self {
         let base = std::f64::consts::PI / p.l;
         let padded = p.n.div_ceil(LANES) * LANES;
@@ -43,20 +57,22 @@ impl Modes {
         let k2: Vec<f64> = k.iter().map(|k| k * k).collect();
         let c = (p.ei / p.rho_a).sqrt();
         let omega = k2.iter().map(|k2| k2 * c).collect();
-        let groups = |v: &[f64]| {
-            v.as_chunks::<LANES>()
-                .0
-                .iter()
-                .map(|g| Lanes::new(*g))
-                .collect()
-        };
-        let tail = p.n.div_ceil(LANES) * LANES - p.n;
+        let (sd, cd): (Vec<f64>, Vec<f64>) = k.iter().map(|k| (k * p.d).sin_cos()).unzip();
+        let lanes = |v: &[f64], g: usize| Lanes::new(std::array::from_fn(|l| v[g * LANES + l]));
+        let groups = (0..padded / LANES)
+            .map(|g| ModeGroup {
+                k: lanes(&k, g),
+                k2: lanes(&k2, g),
+                cd: lanes(&cd, g),
+                sd: lanes(&sd, g),
+            })
+            .collect();
+        let tail = padded - p.n;
         let tail_mask = Lanes::new(std::array::from_fn(|l| {
             if l < LANES - tail { 1.0 } else { 0.0 }
         }));
         Modes {
-            k_groups: groups(&k),
-            k2_groups: groups(&k2),
+            groups,
             tail_mask,
             k,
             k2,
@@ -81,30 +97,26 @@ impl Modes {
         self.k.len()
     }
 
-    /// The shapes at the two shoes at once, x and x + d, where `offset` is (sin, cos) of π d/L:
-    /// one sin/cos call for both. Modes advance four at a time by the angle-addition formula for
-    /// 4πx/L, so the recurrence runs in four independent lanes; padding modes get zero shapes.
-    #[inline]
-    pub fn shapes_pair(&self, x: f64, offset: (f64, f64), out: &mut ShoeShapes) {
-        let (sa, ca) = (self.base * x).sin_cos();
-        self.shapes_pair_at(x, (sa, ca), offset, out);
+    /// The angle πx/L of the first mode at x.
+    #[inline(always)]
+    pub fn angle(&self, x: f64) -> f64 {
+        self.base * x
     }
 
-    /// [`Modes::shapes_pair`] for a position x close to that of `near` (shapes already
-    /// evaluated): sin/cos of πx/L come from `near`'s by a rotation through the small angle
-    /// between them (its sine and cosine by their Taylor series, exact to round-off below 0.05
-    /// rad), which saves the one transcendental call.
+    /// (sin, cos) of πx/L.
     #[inline]
-    pub fn shapes_pair_near(
-        &self,
-        x: f64,
-        offset: (f64, f64),
-        near: &ShoeShapes,
-        out: &mut ShoeShapes,
-    ) {
-        let delta = self.base * (x - near.x);
+    pub fn sin_cos(&self, x: f64) -> (f64, f64) {
+        self.angle(x).sin_cos()
+    }
+
+    /// (sin, cos) of πx/L given them at a nearby x0: a rotation through the small angle
+    /// between the two (its sine and cosine by their Taylor series, exact to round-off below
+    /// 0.05 rad), which saves a transcendental call; farther away, computed directly.
+    #[inline(always)]
+    pub fn sin_cos_near(&self, x: f64, x0: f64, (s0, c0): (f64, f64)) -> (f64, f64) {
+        let delta = self.angle(x - x0);
         if delta.is_nan() || delta.abs() >= 0.05 {
-            return self.shapes_pair(x, offset, out);
+            return self.sin_cos(x);
         }
         // Horner forms of the Taylor series, with the reciprocals as constants (no divisions).
         const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
@@ -115,53 +127,26 @@ impl Modes {
         let cd = 1.0
             - d2 * C[0]
                 * (1.0 - d2 * C[1] * (1.0 - d2 * C[2] * (1.0 - d2 * C[3] * (1.0 - d2 * C[4]))));
-        let (s0, c0) = near.sc;
-        self.shapes_pair_at(x, (s0 * cd + c0 * sd, c0 * cd - s0 * sd), offset, out);
+        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
     }
 
+    /// The shapes and slopes under both shoes with the rear shoe at x.
     #[inline]
-    fn shapes_pair_at(
-        &self,
-        x: f64,
-        (sa, ca): (f64, f64),
-        offset: (f64, f64),
-        out: &mut ShoeShapes,
-    ) {
+    pub fn shapes_pair(&self, x: f64, out: &mut ShoeShapes) {
         out.x = x;
-        out.sc = (sa, ca);
-        let (so, co) = offset;
-        let start = [(sa, ca), (sa * co + ca * so, ca * co - sa * so)];
-        // Modes 1..=LANES of each shoe by single-angle steps, then whole groups by LANES·θ
-        // steps, both shoes in one loop (two independent recurrences).
-        let first = start.map(|(s1, c1)| {
-            let (mut sl, mut cl) = ([s1; LANES], [c1; LANES]);
-            for l in 1..LANES {
-                sl[l] = sl[l - 1] * c1 + cl[l - 1] * s1;
-                cl[l] = cl[l - 1] * c1 - sl[l - 1] * s1;
-            }
-            (sl, cl)
-        });
-        let step = first.map(|(sl, cl)| (Lanes::splat(sl[LANES - 1]), Lanes::splat(cl[LANES - 1])));
-        let [(mut s0, mut c0), (mut s1, mut c1)] =
-            first.map(|(sl, cl)| (Lanes::new(sl), Lanes::new(cl)));
-        let [(sg0, cg0), (sg1, cg1)] = step;
-        for (g, k) in out.groups.iter_mut().zip(&self.k_groups) {
-            g.s = [s0, s1];
-            g.kc = [*k * c0, *k * c1];
-            (s0, c0) = (s0 * cg0 + c0 * sg0, c0 * cg0 - s0 * sg0);
-            (s1, c1) = (s1 * cg1 + c1 * sg1, c1 * cg1 - s1 * sg1);
+        let mut walk = Walk::<Lanes>::new(self.sin_cos(x));
+        for (g, m) in out.groups.iter_mut().zip(&self.groups) {
+            let rear = walk.advance();
+            let front = m.ahead(rear);
+            g.s = [rear.0, front.0];
+            g.kc = [m.k * rear.1, m.k * front.1];
         }
         // Padding modes carry no shape (their k, hence their slope, is already zero).
         if let Some(last) = out.groups.last_mut() {
             for col in 0..2 {
-                last.s[col] *= self.tail_mask;
+                last.s[col] = last.s[col] * self.tail_mask;
             }
         }
-    }
-
-    /// (sin, cos) of π d/L, the phase between the shoes' shapes.
-    pub fn offset(&self, d: f64) -> (f64, f64) {
-        (self.base * d).sin_cos()
     }
 
     /// Fills `s[i] = sin(k_i x)` and `kc[i] = k_i cos(k_i x)` (the slope φ_i′(x)).
@@ -176,6 +161,46 @@ impl Modes {
             ci = ci * c1 - si * s1;
             si = next;
         }
+    }
+}
+
+/// sin(k_i x) and cos(k_i x) of one group of modes after another, from one sin/cos pair by
+/// the angle-addition formula: modes 1..=LANES by single-angle steps, then whole groups by
+/// steps of LANES·πx/L, so each lane runs its own recurrence.
+#[derive(Debug, Clone, Copy)]
+pub struct Walk<V> {
+    s: V,
+    c: V,
+    step_s: V,
+    step_c: V,
+}
+
+impl<V: Vector> Walk<V> {
+    /// Starts at the first group, given (sin, cos) of πx/L.
+    #[inline(always)]
+    pub fn new((s1, c1): (f64, f64)) -> Self {
+        const { assert!(LANES == 4) };
+        // Double angles for modes 2 and 4, one rotation for mode 3: a short chain.
+        let (s2, c2) = (2.0 * s1 * c1, c1 * c1 - s1 * s1);
+        let (s3, c3) = (s2 * c1 + c2 * s1, c2 * c1 - s2 * s1);
+        let (s4, c4) = (2.0 * s2 * c2, c2 * c2 - s2 * s2);
+        Walk {
+            s: V::from_array([s1, s2, s3, s4]),
+            c: V::from_array([c1, c2, c3, c4]),
+            step_s: V::splat(s4),
+            step_c: V::splat(c4),
+        }
+    }
+
+    /// (sin, cos) for the current group, moving on to the next.
+    #[inline(always)]
+    pub fn advance(&mut self) -> (V, V) {
+        let out = (self.s, self.c);
+        (self.s, self.c) = (
+            self.s * self.step_c + self.c * self.step_s,
+            self.c * self.step_c - self.s * self.step_s,
+        );
+        out
     }
 }
 
@@ -195,8 +220,6 @@ pub struct ShoeShapes {
     pub groups: Vec<ShapeGroup>,
     /// Rear-shoe position the shapes were evaluated at, m (NaN before the first evaluation).
     pub x: f64,
-    /// (sin, cos) of πx/L.
-    pub sc: (f64, f64),
 }
 
 impl ShoeShapes {
@@ -205,7 +228,6 @@ impl ShoeShapes {
         ShoeShapes {
             groups: vec![ShapeGroup::default(); n.div_ceil(LANES)],
             x: f64::NAN,
-            sc: (0.0, 1.0),
         }
     }
 
@@ -246,12 +268,13 @@ mod tests {
         for n in [1, 7, 60, 61] {
             let p = Params {
                 n,
+                d: 3.7,
                 ..Params::default()
             };
             let m = Modes::new(&p);
             let mut pair = ShoeShapes::new(n);
             let (mut s, mut kc) = (vec![0.0; n], vec![0.0; n]);
-            m.shapes_pair(2.2, m.offset(3.7), &mut pair);
+            m.shapes_pair(2.2, &mut pair);
             for (col, x) in [2.2, 5.9].into_iter().enumerate() {
                 m.shapes(x, &mut s, &mut kc);
                 for i in 0..n {
@@ -267,34 +290,20 @@ mod tests {
 
     #[test]
     fn rotation_from_a_near_position_matches_direct_evaluation() {
-        let p = Params {
-            n: 30,
-            ..Params::default()
-        };
-        let m = Modes::new(&p);
-        let (mut near, mut a, mut b) = (
-            ShoeShapes::new(30),
-            ShoeShapes::new(30),
-            ShoeShapes::new(30),
-        );
+        let m = Modes::new(&Params::default());
         for (x0, x) in [
             (2.0, 2.003),
             (5.0, 4.9),
             (0.1, 0.1),
             (7.0, 7.0 + 0.9 * 0.05 * 8.0 / std::f64::consts::PI),
+            (1.0, 6.0),
         ] {
-            m.shapes_pair(x0, m.offset(3.7), &mut near);
-            m.shapes_pair_near(x, m.offset(3.7), &near, &mut a);
-            m.shapes_pair(x, m.offset(3.7), &mut b);
-            for i in 0..30 {
-                for col in 0..2 {
-                    assert!(
-                        (a.s(col, i) - b.s(col, i)).abs() < 1e-13,
-                        "x0={x0} x={x} i={i}"
-                    );
-                    assert!((a.kc(col, i) - b.kc(col, i)).abs() < 1e-13 * m.k[i]);
-                }
-            }
+            let (s, c) = m.sin_cos_near(x, x0, m.sin_cos(x0));
+            let (ws, wc) = m.sin_cos(x);
+            assert!(
+                (s - ws).abs() < 1e-15 && (c - wc).abs() < 1e-15,
+                "x0={x0} x={x}"
+            );
         }
     }
 

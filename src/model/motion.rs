@@ -133,6 +133,7 @@ impl Kinematics {
     }
 
     /// The state at time t (s).
+    #[inline]
     pub fn at(&self, t: f64) -> State {
         match self.law {
             Law::Speed(v) => State {

@@ -9,9 +9,12 @@
 #[cfg(test)]
 mod dense;
 
+#[cfg(target_arch = "x86_64")]
+use crate::model::Avx;
 use crate::model::{
-    Guideway, LANES, Lanes, Launch, ModalState, Operators, Phase, ProjectionSums, Projections,
-    Sample, ShoeShapes, Tracker, finish_projections, lane_sum, project_group,
+    Conventions, Guideway, LANES, Lanes, Launch, ModalState, Operators, Phase, RailSums,
+    RailWeights, Sample, ShoeMotion, State, Tracker, Vector, Walk, finish_rail, lane_sum,
+    project_group,
 };
 use thiserror::Error;
 
@@ -90,23 +93,115 @@ pub struct RunEnd {
     pub steps: usize,
 }
 
-/// Per-group scratch and constants of the step, kept beside each other so that every loop
-/// walks a handful of arrays.
+/// Per-group constants and scratch of the step, kept beside each other so that every loop
+/// walks three arrays (state, mode constants, these).
 #[derive(Debug, Clone, Copy, Default)]
 struct Work {
-    /// D⁻¹ r of the current step.
-    dr: Lanes,
-    /// Per phase: D⁻¹, and the damping and inertia coefficients of r folded with the
-    /// predictors (r = Q − ω² Y − e_v Ẏ − e_a Ÿ).
+    /// Per phase: D⁻¹ (zero for padding modes, which keeps them at rest), and the damping and
+    /// inertia coefficients of r folded with the predictors (r = Q − ω² Y − e_v Ẏ − e_a Ÿ).
     dinv: Lanes,
     e_v: Lanes,
     e_a: Lanes,
-    /// 2ξω_i.
-    damp: Lanes,
     /// ω_i².
     stiff: Lanes,
-    /// k_i².
-    k2: Lanes,
+    /// 2ξω_i.
+    damp: Lanes,
+    /// Scratch of the current step: D⁻¹ r₀ and D⁻¹ s_c under each shoe.
+    dr: Lanes,
+    ds: [Lanes; 2],
+}
+
+/// What a step needs of the vehicle's motion, none of which depends on the guideway's state:
+/// the vehicle's state at the intermediate and end times and (sin, cos) of πζ/L there. A run
+/// computes it ahead of the steps in batches, which keeps its latency (kinematics, rotations)
+/// off the chain from one step's state to the next.
+#[derive(Debug, Clone, Copy)]
+pub struct StepMotion {
+    h: f64,
+    mid: State,
+    end: State,
+    sc_mid: (f64, f64),
+    sc_end: (f64, f64),
+}
+
+impl StepMotion {
+    /// The motion of a step from t to `t_end` (= t + h). With `anchor`, a nearby rear-shoe
+    /// position and (sin, cos) of πx/L there, the shoes' angles are turned from it by a small
+    /// rotation instead of computed afresh.
+    #[inline(always)]
+    pub fn new(
+        launch: &Launch,
+        t: f64,
+        h: f64,
+        t_end: f64,
+        anchor: Option<(f64, (f64, f64))>,
+    ) -> Self {
+        let af = Alpha::new(RHO_INF).af;
+        let (mid, end) = (
+            launch.kinematics.at(t + (1.0 - af) * h),
+            launch.kinematics.at(t_end),
+        );
+        let m = &launch.modes;
+        let angle = |x: f64| match anchor {
+            Some((x0, sc0)) => m.sin_cos_near(x, x0, sc0),
+            None => m.sin_cos(x),
+        };
+        StepMotion {
+            h,
+            mid,
+            end,
+            sc_mid: angle(mid.z),
+            sc_end: angle(end.z),
+        }
+    }
+}
+
+/// Steps whose [`StepMotion`] is computed in one batch: few enough that the rotations from the
+/// batch's anchor stay small (32 steps turn Table 1's shapes by at most 0.03 rad).
+const BATCH: usize = 32;
+
+/// Step-length coefficients of the generalized-α update, as lanes.
+#[derive(Debug, Clone, Copy)]
+struct Coefficients {
+    /// y_α = Y + hv Ẏ + ha Ÿ, v_α = Ẏ + hb Ÿ.
+    hv: Lanes,
+    ha: Lanes,
+    hb: Lanes,
+    /// Newmark: Y += h Ẏ + hh Ÿ + hhb Ÿ', Ẏ += hg1 Ÿ + hg Ÿ'.
+    h: Lanes,
+    hh: Lanes,
+    hhb: Lanes,
+    hg1: Lanes,
+    hg: Lanes,
+    /// α_m and 1 − α_m.
+    am: Lanes,
+    one_am: Lanes,
+}
+
+impl Coefficients {
+    fn new(
+        Alpha {
+            am,
+            af,
+            gamma,
+            beta,
+        }: Alpha,
+        h: f64,
+    ) -> Self {
+        let l = Lanes::splat;
+        Coefficients {
+            hv: l((1.0 - af) * h),
+            ha: l((1.0 - af) * h * h * (0.5 - beta)),
+            hb: l((1.0 - af) * h * (1.0 - gamma)),
+            h: l(h),
+            hh: l(h * h * (0.5 - beta)),
+            hhb: l(h * h * beta),
+            hg1: l(h * (1.0 - gamma)),
+            hg: l(h * gamma),
+            am: l(am),
+            one_am: l(1.0 - am),
+        }
+    }
 }
 
 /// The modal state and every buffer a run needs, allocated once.
@@ -116,6 +211,7 @@ pub struct Stepper {
     /// Y, Ẏ, Ÿ.
     pub state: ModalState,
     work: Vec<Work>,
+    coef: Coefficients,
     ops: Operators,
 }
 
@@ -129,11 +225,9 @@ impl Stepper {
             .as_chunks::<LANES>()
             .0
             .iter()
-            .zip(&m.k2_groups)
-            .map(|(om, k2)| Work {
+            .map(|om| Work {
                 damp: Lanes::new(om.map(|w| 2.0 * xi * w)),
                 stiff: Lanes::new(om.map(|w| w * w)),
-                k2: *k2,
                 ..Work::default()
             })
             .collect();
@@ -141,6 +235,7 @@ impl Stepper {
             alpha,
             state: ModalState::new(m.len()),
             work,
+            coef: Coefficients::new(alpha, 0.0),
             ops: Operators::new(m.len()),
         }
     }
@@ -148,7 +243,7 @@ impl Stepper {
     /// Sets Y to the static deflection of eq. (16), Ẏ = 0, and Ÿ from the equation of motion.
     pub fn start(&mut self, launch: &Launch) {
         self.ops
-            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0), None);
+            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0));
         for i in 0..launch.modes.len() {
             let w = launch.modes.omega[i];
             self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
@@ -158,7 +253,7 @@ impl Stepper {
 
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64) {
-        self.ops.fill(launch, phase, launch.kinematics.at(t), None);
+        self.ops.fill(launch, phase, launch.kinematics.at(t));
         let o = &self.ops;
         let groups = || {
             self.state
@@ -166,23 +261,25 @@ impl Stepper {
                 .iter()
                 .zip(&o.shapes.groups)
                 .zip(&self.work)
+                .zip(&launch.modes.groups)
         };
         let mut p = [Lanes::ZERO; 2];
-        for ((m, sh), w) in groups() {
+        for (((m, sh), _), g) in groups() {
             for (c, p) in p.iter_mut().enumerate() {
-                *p += sh.kc[c] * (o.coriolis * m.v + o.slope * m.y)
-                    - o.centripetal * w.k2 * sh.s[c] * m.y;
+                *p += sh.kc[c] * (Lanes::splat(o.coriolis) * m.v + Lanes::splat(o.slope) * m.y)
+                    - Lanes::splat(o.centripetal) * g.k2 * sh.s[c] * m.y;
             }
         }
         let bp = mat_vec(&o.b, p.map(lane_sum));
         // M = I + U B Uᵀ: the rank-two solve with D = I and W = U.
         let mut rhs = vec![Lanes::ZERO; self.work.len()];
         let (mut pm, mut qv) = ([[Lanes::ZERO; 2]; 2], [Lanes::ZERO; 2]);
-        for (((m, sh), w), r) in groups().zip(rhs.iter_mut()) {
-            *r = o.load[0] * sh.s[0] + o.load[1] * sh.s[1]
+        for ((((m, sh), w), _), r) in groups().zip(rhs.iter_mut()) {
+            let l = Lanes::splat;
+            *r = l(o.load[0]) * sh.s[0] + l(o.load[1]) * sh.s[1]
                 - w.damp * m.v
                 - w.stiff * m.y
-                - (sh.s[0] * bp[0] + sh.s[1] * bp[1]);
+                - (sh.s[0] * l(bp[0]) + sh.s[1] * l(bp[1]));
             for k in 0..2 {
                 qv[k] += sh.s[k] * *r;
                 pm[k][0] += sh.s[k] * sh.s[0];
@@ -192,183 +289,186 @@ impl Stepper {
         let pm = pm.map(|row| row.map(lane_sum));
         let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(lane_sum)));
         for ((m, sh), r) in self.state.groups.iter_mut().zip(&o.shapes.groups).zip(&rhs) {
-            m.a = *r - (sh.s[0] * bz[0] + sh.s[1] * bz[1]);
+            m.a = *r - (sh.s[0] * Lanes::splat(bz[0]) + sh.s[1] * Lanes::splat(bz[1]));
         }
     }
 
     /// Prepares the per-phase coefficients for steps of length h: the diagonal of the effective
     /// matrix, and the predictors folded into the right-hand side.
-    pub fn set_step(&mut self, h: f64) {
+    pub fn set_step(&mut self, launch: &Launch, h: f64) {
+        let c = Coefficients::new(self.alpha, h);
+        self.coef = c;
         let Alpha {
             am,
             af,
             gamma,
             beta,
         } = self.alpha;
-        let (hv, ha, hb) = (
-            (1.0 - af) * h,
-            (1.0 - af) * h * h * (0.5 - beta),
-            (1.0 - af) * h * (1.0 - gamma),
-        );
-        for w in &mut self.work {
-            let d = (1.0 - am) + (1.0 - af) * (h * gamma * w.damp + h * h * beta * w.stiff);
-            w.dinv = Lanes::ONE / d;
+        let last = self.work.len() - 1;
+        for (i, w) in self.work.iter_mut().enumerate() {
+            let (fd, fs) = (
+                Lanes::splat((1.0 - af) * h * gamma),
+                Lanes::splat((1.0 - af) * h * h * beta),
+            );
+            let d = Lanes::splat(1.0 - am) + fd * w.damp + fs * w.stiff;
+            let mask = if i == last {
+                launch.modes.tail_mask
+            } else {
+                Lanes::ONE
+            };
+            w.dinv = mask / d;
             // y_α = Y + hv Ẏ + ha Ÿ and v_α = Ẏ + hb Ÿ, so
             // −C_d v_α − K_d y_α − α_m Ÿ = −ω² Y − (c + ω² hv) Ẏ − (α_m + c hb + ω² ha) Ÿ.
-            w.e_v = w.damp + w.stiff * hv;
-            w.e_a = am + w.damp * hb + w.stiff * ha;
+            w.e_v = w.damp + w.stiff * c.hv;
+            w.e_a = c.am + w.damp * c.hb + w.stiff * c.ha;
         }
     }
 
-    /// One generalized-α step from t to t + h in `phase` (after [`Stepper::set_step`] with h).
-    /// The operators are evaluated at the scheme's intermediate time t + (1 − α_f) h. Returns
-    /// the new state's projections onto `probe`, the shapes under the shoes at t + h, computed
-    /// in the same pass as the update.
-    ///
-    /// Two passes over the modes: the first forms D⁻¹r and every sum the rank-two solve needs
-    /// (the capacitance matrix Wᵀ D⁻¹ U does not depend on the state, so it is summed at once),
-    /// the second updates the state. Each pass runs on groups of [`LANES`] modes as SIMD vectors
-    /// with one accumulator per lane; the summation order is fixed, so results do not depend on
-    /// the CPU.
-    #[inline]
+    /// One generalized-α step from t to t + h in `phase` (after [`Stepper::set_step`] with h),
+    /// with the operators evaluated at the scheme's intermediate time t + (1 − α_f) h. Returns
+    /// the rail's motion under the shoes at `t_end`, the caller's t + h (which lands the last
+    /// step of a phase exactly on its end).
     pub fn step(
         &mut self,
         launch: &Launch,
         phase: Phase,
         t: f64,
         h: f64,
-        probe: &ShoeShapes,
-    ) -> Projections {
-        // The tip-off phase has no front shoe, the paper convention no ζ̈ term: each gets a copy
-        // of the kernel with those terms compiled out (they are exact zeros, so the results are
-        // the same to the bit).
-        let slope = launch.options.conventions == crate::model::Conventions::Consistent;
-        match (phase, slope) {
-            (Phase::TwoShoe, false) => self.kernel::<true, false>(launch, phase, t, h, probe),
-            (Phase::TwoShoe, true) => self.kernel::<true, true>(launch, phase, t, h, probe),
-            (Phase::TipOff, false) => self.kernel::<false, false>(launch, phase, t, h, probe),
-            (Phase::TipOff, true) => self.kernel::<false, true>(launch, phase, t, h, probe),
-        }
+        t_end: f64,
+    ) -> ShoeMotion {
+        let motion = StepMotion::new(launch, t, h, t_end, None);
+        self.step_with::<Lanes>(launch, phase, &motion)
     }
 
+    /// [`Stepper::step`] with the motion computed ahead, on vectors `V`.
     #[inline(always)]
-    fn kernel<const FRONT: bool, const SLOPE: bool>(
+    fn step_with<V: Vector>(
         &mut self,
         launch: &Launch,
         phase: Phase,
-        t: f64,
-        h: f64,
-        probe: &ShoeShapes,
-    ) -> Projections {
+        motion: &StepMotion,
+    ) -> ShoeMotion {
+        // The tip-off phase has no front shoe, the paper convention no ζ̈ terms: each gets a copy
+        // of the kernel with those terms compiled out.
+        let consistent = launch.options.conventions == Conventions::Consistent;
+        match (phase, consistent) {
+            (Phase::TwoShoe, false) => self.kernel::<V, true, false>(launch, motion),
+            (Phase::TwoShoe, true) => self.kernel::<V, true, true>(launch, motion),
+            (Phase::TipOff, false) => self.kernel::<V, false, false>(launch, motion),
+            (Phase::TipOff, true) => self.kernel::<V, false, true>(launch, motion),
+        }
+    }
+
+    /// Two passes over the modes, each computing the shapes it needs as it goes: the first
+    /// forms D⁻¹r and the sums of the rank-two solve, the second updates the state and
+    /// projects it onto the shapes at the end of the step. Every loop runs on groups of
+    /// [`LANES`] modes with one accumulator per lane, in a fixed order.
+    #[inline(always)]
+    fn kernel<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
+        &mut self,
+        launch: &Launch,
+        motion: &StepMotion,
+    ) -> ShoeMotion {
         let Alpha {
-            am,
-            af,
-            gamma,
-            beta,
+            af, gamma, beta, ..
         } = self.alpha;
-        self.ops.fill(
-            launch,
-            phase,
-            launch.kinematics.at(t + (1.0 - af) * h),
-            Some(probe),
+        let (mid, h) = (motion.mid, motion.h);
+        let (b, load) = launch.coupling(if FRONT { Phase::TwoShoe } else { Phase::TipOff });
+        let c = &self.coef;
+        let l = V::splat;
+        let (hv, ha, hb, am, one_am) = (
+            V::load(&c.hv),
+            V::load(&c.ha),
+            V::load(&c.hb),
+            V::load(&c.am),
+            V::load(&c.one_am),
         );
-        let o = &self.ops;
-        let (hg, hhb) = (h * gamma, h * h * beta);
-        let splat = Lanes::splat;
-        let (cor, cen, slo) = (splat(o.coriolis), splat(o.centripetal), splat(o.slope));
-        let (l0, l1) = (splat(o.load[0]), splat(o.load[1]));
-        let (hv, ha, hb) = (
-            splat((1.0 - af) * h),
-            splat((1.0 - af) * h * h * (0.5 - beta)),
-            splat((1.0 - af) * h * (1.0 - gamma)),
-        );
-        let am_ = splat(am);
-        // W_c = (1 − α_m) s_c + (1 − α_f)(hγ V_c + h²β G_c) = wa_i s_c + wb kc_c.
-        let wb = splat(
-            (1.0 - af)
-                * if SLOPE {
-                    hg * o.coriolis + hhb * o.slope
-                } else {
-                    hg * o.coriolis
-                },
-        );
-        let wk = splat((1.0 - af) * hhb * o.centripetal);
-        let one_am = splat(1.0 - am);
-        // p = Uᵀ(α_m Ÿ) + Vᵀ v_α + Gᵀ y_α, q' = Wᵀ D⁻¹ r₀ and P = Wᵀ D⁻¹ U, where r₀ is the
-        // right-hand side before its coupled part −U B p.
-        let mut acc = [Lanes::ZERO; 8];
-        for ((m, sh), w) in self
-            .state
-            .groups
-            .iter()
-            .zip(&o.shapes.groups)
-            .zip(&mut self.work)
-        {
-            let ya = m.y + hv * m.v + ha * m.a;
-            let va = m.v + hb * m.a;
-            let slope_part = if SLOPE { cor * va + slo * ya } else { cor * va };
-            let flat = am_ * m.a - cen * w.k2 * ya;
-            acc[0] += sh.s[0] * flat + sh.kc[0] * slope_part;
-            let load = if FRONT {
-                l0 * sh.s[0] + l1 * sh.s[1]
+        // At the intermediate time: V_c = 2ζ̇ φ′_c, G_c = −ζ̇² k² φ_c (+ ζ̈ φ′_c), and
+        // W_c = (1 − α_m) φ_c + (1 − α_f)(hγ V_c + h²β G_c) = wa φ_c + wb φ′_c.
+        let slope = if CONSISTENT { mid.zdd } else { 0.0 };
+        let (cor, cen, slo) = (l(2.0 * mid.zd), l(mid.zd * mid.zd), l(slope));
+        let wb = l((1.0 - af) * (h * gamma * 2.0 * mid.zd + h * h * beta * slope));
+        let wk = l((1.0 - af) * h * h * beta * mid.zd * mid.zd);
+        let (l0, l1) = (l(load[0]), l(load[1]));
+        // σ = p + q' with p = Uᵀ(α_m Ÿ) + Vᵀ v_α + Gᵀ y_α and q' = Wᵀ D⁻¹ r₀ (r₀: the right-hand
+        // side before its coupled part), and P = Wᵀ D⁻¹ U.
+        let (mut sig, mut pm) = ([V::zero(); 2], [V::zero(); 4]);
+        let mut walk = Walk::<V>::new(motion.sc_mid);
+        let groups = self.state.groups.iter().zip(&launch.modes.groups);
+        for ((m, g), w) in groups.zip(&mut self.work) {
+            let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
+            let (k, k2, dinv) = (V::load(&g.k), V::load(&g.k2), V::load(&w.dinv));
+            let (s0, c0) = walk.advance();
+            let ya = y + hv * v + ha * a;
+            let va = v + hb * a;
+            let flat = am * a - cen * k2 * ya;
+            let turn = if CONSISTENT {
+                cor * va + slo * ya
             } else {
-                l0 * sh.s[0]
+                cor * va
             };
-            let r0 = load - w.stiff * m.y - w.e_v * m.v - w.e_a * m.a;
-            let dr = w.dinv * r0;
-            w.dr = dr;
-            let wa = one_am - wk * w.k2;
-            let w0 = wa * sh.s[0] + wb * sh.kc[0];
-            let ds0 = w.dinv * sh.s[0];
-            acc[2] += w0 * dr;
-            acc[4] += w0 * ds0;
+            let (s1, c1) = if FRONT { g.ahead((s0, c0)) } else { (s0, c0) };
+            let q = if FRONT { l0 * s0 + l1 * s1 } else { l0 * s0 };
+            let r0 = q - V::load(&w.stiff) * y - V::load(&w.e_v) * v - V::load(&w.e_a) * a;
+            let dr = dinv * r0;
+            dr.put(&mut w.dr);
+            let wa = one_am - wk * k2;
+            let wbk = wb * k;
+            // σ_c = Σ φ_c (flat + wa D⁻¹r₀) + cos_c (k turn + wb k D⁻¹r₀).
+            let (fs, fc) = (flat + wa * dr, k * turn + wbk * dr);
+            sig[0] += s0 * fs + c0 * fc;
+            let w0 = wa * s0 + wbk * c0;
+            let ds0 = dinv * s0;
+            ds0.put(&mut w.ds[0]);
+            pm[0] += w0 * ds0;
             if FRONT {
-                acc[1] += sh.s[1] * flat + sh.kc[1] * slope_part;
-                let w1 = wa * sh.s[1] + wb * sh.kc[1];
-                let ds1 = w.dinv * sh.s[1];
-                acc[3] += w1 * dr;
-                acc[5] += w0 * ds1;
-                acc[6] += w1 * ds0;
-                acc[7] += w1 * ds1;
+                sig[1] += s1 * fs + c1 * fc;
+                let w1 = wa * s1 + wbk * c1;
+                let ds1 = dinv * s1;
+                ds1.put(&mut w.ds[1]);
+                pm[1] += w0 * ds1;
+                pm[2] += w1 * ds0;
+                pm[3] += w1 * ds1;
             }
         }
-        let [p0, p1, q0, q1, p00, p01, p10, p11] = acc.map(lane_sum);
-        let pm = [[p00, p01], [p10, p11]];
-        let bp = mat_vec(&o.b, [p0, p1]);
-        // q = Wᵀ D⁻¹ (r₀ − U B p) = q' − P (B p).
-        let q = [
-            q0 - (p00 * bp[0] + p01 * bp[1]),
-            q1 - (p10 * bp[0] + p11 * bp[1]),
-        ];
-        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, q));
-        // Ÿ = D⁻¹ (r₀ − U (B p + B z)).
-        let (c0, c1) = (splat(bp[0] + bz[0]), splat(bp[1] + bz[1]));
-        let (h_, a_, b_, hg, hhb) = (
-            splat(h),
-            splat(h * h * (0.5 - beta)),
-            splat(h * (1.0 - gamma)),
-            splat(hg),
-            splat(hhb),
+        // Ÿ = D⁻¹ (r₀ − U c) with c = B (I + P B)⁻¹ σ: Sherman–Morrison–Woodbury, with the
+        // predictor part folded into σ.
+        let coupled = if FRONT {
+            let p = [[pm[0].sum(), pm[1].sum()], [pm[2].sum(), pm[3].sum()]];
+            mat_vec(&b, solve_capacitance(p, b, [sig[0].sum(), sig[1].sum()]))
+        } else {
+            [b[0][0] * sig[0].sum() / (1.0 + pm[0].sum() * b[0][0]), 0.0]
+        };
+        let (k0, k1) = (l(coupled[0]), l(coupled[1]));
+        let (hh, hhb, hg1, hg, hs) = (
+            V::load(&c.hh),
+            V::load(&c.hhb),
+            V::load(&c.hg1),
+            V::load(&c.hg),
+            V::load(&c.h),
         );
-        let mut proj = ProjectionSums::default();
-        let groups = self
-            .state
-            .groups
-            .iter_mut()
-            .zip(&o.shapes.groups)
-            .zip(&self.work);
-        for (((m, sh), w), pr) in groups.zip(&probe.groups) {
+        let weights = RailWeights::new(motion.end);
+        let mut acc: RailSums<V> = [[V::zero(); 3]; 2];
+        let mut walk = Walk::<V>::new(motion.sc_end);
+        let groups = self.state.groups.iter_mut().zip(&launch.modes.groups);
+        for ((m, g), w) in groups.zip(&self.work) {
+            let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
+            let (dr, ds0) = (V::load(&w.dr), V::load(&w.ds[0]));
             let x = if FRONT {
-                w.dr - w.dinv * (sh.s[0] * c0 + sh.s[1] * c1)
+                dr - ds0 * k0 - V::load(&w.ds[1]) * k1
             } else {
-                w.dr - w.dinv * (sh.s[0] * c0)
+                dr - ds0 * k0
             };
-            m.y = m.y + h_ * m.v + a_ * m.a + hhb * x;
-            m.v = m.v + b_ * m.a + hg * x;
-            m.a = x;
-            project_group::<FRONT>(&mut proj, m, pr, w.k2);
+            let y = y + hs * v + hh * a + hhb * x;
+            let v = v + hg1 * a + hg * x;
+            y.put(&mut m.y);
+            v.put(&mut m.v);
+            x.put(&mut m.a);
+            let rear = walk.advance();
+            let front = if FRONT { g.ahead(rear) } else { rear };
+            project_group::<V, FRONT, CONSISTENT>(&mut acc, [y, v, x], g, [rear, front], &weights);
         }
-        finish_projections(proj)
+        finish_rail(&acc, &weights)
     }
 
     /// The 1-based number of the first mode whose state is not finite, if any.
@@ -408,16 +508,64 @@ pub fn steps_for(length: f64, dt: f64) -> usize {
 }
 
 /// Runs a launch from t = 0 to the tip-off time t_R, passing every response row to `obs`.
+///
+/// On x86-64 CPUs with AVX2 this runs a copy of the solver compiled for AVX2 (one register per
+/// group of modes instead of two); it computes the same bits as the portable copy.
 pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
+    simulate_on(Isa::detect(), launch, obs)
+}
+
+/// Which compiled copy of the solver runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// Baseline instructions of the target (SSE2 on x86-64).
+    Portable,
+    /// x86-64 with AVX2 (only ever chosen where the CPU has it).
+    Avx2,
+}
+
+impl Isa {
+    /// The fastest copy this CPU can run.
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return Isa::Avx2;
+        }
+        Isa::Portable
+    }
+}
+
+/// [`simulate`] on a chosen copy of the solver; `Isa::Avx2` on a CPU without AVX2 falls back to
+/// the portable copy.
+pub fn simulate_on<O: Observer>(
+    isa: Isa,
+    launch: &Launch,
+    obs: &mut O,
+) -> Result<RunEnd, SolveError> {
+    #[cfg(target_arch = "x86_64")]
+    if isa == Isa::Avx2 && std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has just been checked to support AVX2.
+        return unsafe { run_avx2(launch, obs) };
+    }
+    let _ = isa;
+    run::<Lanes, O>(launch, obs)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
+    run::<Avx, O>(launch, obs)
+}
+
+#[inline(always)]
+fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     let p = &launch.params;
     let elastic = launch.options.guideway == Guideway::Elastic;
     let mut tracker = Tracker::new(p, launch.options.conventions, launch.t_front_off);
     let mut st = Stepper::new(launch, Alpha::new(RHO_INF));
-    let mut probe = ShoeShapes::new(p.n);
-    let shoes = |st: &Stepper, probe: &mut ShoeShapes, t: f64| {
+    let shoes = |st: &Stepper, t: f64| {
         if elastic {
-            let at = launch.probe(t, probe);
-            launch.shoe_motion(at, &launch.project(&st.state, probe))
+            launch.rail_motion(&st.state, t)
         } else {
             launch.rigid_shoe_motion(t)
         }
@@ -425,47 +573,55 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
     if elastic {
         st.start(launch);
     }
-    obs.observe(&tracker.sample(Phase::TwoShoe, 0.0, &shoes(&st, &mut probe, 0.0)));
+    obs.observe(&tracker.sample(Phase::TwoShoe, 0.0, &shoes(&st, 0.0)));
     let mut steps = 0;
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
     ];
+    let mut motions = Vec::with_capacity(BATCH);
     for (phase, t0, t1) in phases {
         let n = steps_for(t1 - t0, p.dt);
         let h = (t1 - t0) / n as f64;
+        // The i-th step runs from time(i) to time(i + 1); the last lands exactly on t1.
+        let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
         if phase == Phase::TipOff {
             if elastic {
                 st.restart(launch, phase, t0);
             }
-            obs.observe(&tracker.sample(phase, t0, &shoes(&st, &mut probe, t0)));
+            obs.observe(&tracker.sample(phase, t0, &shoes(&st, t0)));
         }
         if elastic {
-            st.set_step(h);
+            st.set_step(launch, h);
         }
-        for i in 0..n {
-            let t = t0 + i as f64 * h;
-            let t_next = if i + 1 == n {
-                t1
-            } else {
-                t0 + (i + 1) as f64 * h
-            };
-            let shoe_motion = if elastic {
-                let at = launch.probe(t_next, &mut probe);
-                launch.shoe_motion(at, &st.step(launch, phase, t, h, &probe))
-            } else {
-                launch.rigid_shoe_motion(t_next)
-            };
-            let sample = tracker.sample(phase, t_next, &shoe_motion);
-            // Any non-finite coordinate reaches these sums; find which only when one does.
-            if !(sample.cg.is_finite()
-                && sample.pitch_rate.is_finite()
-                && sample.rear_force.is_finite())
-            {
-                let mode = st.non_finite_mode().unwrap_or(0);
-                return Err(SolveError::NonFinite { t: t_next, mode });
+        for first in (0..n).step_by(BATCH) {
+            let last = (first + BATCH).min(n);
+            if elastic {
+                let x0 = launch.kinematics.at(time(first)).z;
+                let anchor = Some((x0, launch.modes.sin_cos(x0)));
+                motions.clear();
+                motions.extend(
+                    (first..last).map(|i| StepMotion::new(launch, time(i), h, time(i + 1), anchor)),
+                );
             }
-            obs.observe(&sample);
+            for i in first..last {
+                let t_next = time(i + 1);
+                let shoe_motion = if elastic {
+                    st.step_with::<V>(launch, phase, &motions[i - first])
+                } else {
+                    launch.rigid_shoe_motion(t_next)
+                };
+                let sample = tracker.sample(phase, t_next, &shoe_motion);
+                // Any non-finite coordinate reaches these sums; find which only when one does.
+                if !(sample.cg.is_finite()
+                    && sample.pitch_rate.is_finite()
+                    && sample.rear_force.is_finite())
+                {
+                    let mode = st.non_finite_mode().unwrap_or(0);
+                    return Err(SolveError::NonFinite { t: t_next, mode });
+                }
+                obs.observe(&sample);
+            }
         }
         steps += n;
     }

@@ -1,0 +1,251 @@
+//! Groups of [`LANES`] modes as one value, so that every per-mode loop is written once over
+//! whole groups and compiles to SIMD.
+//!
+//! Why two types: [`Lanes`] is how groups are stored, and computes with the instructions the
+//! crate is compiled for (SSE2 on any x86-64, NEON on ARM). A binary built for every x86-64
+//! could never use AVX that way, so the per-step kernels are generic over [`Vector`] and the
+//! solver also runs them on [`Avx`] (one 256-bit register per group) where the CPU has it.
+//! Both use only lane-wise +, −, ×, ÷ (never fused multiply-add) and sum lanes in the same
+//! fixed order, so every copy computes the same bits on every CPU.
+
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
+
+/// Modes per group.
+pub const LANES: usize = 4;
+
+/// Arithmetic on one group of modes, for the per-step kernels.
+pub trait Vector:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign
+{
+    /// `x` in every lane.
+    fn splat(x: f64) -> Self;
+    /// A stored group.
+    fn load(l: &Lanes) -> Self;
+    /// A group from values in registers.
+    fn from_array(a: [f64; LANES]) -> Self;
+    /// Stores the group in `dst` (directly: a copy through a temporary would be split into
+    /// narrower moves, and the next full-width load of `dst` would stall on them).
+    fn put(self, dst: &mut Lanes);
+    /// The group as stored.
+    #[inline(always)]
+    fn store(self) -> Lanes {
+        let mut out = Lanes::ZERO;
+        self.put(&mut out);
+        out
+    }
+    /// The sum of the lanes, ((l0 + l1) + (l2 + l3)).
+    fn sum(self) -> f64;
+    /// Every lane zero.
+    #[inline(always)]
+    fn zero() -> Self {
+        Self::splat(0.0)
+    }
+}
+
+/// One value per mode of a group, as stored.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(transparent)]
+pub struct Lanes(wide::f64x4);
+
+impl Lanes {
+    /// Every lane zero.
+    pub const ZERO: Lanes = Lanes(wide::f64x4::ZERO);
+    /// Every lane one.
+    pub const ONE: Lanes = Lanes(wide::f64x4::ONE);
+
+    /// The lanes of an array.
+    #[inline(always)]
+    pub fn new(v: [f64; LANES]) -> Self {
+        Lanes(wide::f64x4::new(v))
+    }
+
+    /// The lanes as an array.
+    #[inline(always)]
+    pub fn as_array(&self) -> &[f64; LANES] {
+        self.0.as_array()
+    }
+
+    /// The lanes as a mutable array.
+    #[inline(always)]
+    pub fn as_mut_array(&mut self) -> &mut [f64; LANES] {
+        self.0.as_mut_array()
+    }
+}
+
+impl Vector for Lanes {
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        Lanes(wide::f64x4::splat(x))
+    }
+    #[inline(always)]
+    fn load(l: &Lanes) -> Self {
+        *l
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; LANES]) -> Self {
+        Lanes::new(a)
+    }
+    #[inline(always)]
+    fn put(self, dst: &mut Lanes) {
+        *dst = self;
+    }
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        let [a, b, c, d] = self.0.to_array();
+        (a + b) + (c + d)
+    }
+}
+
+macro_rules! lane_ops {
+    ($t:ty, $wrap:expr, $add:path, $sub:path, $mul:path, $div:path) => {
+        impl Add for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn add(self, o: $t) -> $t {
+                $wrap($add(self.0, o.0))
+            }
+        }
+        impl Sub for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn sub(self, o: $t) -> $t {
+                $wrap($sub(self.0, o.0))
+            }
+        }
+        impl Mul for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn mul(self, o: $t) -> $t {
+                $wrap($mul(self.0, o.0))
+            }
+        }
+        impl Div for $t {
+            type Output = $t;
+            #[inline(always)]
+            fn div(self, o: $t) -> $t {
+                $wrap($div(self.0, o.0))
+            }
+        }
+        impl AddAssign for $t {
+            #[inline(always)]
+            fn add_assign(&mut self, o: $t) {
+                *self = *self + o;
+            }
+        }
+    };
+}
+
+lane_ops!(
+    Lanes,
+    Lanes,
+    std::ops::Add::add,
+    std::ops::Sub::sub,
+    std::ops::Mul::mul,
+    std::ops::Div::div
+);
+
+#[cfg(target_arch = "x86_64")]
+pub(crate) use avx::Avx;
+
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{Lanes, Vector};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, AddAssign, Div, Mul, Sub};
+
+    /// A group of modes in one AVX register. Only the solver's AVX2 copy, which runs after
+    /// checking the CPU, computes with it: its operations are AVX instructions, inlined into
+    /// that copy (nowhere else would they be valid).
+    #[derive(Debug, Clone, Copy)]
+    pub(crate) struct Avx(__m256d);
+
+    // SAFETY (every `unsafe` below): `Avx` values exist only inside functions compiled with
+    // `target_feature(enable = "avx2")`, which are called only on CPUs that have it; the
+    // pointers are to 32-byte aligned `Lanes` (wide's f64x4).
+    impl Vector for Avx {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            Avx(unsafe { _mm256_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn load(l: &Lanes) -> Self {
+            Avx(unsafe { _mm256_load_pd(l.as_array().as_ptr()) })
+        }
+        #[inline(always)]
+        fn from_array([a, b, c, d]: [f64; 4]) -> Self {
+            Avx(unsafe { _mm256_set_pd(d, c, b, a) })
+        }
+        #[inline(always)]
+        fn put(self, dst: &mut Lanes) {
+            unsafe { _mm256_store_pd(dst.as_mut_array().as_mut_ptr(), self.0) };
+        }
+        #[inline(always)]
+        fn sum(self) -> f64 {
+            unsafe {
+                // (l0 + l1, ·, l2 + l3, ·), then the two halves added.
+                let pairs = _mm256_hadd_pd(self.0, self.0);
+                _mm_cvtsd_f64(_mm_add_sd(
+                    _mm256_castpd256_pd128(pairs),
+                    _mm256_extractf128_pd::<1>(pairs),
+                ))
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn add(a: __m256d, b: __m256d) -> __m256d {
+        unsafe { _mm256_add_pd(a, b) }
+    }
+    #[inline(always)]
+    fn sub(a: __m256d, b: __m256d) -> __m256d {
+        unsafe { _mm256_sub_pd(a, b) }
+    }
+    #[inline(always)]
+    fn mul(a: __m256d, b: __m256d) -> __m256d {
+        unsafe { _mm256_mul_pd(a, b) }
+    }
+    #[inline(always)]
+    fn div(a: __m256d, b: __m256d) -> __m256d {
+        unsafe { _mm256_div_pd(a, b) }
+    }
+
+    lane_ops!(Avx, Avx, add, sub, mul, div);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn arithmetic<V: Vector>() -> (Lanes, Lanes, f64) {
+        let a = V::load(&Lanes::new([1.0, 2.0, 3.0, 4.0]));
+        let b = V::splat(0.5);
+        let c = V::load(&Lanes::new([1e16, 1.0, -1e16, 1.0]));
+        (
+            (a * b + a - b).store(),
+            (a / V::splat(2.0)).store(),
+            c.sum(),
+        )
+    }
+
+    #[test]
+    fn lane_wise_arithmetic_and_fixed_order_sum() {
+        let (x, y, s) = arithmetic::<Lanes>();
+        assert_eq!(x.as_array(), &[1.0, 2.5, 4.0, 5.5]);
+        assert_eq!(y.as_array(), &[0.5, 1.0, 1.5, 2.0]);
+        // (1e16 + 1) + (−1e16 + 1) in that order rounds to 0; other orders give 2.
+        assert_eq!(s, 0.0);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn avx_computes_the_same_bits() {
+        #[target_feature(enable = "avx2")]
+        fn on_avx() -> (Lanes, Lanes, f64) {
+            arithmetic::<Avx>()
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2.
+            assert_eq!(unsafe { on_avx() }, arithmetic::<Lanes>());
+        }
+    }
+}
