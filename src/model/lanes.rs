@@ -35,6 +35,11 @@ pub trait Vector:
     }
     /// The sum of the lanes, ((l0 + l1) + (l2 + l3)).
     fn sum(self) -> f64;
+    /// The sums of four groups at once, each in [`Vector::sum`]'s order.
+    #[inline(always)]
+    fn sum4(v: [Self; 4]) -> [f64; 4] {
+        v.map(Self::sum)
+    }
     /// Every lane zero.
     #[inline(always)]
     fn zero() -> Self {
@@ -170,6 +175,17 @@ mod avx {
         #[inline(always)]
         fn load(l: &Lanes) -> Self {
             Avx(unsafe { _mm256_load_pd(l.as_array().as_ptr()) })
+        }
+        #[inline(always)]
+        fn sum4([a, b, c, d]: [Self; 4]) -> [f64; 4] {
+            unsafe {
+                // Pairs of lanes of a and b, and of c and d, then the halves exchanged so that
+                // one addition finishes all four sums.
+                let (ab, cd) = (_mm256_hadd_pd(a.0, b.0), _mm256_hadd_pd(c.0, d.0));
+                let lo = _mm256_permute2f128_pd::<0x20>(ab, cd);
+                let hi = _mm256_permute2f128_pd::<0x31>(ab, cd);
+                *Avx(_mm256_add_pd(lo, hi)).store().as_array()
+            }
         }
         #[inline(always)]
         fn from_array([a, b, c, d]: [f64; 4]) -> Self {

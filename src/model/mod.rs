@@ -14,7 +14,7 @@ mod vehicle;
 
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::Avx;
-pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk};
+pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk, near, turn};
 pub use motion::{Drive, Kinematics, State};
 pub use params::{MAX_MODES, MAX_STEPS, PARAM_NAMES, ParamError, Params, suggest};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
@@ -378,12 +378,14 @@ pub fn project_group<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
 /// The rail's motion under the shoes from finished [`RailSums`].
 #[inline(always)]
 pub fn finish_rail<V: Vector>(acc: &RailSums<V>, w: &RailWeights<V>) -> ShoeMotion {
-    let sum = |c: usize, k: usize| acc[c][k].sum();
+    let [[u0, du0, a0], [u1, du1, a1]] = *acc;
+    let [u0, du0, a0, u1] = V::sum4([u0, du0, a0, u1]);
+    let [du1, a1, ..] = V::sum4([du1, a1, V::zero(), V::zero()]);
     ShoeMotion {
         state: w.state,
-        u: [sum(0, 0), sum(1, 0)],
-        du: [sum(0, 1), sum(1, 1)],
-        acc: [sum(0, 2), sum(1, 2)],
+        u: [u0, u1],
+        du: [du0, du1],
+        acc: [a0, a1],
     }
 }
 

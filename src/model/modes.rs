@@ -110,24 +110,15 @@ impl Modes {
     }
 
     /// (sin, cos) of πx/L given them at a nearby x0: a rotation through the small angle
-    /// between the two (its sine and cosine by their Taylor series, exact to round-off below
-    /// 0.05 rad), which saves a transcendental call; farther away, computed directly.
+    /// between the two by [`turn`], which saves a transcendental call; farther away (0.05 rad
+    /// or more), computed directly.
     #[inline(always)]
-    pub fn sin_cos_near(&self, x: f64, x0: f64, (s0, c0): (f64, f64)) -> (f64, f64) {
+    pub fn sin_cos_near(&self, x: f64, x0: f64, sc0: (f64, f64)) -> (f64, f64) {
         let delta = self.angle(x - x0);
-        if delta.is_nan() || delta.abs() >= 0.05 {
+        if !near(delta) {
             return self.sin_cos(x);
         }
-        // Horner forms of the Taylor series, with the reciprocals as constants (no divisions).
-        const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
-        const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
-        let d2 = delta * delta;
-        let sd =
-            delta * (1.0 - d2 * S[0] * (1.0 - d2 * S[1] * (1.0 - d2 * S[2] * (1.0 - d2 * S[3]))));
-        let cd = 1.0
-            - d2 * C[0]
-                * (1.0 - d2 * C[1] * (1.0 - d2 * C[2] * (1.0 - d2 * C[3] * (1.0 - d2 * C[4]))));
-        (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
+        turn(delta, sc0, |c| c)
     }
 
     /// The shapes and slopes under both shoes with the rear shoe at x.
@@ -162,6 +153,32 @@ impl Modes {
             si = next;
         }
     }
+}
+
+/// Whether an angle is small enough for [`turn`]: below 0.05 rad, where its Taylor series are
+/// exact to round-off.
+#[inline(always)]
+pub fn near(delta: f64) -> bool {
+    delta.abs() < 0.05
+}
+
+/// (s0, c0) = (sin a, cos a) turned through a small angle δ: (sin(a + δ), cos(a + δ)), with
+/// sin δ and cos δ from their Taylor series in Horner form (reciprocals as constants, no
+/// divisions). One formula for scalars and for lanes (`k` makes a constant), so both round
+/// alike.
+#[inline(always)]
+pub fn turn<T>(delta: T, (s0, c0): (T, T), k: impl Fn(f64) -> T) -> (T, T)
+where
+    T: Copy + std::ops::Add<Output = T> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
+{
+    const S: [f64; 4] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0];
+    const C: [f64; 5] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0];
+    let one = k(1.0);
+    let d2 = delta * delta;
+    let term = |c: f64, rest: T| one - d2 * k(c) * rest;
+    let sd = delta * term(S[0], term(S[1], term(S[2], term(S[3], one))));
+    let cd = term(C[0], term(C[1], term(C[2], term(C[3], term(C[4], one)))));
+    (s0 * cd + c0 * sd, c0 * cd - s0 * sd)
 }
 
 /// sin(k_i x) and cos(k_i x) of one group of modes after another, from one sin/cos pair by

@@ -39,6 +39,9 @@ enum Law {
         /// Position and speed at t_b.
         z_b: f64,
         v_b: f64,
+        /// The ramp in τ = t − t_start: ζ = ζ0 + τ²(r2 + r3 τ), ζ̇ = τ(2 r2 + 3 r3 τ).
+        r2: f64,
+        r3: f64,
     },
     Speed(f64),
 }
@@ -80,6 +83,8 @@ impl Kinematics {
                 a1,
                 z_b: zeta0,
                 v_b: 0.0,
+                r2: 0.5 * (c * t_start - w),
+                r3: c / 6.0,
             },
         };
         let (z_b, v_b) = k.ramp(t_b.max(t_start));
@@ -117,16 +122,19 @@ impl Kinematics {
         }
     }
 
-    /// Position and speed during the ramp (valid for t_start ≤ t ≤ t_b).
+    /// Position and speed during the ramp (valid for t_start ≤ t ≤ t_b): the ramp's thrust
+    /// c (t − t_start) + c t_start less the weight, integrated twice from rest.
+    #[inline]
     fn ramp(&self, t: f64) -> (f64, f64) {
         match self.law {
             Law::Thrust {
-                t_start: s, c, w, ..
+                t_start, r2, r3, ..
             } => {
-                let z = self.zeta0 + c * ((t * t * t - s * s * s) / 6.0 - s * s * (t - s) / 2.0)
-                    - w * (t - s) * (t - s) / 2.0;
-                let zd = c * (t * t - s * s) / 2.0 - w * (t - s);
-                (z, zd)
+                let tau = t - t_start;
+                (
+                    self.zeta0 + tau * tau * (r2 + r3 * tau),
+                    tau * (2.0 * r2 + 3.0 * r3 * tau),
+                )
             }
             Law::Speed(_) => unreachable!("ramp of a constant-speed motion"),
         }
@@ -149,6 +157,7 @@ impl Kinematics {
                 a1,
                 z_b,
                 v_b,
+                ..
             } => {
                 if t <= t_start {
                     State {
@@ -188,6 +197,7 @@ impl Kinematics {
                 a1,
                 z_b,
                 v_b,
+                ..
             } => {
                 if t_b > t_start && z_b >= target {
                     // Reached during the ramp: ζ rises monotonically after its minimum.

@@ -13,8 +13,8 @@ mod dense;
 use crate::model::Avx;
 use crate::model::{
     Conventions, Guideway, LANES, Lanes, Launch, ModalState, Operators, Phase, RailSums,
-    RailWeights, Sample, ShoeMotion, State, Tracker, Vector, Walk, finish_rail, lane_sum,
-    project_group,
+    RailWeights, Sample, ShoeMotion, State, Tracker, Vector, Walk, finish_rail, lane_sum, near,
+    project_group, turn,
 };
 use thiserror::Error;
 
@@ -125,33 +125,61 @@ pub struct StepMotion {
 }
 
 impl StepMotion {
-    /// The motion of a step from t to `t_end` (= t + h). With `anchor`, a nearby rear-shoe
-    /// position and (sin, cos) of πx/L there, the shoes' angles are turned from it by a small
-    /// rotation instead of computed afresh.
+    /// The motion of a step from t to `t_end` (= t + h), its angles computed afresh.
+    pub fn new(launch: &Launch, t: f64, h: f64, t_end: f64) -> Self {
+        let mut m = Self::states(launch, t, h, t_end);
+        m.sc_mid = launch.modes.sin_cos(m.mid.z);
+        m.sc_end = launch.modes.sin_cos(m.end.z);
+        m
+    }
+
+    /// The states of a step, without its angles.
     #[inline(always)]
-    pub fn new(
-        launch: &Launch,
-        t: f64,
-        h: f64,
-        t_end: f64,
-        anchor: Option<(f64, (f64, f64))>,
-    ) -> Self {
+    fn states(launch: &Launch, t: f64, h: f64, t_end: f64) -> Self {
         let af = Alpha::new(RHO_INF).af;
-        let (mid, end) = (
-            launch.kinematics.at(t + (1.0 - af) * h),
-            launch.kinematics.at(t_end),
-        );
-        let m = &launch.modes;
-        let angle = |x: f64| match anchor {
-            Some((x0, sc0)) => m.sin_cos_near(x, x0, sc0),
-            None => m.sin_cos(x),
-        };
         StepMotion {
             h,
-            mid,
-            end,
-            sc_mid: angle(mid.z),
-            sc_end: angle(end.z),
+            mid: launch.kinematics.at(t + (1.0 - af) * h),
+            end: launch.kinematics.at(t_end),
+            sc_mid: (0.0, 1.0),
+            sc_end: (0.0, 1.0),
+        }
+    }
+}
+
+/// Fills `out` with the motion of the steps from `time(first)` to `time(last)`: their angles
+/// turned from one exact sin/cos at the batch's start, [`LANES`] steps at a time on vectors.
+#[inline(always)]
+fn plan_batch<V: Vector>(
+    launch: &Launch,
+    (first, last): (usize, usize),
+    h: f64,
+    time: impl Fn(usize) -> f64,
+    out: &mut Vec<StepMotion>,
+) {
+    let modes = &launch.modes;
+    let x0 = launch.kinematics.at(time(first)).z;
+    let (s0, c0) = modes.sin_cos(x0);
+    out.clear();
+    out.extend((first..last).map(|i| StepMotion::states(launch, time(i), h, time(i + 1))));
+    for chunk in out.chunks_mut(LANES) {
+        for end in [false, true] {
+            let z = |l: usize| {
+                chunk
+                    .get(l)
+                    .map_or(x0, |m| if end { m.end.z } else { m.mid.z })
+            };
+            let delta: [f64; LANES] = std::array::from_fn(|l| modes.angle(z(l) - x0));
+            let sc: [(f64, f64); LANES] = if delta.iter().all(|d| near(*d)) {
+                let (s, c) = turn(V::from_array(delta), (V::splat(s0), V::splat(c0)), V::splat);
+                let (s, c) = (s.store(), c.store());
+                std::array::from_fn(|l| (s.as_array()[l], c.as_array()[l]))
+            } else {
+                std::array::from_fn(|l| modes.sin_cos_near(z(l), x0, (s0, c0)))
+            };
+            for (m, sc) in chunk.iter_mut().zip(sc) {
+                *(if end { &mut m.sc_end } else { &mut m.sc_mid }) = sc;
+            }
         }
     }
 }
@@ -336,7 +364,7 @@ impl Stepper {
         h: f64,
         t_end: f64,
     ) -> ShoeMotion {
-        let motion = StepMotion::new(launch, t, h, t_end, None);
+        let motion = StepMotion::new(launch, t, h, t_end);
         self.step_with::<Lanes>(launch, phase, &motion)
     }
 
@@ -434,8 +462,9 @@ impl Stepper {
         // Ÿ = D⁻¹ (r₀ − U c) with c = B (I + P B)⁻¹ σ: Sherman–Morrison–Woodbury, with the
         // predictor part folded into σ.
         let coupled = if FRONT {
-            let p = [[pm[0].sum(), pm[1].sum()], [pm[2].sum(), pm[3].sum()]];
-            mat_vec(&b, solve_capacitance(p, b, [sig[0].sum(), sig[1].sum()]))
+            let [p00, p01, p10, p11] = V::sum4(pm);
+            let [s0, s1, ..] = V::sum4([sig[0], sig[1], V::zero(), V::zero()]);
+            mat_vec(&b, solve_capacitance([[p00, p01], [p10, p11]], b, [s0, s1]))
         } else {
             [b[0][0] * sig[0].sum() / (1.0 + pm[0].sum() * b[0][0]), 0.0]
         };
@@ -597,12 +626,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         for first in (0..n).step_by(BATCH) {
             let last = (first + BATCH).min(n);
             if elastic {
-                let x0 = launch.kinematics.at(time(first)).z;
-                let anchor = Some((x0, launch.modes.sin_cos(x0)));
-                motions.clear();
-                motions.extend(
-                    (first..last).map(|i| StepMotion::new(launch, time(i), h, time(i + 1), anchor)),
-                );
+                plan_batch::<V>(launch, (first, last), h, time, &mut motions);
             }
             for i in first..last {
                 let t_next = time(i + 1);
