@@ -1,13 +1,24 @@
-//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps), elastic and rigid.
+//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps): elastic on the copy of the
+//! solver this CPU runs (AVX2 where it has it) and on the portable copy, N = 20, and rigid.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tipoff::model::{Guideway, Options, Params};
+use tipoff::model::{Guideway, Launch, Options, Params};
+use tipoff::response::SummaryObserver;
+use tipoff::solver::{Isa, simulate_on};
 
 fn bench(c: &mut Criterion) {
     let p = Params::default();
     c.bench_function("simulate/table1-elastic", |b| {
         b.iter(|| tipoff::simulate(black_box(&p), Options::default()).unwrap())
+    });
+    c.bench_function("simulate/table1-elastic-portable", |b| {
+        b.iter(|| {
+            let launch = Launch::new(black_box(&p), Options::default()).unwrap();
+            let mut summary = SummaryObserver::default();
+            simulate_on(Isa::Portable, &launch, &mut summary).unwrap();
+            summary.finish(launch.t_front_off, 0)
+        })
     });
     let rigid = Options {
         guideway: Guideway::Rigid,
