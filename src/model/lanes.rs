@@ -35,6 +35,10 @@ pub trait Vector:
     }
     /// The sum of the lanes, ((l0 + l1) + (l2 + l3)).
     fn sum(self) -> f64;
+    /// self × b + c, rounded once.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// c − self × b, rounded once.
+    fn neg_mul_add(self, b: Self, c: Self) -> Self;
     /// The sums of four groups at once, each in [`Vector::sum`]'s order.
     #[inline(always)]
     fn sum4(v: [Self; 4]) -> [f64; 4] {
@@ -99,6 +103,16 @@ impl Vector for Lanes {
         let [a, b, c, d] = self.0.to_array();
         (a + b) + (c + d)
     }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        let (x, y, z) = (self.0.to_array(), b.0.to_array(), c.0.to_array());
+        Lanes::new(std::array::from_fn(|l| x[l].mul_add(y[l], z[l])))
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        let (x, y, z) = (self.0.to_array(), b.0.to_array(), c.0.to_array());
+        Lanes::new(std::array::from_fn(|l| (-x[l]).mul_add(y[l], z[l])))
+    }
 }
 
 macro_rules! lane_ops {
@@ -159,13 +173,13 @@ mod avx {
     use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
     /// A group of modes in one AVX register. Only the solver's AVX2 copy, which runs after
-    /// checking the CPU, computes with it: its operations are AVX instructions, inlined into
-    /// that copy (nowhere else would they be valid).
+    /// checking the CPU, computes with it: its operations are AVX and FMA instructions, inlined
+    /// into that copy (nowhere else would they be valid).
     #[derive(Debug, Clone, Copy)]
     pub(crate) struct Avx(__m256d);
 
     // SAFETY (every `unsafe` below): `Avx` values exist only inside functions compiled with
-    // `target_feature(enable = "avx2")`, which are called only on CPUs that have it; the
+    // `target_feature(enable = "avx2,fma")`, which are called only on CPUs that have both; the
     // pointers are to 32-byte aligned `Lanes` (wide's f64x4).
     impl Vector for Avx {
         #[inline(always)]
@@ -175,6 +189,14 @@ mod avx {
         #[inline(always)]
         fn load(l: &Lanes) -> Self {
             Avx(unsafe { _mm256_load_pd(l.as_array().as_ptr()) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Avx(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn neg_mul_add(self, b: Self, c: Self) -> Self {
+            Avx(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
         }
         #[inline(always)]
         fn sum4([a, b, c, d]: [Self; 4]) -> [f64; 4] {
@@ -255,11 +277,12 @@ mod tests {
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_computes_the_same_bits() {
-        #[target_feature(enable = "avx2")]
+        #[target_feature(enable = "avx2,fma")]
         fn on_avx() -> (Lanes, Lanes, f64) {
             arithmetic::<Avx>()
         }
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
             // SAFETY: the CPU has AVX2.
             assert_eq!(unsafe { on_avx() }, arithmetic::<Lanes>());
         }

@@ -24,7 +24,7 @@ impl ModeGroup {
     #[inline(always)]
     pub fn ahead<V: Vector>(&self, (s, c): (V, V)) -> (V, V) {
         let (cd, sd) = (V::load(&self.cd), V::load(&self.sd));
-        (s * cd + c * sd, c * cd - s * sd)
+        (s.mul_add(cd, c * sd), s.neg_mul_add(sd, c * cd))
     }
 }
 
@@ -214,8 +214,8 @@ impl<V: Vector> Walk<V> {
     pub fn advance(&mut self) -> (V, V) {
         let out = (self.s, self.c);
         (self.s, self.c) = (
-            self.s * self.step_c + self.c * self.step_s,
-            self.c * self.step_c - self.s * self.step_s,
+            self.s.mul_add(self.step_c, self.c * self.step_s),
+            self.s.neg_mul_add(self.step_s, self.c * self.step_c),
         );
         out
     }

@@ -427,36 +427,41 @@ impl Stepper {
             let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
             let (k, k2, dinv) = (V::load(&g.k), V::load(&g.k2), V::load(&w.dinv));
             let (s0, c0) = walk.advance();
-            let ya = y + hv * v + ha * a;
-            let va = v + hb * a;
-            let flat = am * a - cen * k2 * ya;
+            let ya = ha.mul_add(a, hv.mul_add(v, y));
+            let va = hb.mul_add(a, v);
+            let flat = (cen * k2).neg_mul_add(ya, am * a);
             let turn = if CONSISTENT {
-                cor * va + slo * ya
+                cor.mul_add(va, slo * ya)
             } else {
                 cor * va
             };
             let (s1, c1) = if FRONT { g.ahead((s0, c0)) } else { (s0, c0) };
-            let q = if FRONT { l0 * s0 + l1 * s1 } else { l0 * s0 };
-            let r0 = q - V::load(&w.stiff) * y - V::load(&w.e_v) * v - V::load(&w.e_a) * a;
+            let q = if FRONT {
+                l0.mul_add(s0, l1 * s1)
+            } else {
+                l0 * s0
+            };
+            let (stiff, e_v, e_a) = (V::load(&w.stiff), V::load(&w.e_v), V::load(&w.e_a));
+            let r0 = e_a.neg_mul_add(a, e_v.neg_mul_add(v, stiff.neg_mul_add(y, q)));
             let dr = dinv * r0;
             dr.put(&mut w.dr);
-            let wa = one_am - wk * k2;
+            let wa = wk.neg_mul_add(k2, one_am);
             let wbk = wb * k;
             // σ_c = Σ φ_c (flat + wa D⁻¹r₀) + cos_c (k turn + wb k D⁻¹r₀).
-            let (fs, fc) = (flat + wa * dr, k * turn + wbk * dr);
-            sig[0] += s0 * fs + c0 * fc;
-            let w0 = wa * s0 + wbk * c0;
+            let (fs, fc) = (wa.mul_add(dr, flat), k.mul_add(turn, wbk * dr));
+            sig[0] = s0.mul_add(fs, c0.mul_add(fc, sig[0]));
+            let w0 = wa.mul_add(s0, wbk * c0);
             let ds0 = dinv * s0;
             ds0.put(&mut w.ds[0]);
-            pm[0] += w0 * ds0;
+            pm[0] = w0.mul_add(ds0, pm[0]);
             if FRONT {
-                sig[1] += s1 * fs + c1 * fc;
-                let w1 = wa * s1 + wbk * c1;
+                sig[1] = s1.mul_add(fs, c1.mul_add(fc, sig[1]));
+                let w1 = wa.mul_add(s1, wbk * c1);
                 let ds1 = dinv * s1;
                 ds1.put(&mut w.ds[1]);
-                pm[1] += w0 * ds1;
-                pm[2] += w1 * ds0;
-                pm[3] += w1 * ds1;
+                pm[1] = w0.mul_add(ds1, pm[1]);
+                pm[2] = w1.mul_add(ds0, pm[2]);
+                pm[3] = w1.mul_add(ds1, pm[3]);
             }
         }
         // Ÿ = D⁻¹ (r₀ − U c) with c = B (I + P B)⁻¹ σ: Sherman–Morrison–Woodbury, with the
@@ -484,12 +489,12 @@ impl Stepper {
             let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
             let (dr, ds0) = (V::load(&w.dr), V::load(&w.ds[0]));
             let x = if FRONT {
-                dr - ds0 * k0 - V::load(&w.ds[1]) * k1
+                V::load(&w.ds[1]).neg_mul_add(k1, ds0.neg_mul_add(k0, dr))
             } else {
-                dr - ds0 * k0
+                ds0.neg_mul_add(k0, dr)
             };
-            let y = y + hs * v + hh * a + hhb * x;
-            let v = v + hg1 * a + hg * x;
+            let y = hhb.mul_add(x, hh.mul_add(a, hs.mul_add(v, y)));
+            let v = hg.mul_add(x, hg1.mul_add(a, v));
             y.put(&mut m.y);
             v.put(&mut m.v);
             x.put(&mut m.a);
@@ -538,8 +543,8 @@ pub fn steps_for(length: f64, dt: f64) -> usize {
 
 /// Runs a launch from t = 0 to the tip-off time t_R, passing every response row to `obs`.
 ///
-/// On x86-64 CPUs with AVX2 this runs a copy of the solver compiled for AVX2 (one register per
-/// group of modes instead of two); it computes the same bits as the portable copy.
+/// On x86-64 CPUs with AVX2 and FMA this runs a copy of the solver compiled for them (one
+/// register per group of modes instead of two); it computes the same bits as the portable copy.
 pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     simulate_on(Isa::detect(), launch, obs)
 }
@@ -549,7 +554,7 @@ pub fn simulate<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, Sol
 pub enum Isa {
     /// Baseline instructions of the target (SSE2 on x86-64).
     Portable,
-    /// x86-64 with AVX2 (only ever chosen where the CPU has it).
+    /// x86-64 with AVX2 and FMA (only ever chosen where the CPU has both).
     Avx2,
 }
 
@@ -557,7 +562,7 @@ impl Isa {
     /// The fastest copy this CPU can run.
     pub fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
+        if avx2_fma() {
             return Isa::Avx2;
         }
         Isa::Portable
@@ -572,8 +577,8 @@ pub fn simulate_on<O: Observer>(
     obs: &mut O,
 ) -> Result<RunEnd, SolveError> {
     #[cfg(target_arch = "x86_64")]
-    if isa == Isa::Avx2 && std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has just been checked to support AVX2.
+    if isa == Isa::Avx2 && avx2_fma() {
+        // SAFETY: the CPU has just been checked to support AVX2 and FMA.
         return unsafe { run_avx2(launch, obs) };
     }
     let _ = isa;
@@ -581,7 +586,12 @@ pub fn simulate_on<O: Observer>(
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+fn avx2_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
 fn run_avx2<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     run::<Avx, O>(launch, obs)
 }
