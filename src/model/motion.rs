@@ -4,6 +4,7 @@
 //! each of them.
 
 use super::Conventions;
+use super::lanes::{LANES, Vector};
 
 /// What drives the vehicle along the guideway.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -184,6 +185,58 @@ impl Kinematics {
         }
     }
 
+    /// [`Kinematics::at`] at [`LANES`] times at once, as vectors (ζ, ζ̇, ζ̈): the same formulas
+    /// in the same order, so the same bits. Times in different pieces of the motion (at most
+    /// twice a run) are evaluated one by one.
+    #[inline(always)]
+    pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
+        let (l, tv) = (V::splat, V::from_array(t));
+        match self.law {
+            Law::Speed(v) => [l(self.zeta0) + l(v) * tv, l(v), l(0.0)],
+            Law::Thrust {
+                t_start,
+                c,
+                w,
+                t_b,
+                a1,
+                z_b,
+                v_b,
+                r2,
+                r3,
+            } => {
+                let piece = |t: f64| (t > t_start) as u8 + (t >= t_b && t > t_start) as u8;
+                let first = piece(t[0]);
+                if t.iter().any(|&t| piece(t) != first) {
+                    let st = t.map(|t| self.at(t));
+                    return [
+                        V::from_array(st.map(|s| s.z)),
+                        V::from_array(st.map(|s| s.zd)),
+                        V::from_array(st.map(|s| s.zdd)),
+                    ];
+                }
+                match first {
+                    0 => [l(self.zeta0), l(0.0), l(0.0)],
+                    1 => {
+                        let tau = tv - l(t_start);
+                        [
+                            l(self.zeta0) + tau * tau * (l(r2) + l(r3) * tau),
+                            tau * (l(2.0 * r2) + l(3.0 * r3) * tau),
+                            l(c) * tv - l(w),
+                        ]
+                    }
+                    _ => {
+                        let tau = tv - l(t_b);
+                        [
+                            l(z_b) + l(v_b) * tau + l(0.5 * a1) * tau * tau,
+                            l(v_b) + l(a1) * tau,
+                            l(a1),
+                        ]
+                    }
+                }
+            }
+        }
+    }
+
     /// The first time the rear shoe reaches `target` (m) moving forward; `target` must lie
     /// ahead of the start position.
     pub fn time_to_reach(&self, target: f64) -> f64 {
@@ -289,6 +342,24 @@ mod tests {
             paper.at(0.5 * t0).z < p.zeta_r,
             "the paper's vehicle creeps back first"
         );
+    }
+
+    #[test]
+    fn lanes_give_the_same_bits_as_one_by_one() {
+        use crate::model::Lanes;
+        for conv in [Conventions::Paper, Conventions::Consistent] {
+            let k = Kinematics::new(&Params::default(), Drive::Thrust, conv);
+            // Rest, ramp, after the ramp, and groups straddling the pieces.
+            for t0 in [0.0, 0.001, 0.03, 0.0995, 0.1, 0.4] {
+                let t = std::array::from_fn(|l| t0 + l as f64 * 3e-4);
+                let [z, zd, zdd] = k.at_lanes::<Lanes>(t);
+                for (l, t) in t.iter().enumerate() {
+                    let s = k.at(*t);
+                    let got = [z, zd, zdd].map(|v| v.as_array()[l]);
+                    assert_eq!(got, [s.z, s.zd, s.zdd], "{conv:?} t = {t}");
+                }
+            }
+        }
     }
 
     #[test]

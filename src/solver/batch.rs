@@ -1,0 +1,137 @@
+//! The vehicle's motion for the steps ahead, planned in batches. None of it depends on the
+//! guideway's state, so computing it inside each step would only put its latency (kinematics,
+//! the shoes' angles) on the chain from one step's state to the next; a batch computes
+//! [`LANES`] steps at a time on vectors instead, and turns every angle from one exact sin/cos
+//! at the batch's start by a small rotation.
+
+use super::{Alpha, RHO_INF};
+use crate::model::{LANES, Lanes, Launch, State, Vector, near, turn};
+
+/// What a step needs of the vehicle's motion, none of which depends on the guideway's state:
+/// the vehicle's state at the intermediate and end times and (sin, cos) of πζ/L there.
+#[derive(Debug, Clone, Copy)]
+pub struct StepMotion {
+    pub(super) h: f64,
+    pub(super) mid: State,
+    pub(super) end: State,
+    pub(super) sc_mid: (f64, f64),
+    pub(super) sc_end: (f64, f64),
+}
+
+impl StepMotion {
+    /// The motion of a step from t to `t_end` (= t + h), its angles computed afresh.
+    pub fn new(launch: &Launch, t: f64, h: f64, t_end: f64) -> Self {
+        let af = Alpha::new(RHO_INF).af;
+        let (mid, end) = (
+            launch.kinematics.at(t + (1.0 - af) * h),
+            launch.kinematics.at(t_end),
+        );
+        StepMotion {
+            h,
+            mid,
+            end,
+            sc_mid: launch.modes.sin_cos(mid.z),
+            sc_end: launch.modes.sin_cos(end.z),
+        }
+    }
+}
+
+/// Groups of [`LANES`] steps in a batch.
+const GROUPS: usize = BATCH / LANES;
+
+/// The vehicle's state and (sin, cos) of πζ/L at one of the times of a batch's steps (the
+/// intermediate or the end time), step j in lane j % LANES of group j / LANES.
+#[derive(Debug, Clone, Copy, Default)]
+struct Track {
+    z: [Lanes; GROUPS],
+    zd: [Lanes; GROUPS],
+    zdd: [Lanes; GROUPS],
+    s: [Lanes; GROUPS],
+    c: [Lanes; GROUPS],
+}
+
+impl Track {
+    #[inline(always)]
+    fn get(&self, j: usize) -> (State, (f64, f64)) {
+        let at = |v: &[Lanes; GROUPS]| v[j / LANES].as_array()[j % LANES];
+        let state = State {
+            z: at(&self.z),
+            zd: at(&self.zd),
+            zdd: at(&self.zdd),
+        };
+        (state, (at(&self.s), at(&self.c)))
+    }
+}
+
+/// The motion of up to [`BATCH`] consecutive steps, computed together on vectors.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Batch {
+    h: f64,
+    first: usize,
+    mid: Track,
+    end: Track,
+}
+
+impl Batch {
+    /// The motion of step i (of the phase) from the batch.
+    #[inline(always)]
+    pub(super) fn motion(&self, i: usize) -> StepMotion {
+        let j = i - self.first;
+        let ((mid, sc_mid), (end, sc_end)) = (self.mid.get(j), self.end.get(j));
+        StepMotion {
+            h: self.h,
+            mid,
+            end,
+            sc_mid,
+            sc_end,
+        }
+    }
+
+    /// Plans the steps from `time(first)` to `time(last)`, [`LANES`] at a time: kinematics at
+    /// their intermediate and end times, and the angles there turned from one exact sin/cos at
+    /// the batch's start.
+    #[inline(always)]
+    pub(super) fn plan<V: Vector>(
+        &mut self,
+        launch: &Launch,
+        (first, last): (usize, usize),
+        h: f64,
+        time: impl Fn(usize) -> f64,
+    ) {
+        let (af, modes, l) = (Alpha::new(RHO_INF).af, &launch.modes, V::splat);
+        let x0 = launch.kinematics.at(time(first)).z;
+        let (s0, c0) = modes.sin_cos(x0);
+        (self.h, self.first) = (h, first);
+        for g in 0..(last - first).div_ceil(LANES) {
+            // Lanes past the batch's end repeat its last step.
+            let i: [usize; LANES] = std::array::from_fn(|l| (first + g * LANES + l).min(last - 1));
+            let t_mid = i.map(|i| time(i) + (1.0 - af) * h);
+            for (track, t) in [
+                (&mut self.mid, t_mid),
+                (&mut self.end, i.map(|i| time(i + 1))),
+            ] {
+                let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
+                let delta = l(modes.angle(1.0)) * (z - l(x0));
+                let (s, c) = if delta.store().as_array().iter().all(|d| near(*d)) {
+                    turn(delta, (l(s0), l(c0)), V::splat)
+                } else {
+                    let z = z.store();
+                    let sc = z.as_array().map(|z| modes.sin_cos_near(z, x0, (s0, c0)));
+                    (
+                        V::from_array(sc.map(|p| p.0)),
+                        V::from_array(sc.map(|p| p.1)),
+                    )
+                };
+                z.put(&mut track.z[g]);
+                zd.put(&mut track.zd[g]);
+                zdd.put(&mut track.zdd[g]);
+                s.put(&mut track.s[g]);
+                c.put(&mut track.c[g]);
+            }
+        }
+    }
+}
+
+/// Steps whose [`StepMotion`] is computed in one batch: few enough that the rotations from the
+/// batch's anchor stay small (32 steps turn Table 1's shapes by at most 0.03 rad).
+pub(super) const BATCH: usize = 32;
