@@ -8,30 +8,30 @@ use super::{Alpha, RHO_INF};
 use crate::model::{LANES, Lanes, Launch, State, Vector, near, turn};
 
 /// What a step needs of the vehicle's motion, none of which depends on the guideway's state:
-/// the vehicle's state at the intermediate and end times and (sin, cos) of πζ/L there.
+/// the vehicle's state at the step's start and intermediate times and (sin, cos) of πζ/L there.
 #[derive(Debug, Clone, Copy)]
 pub struct StepMotion {
     pub(super) h: f64,
+    pub(super) start: State,
     pub(super) mid: State,
-    pub(super) end: State,
+    pub(super) sc_start: (f64, f64),
     pub(super) sc_mid: (f64, f64),
-    pub(super) sc_end: (f64, f64),
 }
 
 impl StepMotion {
-    /// The motion of a step from t to `t_end` (= t + h), its angles computed afresh.
-    pub fn new(launch: &Launch, t: f64, h: f64, t_end: f64) -> Self {
+    /// The motion of a step from t to t + h, its angles computed afresh.
+    pub fn new(launch: &Launch, t: f64, h: f64) -> Self {
         let af = Alpha::new(RHO_INF).af;
-        let (mid, end) = (
+        let (start, mid) = (
+            launch.kinematics.at(t),
             launch.kinematics.at(t + (1.0 - af) * h),
-            launch.kinematics.at(t_end),
         );
         StepMotion {
             h,
+            start,
             mid,
-            end,
+            sc_start: launch.modes.sin_cos(start.z),
             sc_mid: launch.modes.sin_cos(mid.z),
-            sc_end: launch.modes.sin_cos(end.z),
         }
     }
 }
@@ -40,7 +40,7 @@ impl StepMotion {
 const GROUPS: usize = BATCH / LANES;
 
 /// The vehicle's state and (sin, cos) of πζ/L at one of the times of a batch's steps (the
-/// intermediate or the end time), step j in lane j % LANES of group j / LANES.
+/// start or the intermediate time), step j in lane j % LANES of group j / LANES.
 #[derive(Debug, Clone, Copy, Default)]
 struct Track {
     z: [Lanes; GROUPS],
@@ -68,8 +68,8 @@ impl Track {
 pub(super) struct Batch {
     h: f64,
     first: usize,
+    start: Track,
     mid: Track,
-    end: Track,
 }
 
 impl Batch {
@@ -77,18 +77,18 @@ impl Batch {
     #[inline(always)]
     pub(super) fn motion(&self, i: usize) -> StepMotion {
         let j = i - self.first;
-        let ((mid, sc_mid), (end, sc_end)) = (self.mid.get(j), self.end.get(j));
+        let ((start, sc_start), (mid, sc_mid)) = (self.start.get(j), self.mid.get(j));
         StepMotion {
             h: self.h,
+            start,
             mid,
-            end,
+            sc_start,
             sc_mid,
-            sc_end,
         }
     }
 
     /// Plans the steps from `time(first)` to `time(last)`, [`LANES`] at a time: kinematics at
-    /// their intermediate and end times, and the angles there turned from one exact sin/cos at
+    /// their start and intermediate times, and the angles there turned from one exact sin/cos at
     /// the batch's start.
     #[inline(always)]
     pub(super) fn plan<V: Vector>(
@@ -105,11 +105,9 @@ impl Batch {
         for g in 0..(last - first).div_ceil(LANES) {
             // Lanes past the batch's end repeat its last step.
             let i: [usize; LANES] = std::array::from_fn(|l| (first + g * LANES + l).min(last - 1));
-            let t_mid = i.map(|i| time(i) + (1.0 - af) * h);
-            for (track, t) in [
-                (&mut self.mid, t_mid),
-                (&mut self.end, i.map(|i| time(i + 1))),
-            ] {
+            let t_start = i.map(&time);
+            let t_mid = t_start.map(|t| t + (1.0 - af) * h);
+            for (track, t) in [(&mut self.start, t_start), (&mut self.mid, t_mid)] {
                 let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
                 let delta = l(modes.angle(1.0)) * (z - l(x0));
                 let (s, c) = if delta.store().as_array().iter().all(|d| near(*d)) {

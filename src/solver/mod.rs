@@ -16,7 +16,7 @@ pub use stepper::Stepper;
 
 #[cfg(target_arch = "x86_64")]
 use crate::model::Avx;
-use crate::model::{Guideway, Lanes, Launch, Phase, Sample, Tracker, Vector};
+use crate::model::{Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector};
 use batch::{BATCH, Batch};
 use thiserror::Error;
 
@@ -178,10 +178,28 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
     ];
     let mut batch = Batch::default();
+    let emit = |tracker: &mut Tracker,
+                obs: &mut O,
+                st: &Stepper,
+                phase: Phase,
+                t: f64,
+                motion: &ShoeMotion| {
+        let sample = tracker.sample(phase, t, motion);
+        // Any non-finite coordinate reaches these sums; find which only when one does.
+        if !(sample.cg.is_finite()
+            && sample.pitch_rate.is_finite()
+            && sample.rear_force.is_finite())
+        {
+            let mode = st.non_finite_mode().unwrap_or(0);
+            return Err(SolveError::NonFinite { t, mode });
+        }
+        obs.observe(&sample);
+        Ok(())
+    };
     for (phase, t0, t1) in phases {
         let n = steps_for(t1 - t0, p.dt);
         let h = (t1 - t0) / n as f64;
-        // The i-th step runs from time(i) to time(i + 1); the last lands exactly on t1.
+        // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
         let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
         if phase == Phase::TipOff {
             if elastic {
@@ -192,30 +210,25 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         if elastic {
             st.set_step(launch, h);
         }
+        // A step returns the rail's motion at its start (see Stepper::step): the sample at
+        // time(i) comes from step i, the phase's first was taken above, its last is taken after.
         for first in (0..n).step_by(BATCH) {
             let last = (first + BATCH).min(n);
             if elastic {
                 batch.plan::<V>(launch, (first, last), h, time);
             }
             for i in first..last {
-                let t_next = time(i + 1);
-                let shoe_motion = if elastic {
+                let motion = if elastic {
                     st.step_with::<V>(launch, phase, &batch.motion(i))
                 } else {
-                    launch.rigid_shoe_motion(t_next)
+                    launch.rigid_shoe_motion(time(i))
                 };
-                let sample = tracker.sample(phase, t_next, &shoe_motion);
-                // Any non-finite coordinate reaches these sums; find which only when one does.
-                if !(sample.cg.is_finite()
-                    && sample.pitch_rate.is_finite()
-                    && sample.rear_force.is_finite())
-                {
-                    let mode = st.non_finite_mode().unwrap_or(0);
-                    return Err(SolveError::NonFinite { t: t_next, mode });
+                if i > 0 {
+                    emit(&mut tracker, obs, &st, phase, time(i), &motion)?;
                 }
-                obs.observe(&sample);
             }
         }
+        emit(&mut tracker, obs, &st, phase, t1, &shoes(&st, t1))?;
         steps += n;
     }
     Ok(RunEnd {

@@ -191,17 +191,10 @@ impl Stepper {
 
     /// One generalized-α step from t to t + h in `phase` (after [`Stepper::set_step`] with h),
     /// with the operators evaluated at the scheme's intermediate time t + (1 − α_f) h. Returns
-    /// the rail's motion under the shoes at `t_end`, the caller's t + h (which lands the last
-    /// step of a phase exactly on its end).
-    pub fn step(
-        &mut self,
-        launch: &Launch,
-        phase: Phase,
-        t: f64,
-        h: f64,
-        t_end: f64,
-    ) -> ShoeMotion {
-        let motion = StepMotion::new(launch, t, h, t_end);
+    /// the rail's motion under the shoes at t, from the state before the step (projected in
+    /// the same pass as the step's first sums).
+    pub fn step(&mut self, launch: &Launch, phase: Phase, t: f64, h: f64) -> ShoeMotion {
+        let motion = StepMotion::new(launch, t, h);
         self.step_with::<Lanes>(launch, phase, &motion)
     }
 
@@ -225,9 +218,9 @@ impl Stepper {
     }
 
     /// Two passes over the modes, each computing the shapes it needs as it goes: the first
-    /// forms D⁻¹r and the sums of the rank-two solve, the second updates the state and
-    /// projects it onto the shapes at the end of the step. Every loop runs on groups of
-    /// [`LANES`] modes with one accumulator per lane, in a fixed order.
+    /// forms D⁻¹r and the sums of the rank-two solve at the intermediate time, the second
+    /// projects the state onto the shapes at the step's start and updates it. Every loop runs
+    /// on groups of [`LANES`] modes with one accumulator per lane, in a fixed order.
     #[inline(always)]
     fn kernel<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
         &mut self,
@@ -318,12 +311,17 @@ impl Stepper {
             V::load(&c.hg),
             V::load(&c.h),
         );
-        let weights = RailWeights::new(motion.end);
-        let mut acc: RailSums<V> = [[V::zero(); 3]; 2];
-        let mut walk = Walk::<V>::new(motion.sc_end);
+        // The rail's motion at the step's start, projected from the state before its update: it
+        // does not wait for the solve, so its chain runs beside the update's.
+        let weights = RailWeights::new(motion.start);
+        let mut rail: RailSums<V> = [[V::zero(); 3]; 2];
+        let mut walk = Walk::<V>::new(motion.sc_start);
         let groups = self.state.groups.iter_mut().zip(&launch.modes.groups);
         for ((m, g), w) in groups.zip(&self.work) {
             let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
+            let rear = walk.advance();
+            let front = if FRONT { g.ahead(rear) } else { rear };
+            project_group::<V, FRONT, CONSISTENT>(&mut rail, [y, v, a], g, [rear, front], &weights);
             let (dr, ds0) = (V::load(&w.dr), V::load(&w.ds[0]));
             let x = if FRONT {
                 V::load(&w.ds[1]).neg_mul_add(k1, ds0.neg_mul_add(k0, dr))
@@ -335,11 +333,8 @@ impl Stepper {
             y.put(&mut m.y);
             v.put(&mut m.v);
             x.put(&mut m.a);
-            let rear = walk.advance();
-            let front = if FRONT { g.ahead(rear) } else { rear };
-            project_group::<V, FRONT, CONSISTENT>(&mut acc, [y, v, x], g, [rear, front], &weights);
         }
-        finish_rail(&acc, &weights)
+        finish_rail(&rail, &weights)
     }
 
     /// The 1-based number of the first mode whose state is not finite, if any.
