@@ -4,9 +4,11 @@
 //! Why two types: [`Lanes`] is how groups are stored, and computes with the instructions the
 //! crate is compiled for (SSE2 on any x86-64, NEON on ARM). A binary built for every x86-64
 //! could never use AVX that way, so the per-step kernels are generic over [`Vector`] and the
-//! solver also runs them on [`Avx`] (one 256-bit register per group) where the CPU has it.
-//! Both use only lane-wise +, −, ×, ÷ (never fused multiply-add) and sum lanes in the same
-//! fixed order, so every copy computes the same bits on every CPU.
+//! solver also runs them on [`Avx`] (one 256-bit register per group) where the CPU has AVX2 and
+//! FMA. Both compute lane by lane with +, −, ×, ÷ and fused multiply-add, each rounded once as
+//! IEEE 754 specifies (the portable fused multiply-add is `f64::mul_add`: the CPU's instruction
+//! where there is one, exact software otherwise), and sum lanes in one fixed order, so every
+//! copy computes the same bits on every CPU.
 
 use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
@@ -283,7 +285,7 @@ mod tests {
         }
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
         {
-            // SAFETY: the CPU has AVX2.
+            // SAFETY: the CPU has AVX2 and FMA.
             assert_eq!(unsafe { on_avx() }, arithmetic::<Lanes>());
         }
     }

@@ -97,6 +97,12 @@ impl Modes {
         self.k.len()
     }
 
+    /// k₁ = π/L, 1/m.
+    #[inline(always)]
+    pub fn k1(&self) -> f64 {
+        self.base
+    }
+
     /// The angle πx/L of the first mode at x.
     #[inline(always)]
     pub fn angle(&self, x: f64) -> f64 {

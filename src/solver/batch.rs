@@ -109,7 +109,7 @@ impl Batch {
             let t_mid = t_start.map(|t| t + (1.0 - af) * h);
             for (track, t) in [(&mut self.start, t_start), (&mut self.mid, t_mid)] {
                 let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
-                let delta = l(modes.angle(1.0)) * (z - l(x0));
+                let delta = l(modes.k1()) * (z - l(x0));
                 let (s, c) = if delta.store().as_array().iter().all(|d| near(*d)) {
                     turn(delta, (l(s0), l(c0)), V::splat)
                 } else {
@@ -133,3 +133,35 @@ impl Batch {
 /// Steps whose [`StepMotion`] is computed in one batch: few enough that the rotations from the
 /// batch's anchor stay small (32 steps turn Table 1's shapes by at most 0.03 rad).
 pub(super) const BATCH: usize = 32;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Options, Params};
+
+    #[test]
+    fn a_batch_plans_what_each_step_would_compute_alone() {
+        let launch = Launch::new(&Params::default(), Options::default()).unwrap();
+        let (t0, h, n) = (0.09, 1e-4, 70);
+        let time = |i: usize| t0 + i as f64 * h;
+        let mut batch = Batch::default();
+        // A whole batch across the end of the thrust ramp (t_b = 0.1 s), then a partial one.
+        for (first, last) in [(0, BATCH), (64, n)] {
+            batch.plan::<Lanes>(&launch, (first, last), h, time);
+            for i in first..last {
+                let (got, want) = (batch.motion(i), StepMotion::new(&launch, time(i), h));
+                assert_eq!(
+                    (got.start, got.mid, got.h),
+                    (want.start, want.mid, want.h),
+                    "{i}"
+                );
+                for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {
+                    assert!(
+                        (a.0 - b.0).abs() < 1e-15 && (a.1 - b.1).abs() < 1e-15,
+                        "{i}"
+                    );
+                }
+            }
+        }
+    }
+}
