@@ -419,9 +419,3 @@ impl Launch {
         }
     }
 }
-
-/// The sum of a group's lanes, in a fixed order (results never depend on the CPU).
-#[inline]
-pub fn lane_sum(x: Lanes) -> f64 {
-    x.sum()
-}

@@ -34,8 +34,6 @@ impl ModeGroup {
 pub struct Modes {
     /// k_i = iπ/L, 1/m.
     pub k: Vec<f64>,
-    /// k_i², 1/m².
-    pub k2: Vec<f64>,
     /// ω_i = k_i² sqrt(EI/ρA), rad/s.
     pub omega: Vec<f64>,
     /// Per-group constants.
@@ -75,7 +73,6 @@ impl Modes {
             groups,
             tail_mask,
             k,
-            k2,
             omega,
             base,
             n: p.n,

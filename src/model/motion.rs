@@ -5,6 +5,7 @@
 
 use super::Conventions;
 use super::lanes::{LANES, Vector};
+use std::ops::{Add, Mul, Sub};
 
 /// What drives the vehicle along the guideway.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -45,6 +46,15 @@ enum Law {
         r3: f64,
     },
     Speed(f64),
+}
+
+/// The pieces of a motion: at rest (hold-down), on the thrust ramp, after it (or at constant
+/// speed).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Piece {
+    Rest,
+    Ramp,
+    Cruise,
 }
 
 /// Position (m), speed (m/s) and acceleration (m/s²) of the rear shoe.
@@ -123,76 +133,40 @@ impl Kinematics {
         }
     }
 
-    /// Position and speed during the ramp (valid for t_start ≤ t ≤ t_b): the ramp's thrust
-    /// c (t − t_start) + c t_start less the weight, integrated twice from rest.
+    /// Position and speed during the ramp (valid for t_start ≤ t ≤ t_b).
     #[inline]
     fn ramp(&self, t: f64) -> (f64, f64) {
-        match self.law {
-            Law::Thrust {
-                t_start, r2, r3, ..
-            } => {
-                let tau = t - t_start;
-                (
-                    self.zeta0 + tau * tau * (r2 + r3 * tau),
-                    tau * (2.0 * r2 + 3.0 * r3 * tau),
-                )
-            }
-            Law::Speed(_) => unreachable!("ramp of a constant-speed motion"),
-        }
+        let [z, zd, _] = self.state_in(Piece::Ramp, t, |c| c);
+        (z, zd)
     }
 
-    /// The state at time t (s).
-    #[inline]
-    pub fn at(&self, t: f64) -> State {
+    /// The piece of the motion time t falls in.
+    #[inline(always)]
+    fn piece(&self, t: f64) -> Piece {
         match self.law {
-            Law::Speed(v) => State {
-                z: self.zeta0 + v * t,
-                zd: v,
-                zdd: 0.0,
-            },
-            Law::Thrust {
-                t_start,
-                c,
-                w,
-                t_b,
-                a1,
-                z_b,
-                v_b,
-                ..
-            } => {
+            Law::Speed(_) => Piece::Cruise,
+            Law::Thrust { t_start, t_b, .. } => {
                 if t <= t_start {
-                    State {
-                        z: self.zeta0,
-                        zd: 0.0,
-                        zdd: 0.0,
-                    }
+                    Piece::Rest
                 } else if t < t_b {
-                    let (z, zd) = self.ramp(t);
-                    State {
-                        z,
-                        zd,
-                        zdd: c * t - w,
-                    }
+                    Piece::Ramp
                 } else {
-                    let tau = t - t_b;
-                    State {
-                        z: z_b + v_b * tau + 0.5 * a1 * tau * tau,
-                        zd: v_b + a1 * tau,
-                        zdd: a1,
-                    }
+                    Piece::Cruise
                 }
             }
         }
     }
 
-    /// [`Kinematics::at`] at [`LANES`] times at once, as vectors (ζ, ζ̇, ζ̈): the same formulas
-    /// in the same order, so the same bits. Times in different pieces of the motion (at most
-    /// twice a run) are evaluated one by one.
+    /// (ζ, ζ̇, ζ̈) at t in `piece`, for one time or a group of lanes (`k` makes a constant): one
+    /// formula for both, so they round alike. On the ramp, the thrust c (t − t_start) +
+    /// c t_start less the weight, integrated twice from rest; after it, constant acceleration.
     #[inline(always)]
-    pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
-        let (l, tv) = (V::splat, V::from_array(t));
+    fn state_in<T>(&self, piece: Piece, t: T, k: impl Fn(f64) -> T) -> [T; 3]
+    where
+        T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,
+    {
         match self.law {
-            Law::Speed(v) => [l(self.zeta0) + l(v) * tv, l(v), l(0.0)],
+            Law::Speed(v) => [k(self.zeta0) + k(v) * t, k(v), k(0.0)],
             Law::Thrust {
                 t_start,
                 c,
@@ -203,38 +177,49 @@ impl Kinematics {
                 v_b,
                 r2,
                 r3,
-            } => {
-                let piece = |t: f64| (t > t_start) as u8 + (t >= t_b && t > t_start) as u8;
-                let first = piece(t[0]);
-                if t.iter().any(|&t| piece(t) != first) {
-                    let st = t.map(|t| self.at(t));
-                    return [
-                        V::from_array(st.map(|s| s.z)),
-                        V::from_array(st.map(|s| s.zd)),
-                        V::from_array(st.map(|s| s.zdd)),
-                    ];
+            } => match piece {
+                Piece::Rest => [k(self.zeta0), k(0.0), k(0.0)],
+                Piece::Ramp => {
+                    let tau = t - k(t_start);
+                    [
+                        k(self.zeta0) + tau * tau * (k(r2) + k(r3) * tau),
+                        tau * (k(2.0 * r2) + k(3.0 * r3) * tau),
+                        k(c) * t - k(w),
+                    ]
                 }
-                match first {
-                    0 => [l(self.zeta0), l(0.0), l(0.0)],
-                    1 => {
-                        let tau = tv - l(t_start);
-                        [
-                            l(self.zeta0) + tau * tau * (l(r2) + l(r3) * tau),
-                            tau * (l(2.0 * r2) + l(3.0 * r3) * tau),
-                            l(c) * tv - l(w),
-                        ]
-                    }
-                    _ => {
-                        let tau = tv - l(t_b);
-                        [
-                            l(z_b) + l(v_b) * tau + l(0.5 * a1) * tau * tau,
-                            l(v_b) + l(a1) * tau,
-                            l(a1),
-                        ]
-                    }
+                Piece::Cruise => {
+                    let tau = t - k(t_b);
+                    [
+                        k(z_b) + k(v_b) * tau + k(0.5 * a1) * tau * tau,
+                        k(v_b) + k(a1) * tau,
+                        k(a1),
+                    ]
                 }
-            }
+            },
         }
+    }
+
+    /// The state at time t (s).
+    #[inline]
+    pub fn at(&self, t: f64) -> State {
+        let [z, zd, zdd] = self.state_in(self.piece(t), t, |c| c);
+        State { z, zd, zdd }
+    }
+
+    /// [`Kinematics::at`] at [`LANES`] times at once, as vectors (ζ, ζ̇, ζ̈), with the same bits.
+    /// Times in different pieces of the motion (at most twice a run) are evaluated one by one.
+    #[inline(always)]
+    pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
+        let first = self.piece(t[0]);
+        if t.iter().any(|&t| self.piece(t) != first) {
+            let st = t.map(|t| self.at(t));
+            return [
+                V::from_array(st.map(|s| s.z)),
+                V::from_array(st.map(|s| s.zd)),
+                V::from_array(st.map(|s| s.zdd)),
+            ];
+        }
+        self.state_in(first, V::from_array(t), V::splat)
     }
 
     /// The first time the rear shoe reaches `target` (m) moving forward; `target` must lie

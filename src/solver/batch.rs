@@ -4,14 +4,12 @@
 //! [`LANES`] steps at a time on vectors instead, and turns every angle from one exact sin/cos
 //! at the batch's start by a small rotation.
 
-use super::{Alpha, RHO_INF};
 use crate::model::{LANES, Lanes, Launch, State, Vector, near, turn};
 
 /// What a step needs of the vehicle's motion, none of which depends on the guideway's state:
 /// the vehicle's state at the step's start and intermediate times and (sin, cos) of πζ/L there.
 #[derive(Debug, Clone, Copy)]
 pub struct StepMotion {
-    pub(super) h: f64,
     pub(super) start: State,
     pub(super) mid: State,
     pub(super) sc_start: (f64, f64),
@@ -19,15 +17,11 @@ pub struct StepMotion {
 }
 
 impl StepMotion {
-    /// The motion of a step from t to t + h, its angles computed afresh.
-    pub fn new(launch: &Launch, t: f64, h: f64) -> Self {
-        let af = Alpha::new(RHO_INF).af;
-        let (start, mid) = (
-            launch.kinematics.at(t),
-            launch.kinematics.at(t + (1.0 - af) * h),
-        );
+    /// The motion of a step from t whose intermediate time is `lead` later (see
+    /// [`super::Stepper::lead`]), its angles computed afresh.
+    pub fn new(launch: &Launch, t: f64, lead: f64) -> Self {
+        let (start, mid) = (launch.kinematics.at(t), launch.kinematics.at(t + lead));
         StepMotion {
-            h,
             start,
             mid,
             sc_start: launch.modes.sin_cos(start.z),
@@ -66,7 +60,6 @@ impl Track {
 /// The motion of up to [`BATCH`] consecutive steps, computed together on vectors.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Batch {
-    h: f64,
     first: usize,
     start: Track,
     mid: Track,
@@ -79,7 +72,6 @@ impl Batch {
         let j = i - self.first;
         let ((start, sc_start), (mid, sc_mid)) = (self.start.get(j), self.mid.get(j));
         StepMotion {
-            h: self.h,
             start,
             mid,
             sc_start,
@@ -88,25 +80,25 @@ impl Batch {
     }
 
     /// Plans the steps from `time(first)` to `time(last)`, [`LANES`] at a time: kinematics at
-    /// their start and intermediate times, and the angles there turned from one exact sin/cos at
-    /// the batch's start.
+    /// their start and intermediate (`lead` later) times, and the angles there turned from one
+    /// exact sin/cos at the batch's start.
     #[inline(always)]
     pub(super) fn plan<V: Vector>(
         &mut self,
         launch: &Launch,
         (first, last): (usize, usize),
-        h: f64,
+        lead: f64,
         time: impl Fn(usize) -> f64,
     ) {
-        let (af, modes, l) = (Alpha::new(RHO_INF).af, &launch.modes, V::splat);
+        let (modes, l) = (&launch.modes, V::splat);
         let x0 = launch.kinematics.at(time(first)).z;
         let (s0, c0) = modes.sin_cos(x0);
-        (self.h, self.first) = (h, first);
+        self.first = first;
         for g in 0..(last - first).div_ceil(LANES) {
             // Lanes past the batch's end repeat its last step.
             let i: [usize; LANES] = std::array::from_fn(|l| (first + g * LANES + l).min(last - 1));
             let t_start = i.map(&time);
-            let t_mid = t_start.map(|t| t + (1.0 - af) * h);
+            let t_mid = t_start.map(|t| t + lead);
             for (track, t) in [(&mut self.start, t_start), (&mut self.mid, t_mid)] {
                 let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
                 let delta = l(modes.k1()) * (z - l(x0));
@@ -143,18 +135,15 @@ mod tests {
     fn a_batch_plans_what_each_step_would_compute_alone() {
         let launch = Launch::new(&Params::default(), Options::default()).unwrap();
         let (t0, h, n) = (0.09, 1e-4, 70);
+        let lead = (1.0 - crate::solver::Alpha::new(crate::solver::RHO_INF).af) * h;
         let time = |i: usize| t0 + i as f64 * h;
         let mut batch = Batch::default();
         // A whole batch across the end of the thrust ramp (t_b = 0.1 s), then a partial one.
         for (first, last) in [(0, BATCH), (64, n)] {
-            batch.plan::<Lanes>(&launch, (first, last), h, time);
+            batch.plan::<Lanes>(&launch, (first, last), lead, time);
             for i in first..last {
-                let (got, want) = (batch.motion(i), StepMotion::new(&launch, time(i), h));
-                assert_eq!(
-                    (got.start, got.mid, got.h),
-                    (want.start, want.mid, want.h),
-                    "{i}"
-                );
+                let (got, want) = (batch.motion(i), StepMotion::new(&launch, time(i), lead));
+                assert_eq!((got.start, got.mid), (want.start, want.mid), "{i}");
                 for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {
                     assert!(
                         (a.0 - b.0).abs() < 1e-15 && (a.1 - b.1).abs() < 1e-15,

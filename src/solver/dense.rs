@@ -153,8 +153,8 @@ fn structured_step_matches_dense_lu() {
                 }
                 let (y, v, a) = unzip(&st.state, n);
                 let h = 1e-4;
-                st.set_step(&launch, h);
-                st.step(&launch, phase, t, h);
+                st.set_step(&launch, phase, h);
+                st.step(&launch, t);
                 let want = dense_step(&launch, phase, t, h, &y, &v, &a);
                 let err = rel_err(&unzip(&st.state, n).2, &want);
                 assert!(

@@ -171,7 +171,6 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
     if elastic {
         st.start(launch);
     }
-    obs.observe(&tracker.sample(Phase::TwoShoe, 0.0, &shoes(&st, 0.0)));
     let mut steps = 0;
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
@@ -201,31 +200,26 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         let h = (t1 - t0) / n as f64;
         // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
         let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
-        if phase == Phase::TipOff {
-            if elastic {
+        if elastic {
+            if phase == Phase::TipOff {
                 st.restart(launch, phase, t0);
             }
-            obs.observe(&tracker.sample(phase, t0, &shoes(&st, t0)));
-        }
-        if elastic {
-            st.set_step(launch, h);
+            st.set_step(launch, phase, h);
         }
         // A step returns the rail's motion at its start (see Stepper::step): the sample at
-        // time(i) comes from step i, the phase's first was taken above, its last is taken after.
+        // time(i) comes from step i, and the phase's last is taken after its last step.
         for first in (0..n).step_by(BATCH) {
             let last = (first + BATCH).min(n);
             if elastic {
-                batch.plan::<V>(launch, (first, last), h, time);
+                batch.plan::<V>(launch, (first, last), st.lead(), time);
             }
             for i in first..last {
                 let motion = if elastic {
-                    st.step_with::<V>(launch, phase, &batch.motion(i))
+                    st.step_with::<V>(launch, &batch.motion(i))
                 } else {
                     launch.rigid_shoe_motion(time(i))
                 };
-                if i > 0 {
-                    emit(&mut tracker, obs, &st, phase, time(i), &motion)?;
-                }
+                emit(&mut tracker, obs, &st, phase, time(i), &motion)?;
             }
         }
         emit(&mut tracker, obs, &st, phase, t1, &shoes(&st, t1))?;

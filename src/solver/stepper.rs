@@ -4,7 +4,7 @@
 use super::{Alpha, StepMotion};
 use crate::model::{
     Conventions, LANES, Lanes, Launch, ModalState, Operators, Phase, RailSums, RailWeights,
-    ShoeMotion, Vector, Walk, finish_rail, lane_sum, project_group,
+    ShoeMotion, Vector, Walk, finish_rail, project_group,
 };
 
 /// Per-group constants and scratch of the step, kept beside each other so that every loop
@@ -41,6 +41,13 @@ struct Coefficients {
     /// α_m and 1 − α_m.
     am: Lanes,
     one_am: Lanes,
+    /// (1 − α_f) h: from a step's start to its intermediate time.
+    lead: f64,
+    /// 1 − α_f, 2hγ, h²β and (1 − α_f) h²β, for W's coefficients.
+    one_af: f64,
+    hg2: f64,
+    hhb_s: f64,
+    fhhb: f64,
 }
 
 impl Coefficients {
@@ -65,6 +72,11 @@ impl Coefficients {
             hg: l(h * gamma),
             am: l(am),
             one_am: l(1.0 - am),
+            lead: (1.0 - af) * h,
+            one_af: 1.0 - af,
+            hg2: h * gamma * 2.0,
+            hhb_s: h * h * beta,
+            fhhb: (1.0 - af) * h * h * beta,
         }
     }
 }
@@ -77,6 +89,10 @@ pub struct Stepper {
     pub state: ModalState,
     work: Vec<Work>,
     coef: Coefficients,
+    /// The phase being stepped, and its shoe coupling B and load weights
+    /// (see [`Launch::coupling`]).
+    phase: Phase,
+    coupling: ([[f64; 2]; 2], [f64; 2]),
     ops: Operators,
 }
 
@@ -101,6 +117,8 @@ impl Stepper {
             state: ModalState::new(m.len()),
             work,
             coef: Coefficients::new(alpha, 0.0),
+            phase: Phase::TwoShoe,
+            coupling: launch.coupling(Phase::TwoShoe),
             ops: Operators::new(m.len()),
         }
     }
@@ -135,7 +153,7 @@ impl Stepper {
                     - Lanes::splat(o.centripetal) * g.k2 * sh.s[c] * m.y;
             }
         }
-        let bp = mat_vec(&o.b, p.map(lane_sum));
+        let bp = mat_vec(&o.b, p.map(Vector::sum));
         // M = I + U B Uᵀ: the rank-two solve with D = I and W = U.
         let mut rhs = vec![Lanes::ZERO; self.work.len()];
         let (mut pm, mut qv) = ([[Lanes::ZERO; 2]; 2], [Lanes::ZERO; 2]);
@@ -151,18 +169,19 @@ impl Stepper {
                 pm[k][1] += sh.s[k] * sh.s[1];
             }
         }
-        let pm = pm.map(|row| row.map(lane_sum));
-        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(lane_sum)));
+        let pm = pm.map(|row| row.map(Vector::sum));
+        let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(Vector::sum)));
         for ((m, sh), r) in self.state.groups.iter_mut().zip(&o.shapes.groups).zip(&rhs) {
             m.a = *r - (sh.s[0] * Lanes::splat(bz[0]) + sh.s[1] * Lanes::splat(bz[1]));
         }
     }
 
-    /// Prepares the per-phase coefficients for steps of length h: the diagonal of the effective
-    /// matrix, and the predictors folded into the right-hand side.
-    pub fn set_step(&mut self, launch: &Launch, h: f64) {
+    /// Prepares the per-phase coefficients for steps of length h in `phase`: the diagonal of the
+    /// effective matrix, the predictors folded into the right-hand side, the shoe coupling.
+    pub fn set_step(&mut self, launch: &Launch, phase: Phase, h: f64) {
         let c = Coefficients::new(self.alpha, h);
         self.coef = c;
+        (self.phase, self.coupling) = (phase, launch.coupling(phase));
         let Alpha {
             am,
             af,
@@ -189,13 +208,18 @@ impl Stepper {
         }
     }
 
-    /// One generalized-α step from t to t + h in `phase` (after [`Stepper::set_step`] with h),
-    /// with the operators evaluated at the scheme's intermediate time t + (1 − α_f) h. Returns
-    /// the rail's motion under the shoes at t, from the state before the step (projected in
-    /// the same pass as the step's first sums).
-    pub fn step(&mut self, launch: &Launch, phase: Phase, t: f64, h: f64) -> ShoeMotion {
-        let motion = StepMotion::new(launch, t, h);
-        self.step_with::<Lanes>(launch, phase, &motion)
+    /// One generalized-α step from t to t + h, in the phase and with the h given to
+    /// [`Stepper::set_step`], with the operators evaluated at the scheme's intermediate time
+    /// t + (1 − α_f) h. Returns the rail's motion under the shoes at t, from the state before
+    /// the step (projected in the same pass as the step's first sums).
+    pub fn step(&mut self, launch: &Launch, t: f64) -> ShoeMotion {
+        let motion = StepMotion::new(launch, t, self.lead());
+        self.step_with::<Lanes>(launch, &motion)
+    }
+
+    /// (1 − α_f) h, from a step's start to its intermediate time.
+    pub fn lead(&self) -> f64 {
+        self.coef.lead
     }
 
     /// [`Stepper::step`] with the motion computed ahead, on vectors `V`.
@@ -203,13 +227,12 @@ impl Stepper {
     pub(super) fn step_with<V: Vector>(
         &mut self,
         launch: &Launch,
-        phase: Phase,
         motion: &StepMotion,
     ) -> ShoeMotion {
         // The tip-off phase has no front shoe, the paper convention no ζ̈ terms: each gets a copy
         // of the kernel with those terms compiled out.
         let consistent = launch.options.conventions == Conventions::Consistent;
-        match (phase, consistent) {
+        match (self.phase, consistent) {
             (Phase::TwoShoe, false) => self.kernel::<V, true, false>(launch, motion),
             (Phase::TwoShoe, true) => self.kernel::<V, true, true>(launch, motion),
             (Phase::TipOff, false) => self.kernel::<V, false, false>(launch, motion),
@@ -227,11 +250,8 @@ impl Stepper {
         launch: &Launch,
         motion: &StepMotion,
     ) -> ShoeMotion {
-        let Alpha {
-            af, gamma, beta, ..
-        } = self.alpha;
-        let (mid, h) = (motion.mid, motion.h);
-        let (b, load) = launch.coupling(if FRONT { Phase::TwoShoe } else { Phase::TipOff });
+        let mid = motion.mid;
+        let (b, load) = self.coupling;
         let c = &self.coef;
         let l = V::splat;
         let (hv, ha, hb, am, one_am) = (
@@ -245,8 +265,8 @@ impl Stepper {
         // W_c = (1 − α_m) φ_c + (1 − α_f)(hγ V_c + h²β G_c) = wa φ_c + wb φ′_c.
         let slope = if CONSISTENT { mid.zdd } else { 0.0 };
         let (cor, cen, slo) = (l(2.0 * mid.zd), l(mid.zd * mid.zd), l(slope));
-        let wb = l((1.0 - af) * (h * gamma * 2.0 * mid.zd + h * h * beta * slope));
-        let wk = l((1.0 - af) * h * h * beta * mid.zd * mid.zd);
+        let wb = l(c.one_af * (c.hg2 * mid.zd + c.hhb_s * slope));
+        let wk = l(c.fhhb * mid.zd * mid.zd);
         let (l0, l1) = (l(load[0]), l(load[1]));
         // σ = p + q' with p = Uᵀ(α_m Ÿ) + Vᵀ v_α + Gᵀ y_α and q' = Wᵀ D⁻¹ r₀ (r₀: the right-hand
         // side before its coupled part), and P = Wᵀ D⁻¹ U.
