@@ -1,7 +1,7 @@
 //! Parameter values given by users, as `NAME=VALUE` or a JSON object of names to numbers.
 //! Errors name where the value came from, its JSON path, and what would be valid.
 
-use crate::model::{PARAM_NAMES, Params};
+use crate::model::{Params, param_list};
 use std::path::PathBuf;
 use thiserror::Error;
 
@@ -50,7 +50,10 @@ pub enum InputError {
         message: String,
     },
     /// `--set` text that is not NAME=VALUE.
-    #[error("--set {text}: expected NAME=VALUE with a number, e.g. --set L=10; names: {}", PARAM_NAMES.join(", "))]
+    #[error(
+        "--set {text}: expected NAME=VALUE with a number, e.g. --set L=10; names: {}",
+        param_list()
+    )]
     Assignment {
         /// The text given.
         text: String,

@@ -12,6 +12,7 @@
 
 pub mod chart;
 pub mod cli;
+pub mod evaluate;
 pub mod input;
 pub mod model;
 pub mod optimum;

@@ -2,7 +2,10 @@
 //! for each guideway length, and a bounded local refinement between grid points that
 //! re-simulates (the one place after a sweep that runs the engine).
 
-use crate::model::{Conventions, Guideway, Options, PARAM_NAMES};
+use crate::evaluate::Evaluator;
+use crate::model::{Kind, param, param_names};
+use crate::response::MetricDef;
+use crate::sweep::Plan;
 use crate::sweep::Status;
 use crate::sweep::table::{ResultRow, ResultsTable};
 use serde::Serialize;
@@ -158,16 +161,15 @@ pub struct Optimum {
 
 /// Every name a constraint may use for a table: parameters and metric columns.
 pub fn constraint_names(table: &ResultsTable) -> Vec<String> {
-    PARAM_NAMES
-        .iter()
-        .map(|s| s.to_string())
+    param_names()
+        .map(String::from)
         .chain(table.columns.iter().cloned())
         .collect()
 }
 
 /// The value of a parameter or column at a row.
 fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
-    if let Some(k) = table.plan.axes.iter().position(|a| a.name == name) {
+    if let Some(k) = table.plan.grid.axes.iter().position(|a| a.name == name) {
         return Some(row.coords[k]);
     }
     row.values
@@ -179,6 +181,7 @@ fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
 fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> Design {
     let mut params: BTreeMap<String, f64> = table
         .plan
+        .grid
         .axes
         .iter()
         .zip(&row.coords)
@@ -224,8 +227,8 @@ pub fn rank(
     let (best_row, best_value) = *ok.first().ok_or(OptimumError::Empty)?;
     let mut best_d_per_l = Vec::new();
     if let (Some(kl), Some(kd)) = (
-        table.plan.axes.iter().position(|a| a.name == "L"),
-        table.plan.axes.iter().position(|a| a.name == "d"),
+        table.plan.grid.axes.iter().position(|a| a.name == "L"),
+        table.plan.grid.axes.iter().position(|a| a.name == "d"),
     ) {
         let mut per_l: BTreeMap<u64, (f64, f64, f64)> = BTreeMap::new();
         for &(r, v) in &ok {
@@ -264,78 +267,61 @@ pub trait Objective {
     fn value(&self, coords: &[f64]) -> Option<f64>;
 }
 
-/// The engine as an objective: the table's base parameters with the swept values replaced.
-pub struct EngineObjective<'a> {
-    table: &'a ResultsTable,
-    metric: String,
+/// A sweep's plan as an objective: the plan evaluates the design (through any [`Evaluator`],
+/// the engine or a mock) exactly as the sweep evaluated its grid points, so every metric of the
+/// metric table can be refined, the rigid comparisons included.
+pub struct PlanObjective<'a, E> {
+    plan: &'a Plan,
+    eval: &'a E,
+    metric: &'static MetricDef,
     constraints: Vec<Constraint>,
 }
 
-impl<'a> EngineObjective<'a> {
-    /// An objective for `metric` of `table`'s sweep; only the engine's own summary metrics
-    /// can be refined.
+impl<'a, E: Evaluator> PlanObjective<'a, E> {
+    /// An objective for `metric` of `plan`'s designs under `constraints`.
     pub fn new(
-        table: &'a ResultsTable,
+        plan: &'a Plan,
+        eval: &'a E,
         metric: &str,
         constraints: &[Constraint],
     ) -> Result<Self, OptimumError> {
-        if !crate::response::METRICS.contains(&metric) {
-            return Err(OptimumError::Metric {
-                metric: metric.into(),
-                valid: crate::response::METRICS.join(", "),
-            });
-        }
-        Ok(EngineObjective {
-            table,
+        let metric = crate::response::metric(metric).ok_or_else(|| OptimumError::Metric {
             metric: metric.into(),
+            valid: crate::response::metric_names()
+                .collect::<Vec<_>>()
+                .join(", "),
+        })?;
+        Ok(PlanObjective {
+            plan,
+            eval,
+            metric,
             constraints: constraints.to_vec(),
         })
     }
 }
 
-impl Objective for EngineObjective<'_> {
+impl<E: Evaluator> Objective for PlanObjective<'_, E> {
     fn value(&self, coords: &[f64]) -> Option<f64> {
-        let p = self.table.plan.params_at(coords)?;
-        let conventions = if self.table.plan.conventions == Conventions::Consistent {
-            Conventions::Consistent
-        } else {
-            Conventions::Paper
+        let (params, evaluation) = self.plan.evaluate_at(coords, self.eval)?;
+        let value_of = |name: &str| {
+            self.plan
+                .factors()
+                .position(|f| f == name)
+                .map(|k| coords[k])
+                .or_else(|| evaluation.value(name))
+                .or_else(|| params.get(name))
         };
-        let guideway = if self.table.plan.guideway == crate::sweep::spec::GuidewayChoice::Rigid {
-            Guideway::Rigid
-        } else {
-            Guideway::Elastic
-        };
-        let s = crate::simulate(
-            &p,
-            Options {
-                conventions,
-                guideway,
-                ..Options::default()
-            },
-        )
-        .ok()?;
-        let mut values: BTreeMap<String, f64> = crate::response::METRICS
+        let holds = self
+            .constraints
             .iter()
-            .filter_map(|m| Some((m.to_string(), s.metric(m)?)))
-            .collect();
-        for (a, &x) in self.table.plan.axes.iter().zip(coords) {
-            values.insert(a.name.clone(), x);
-        }
-        let holds = self.constraints.iter().all(|c| {
-            values
-                .get(&c.name)
-                .copied()
-                .or_else(|| p.get(&c.name))
-                .is_some_and(|x| c.holds(x))
-        });
-        holds.then(|| s.metric(&self.metric)).flatten()
+            .all(|c| value_of(&c.name).is_some_and(|x| c.holds(x)));
+        holds.then(|| evaluation.value(self.metric.name)).flatten()
     }
 }
 
 /// Golden-section refinement, axis by axis, around the `starts` grid designs: each axis moves
 /// within the neighbouring grid cells of its start (and never outside the axis range). Whole-
-/// number axes (N) stay on the grid. The result is never worse than the best start.
+/// number axes (integer parameters such as N) stay on the grid. The result is never worse than the best start.
 pub fn refine(
     table: &ResultsTable,
     starts: &[Design],
@@ -347,14 +333,16 @@ pub fn refine(
     for start in starts {
         let mut x: Vec<f64> = table
             .plan
+            .grid
             .axes
             .iter()
             .map(|a| start.params[&a.name])
             .collect();
         let mut fx = start.value;
         for _round in 0..2 {
-            for (k, axis) in table.plan.axes.iter().enumerate() {
-                if axis.name == "N" || axis.values.len() < 2 {
+            for (k, axis) in table.plan.grid.axes.iter().enumerate() {
+                let whole = param(&axis.name).is_some_and(|d| d.kind == Kind::Integer);
+                if whole || axis.values.len() < 2 {
                     continue;
                 }
                 let mut sorted = axis.values.clone();
@@ -382,6 +370,7 @@ pub fn refine(
         if fx < winner.1 {
             let mut params: BTreeMap<String, f64> = table
                 .plan
+                .grid
                 .axes
                 .iter()
                 .zip(&x)

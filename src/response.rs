@@ -31,35 +31,198 @@ pub struct Summary {
     pub steps: usize,
 }
 
-/// The names of the floating-point summary metrics, in [`Summary`] order.
-pub const METRICS: [&str; 9] = [
-    "max_pitch_rate",
-    "pitch_rate_at_tipoff",
-    "pitch_at_tipoff",
-    "t_front_off",
-    "t_rear_off",
-    "max_cg_displacement",
-    "exit_speed",
-    "min_rear_force",
-    "min_front_force",
+/// What evaluating one design measured: the engine's summary (elastic, or rigid when only the
+/// rigid guideway runs) and, when both guideways run, the rigid guideway's summary beside it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    /// The run the metrics describe.
+    pub summary: Summary,
+    /// The rigid-guideway run, with `guideway: both`.
+    pub rigid: Option<Summary>,
+}
+
+impl Measured {
+    /// A metric by its name in [`METRICS`]; None for an unknown name or a metric this
+    /// evaluation has no value for (a rigid comparison without a rigid run).
+    pub fn value(&self, name: &str) -> Option<f64> {
+        metric(name).and_then(|m| (m.get)(self))
+    }
+}
+
+/// Whether a lower or a higher value of a metric is the better design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sense {
+    /// Lower is better (rates, displacements).
+    Lower,
+    /// Higher is better (contact-force margins).
+    Higher,
+    /// Neither: a quantity reported for context (times, speeds, steps).
+    Neutral,
+}
+
+/// One metric: everything results, charts, the optimum and docs need to know of it.
+#[derive(Debug, Clone, Copy)]
+pub struct MetricDef {
+    /// The name used in results.csv, `--json`, `--metric` and `--where`.
+    pub name: &'static str,
+    /// SI unit ("1" for a dimensionless number).
+    pub unit: &'static str,
+    /// A readable title, e.g. "Maximum pitch rate".
+    pub title: &'static str,
+    /// What it is and how a run is reduced to it.
+    pub description: &'static str,
+    /// Which way is better, for docs and the optimum's default direction.
+    pub sense: Sense,
+    /// Needs the rigid-guideway run beside the elastic one (`guideway: both`).
+    pub needs_rigid: bool,
+    /// Its value for an evaluation.
+    pub get: fn(&Measured) -> Option<f64>,
+}
+
+impl MetricDef {
+    /// `Title (unit)`, e.g. "Maximum pitch rate (rad/s)", for chart axes and colour bars.
+    pub fn axis_title(&self) -> String {
+        match self.unit {
+            "1" => self.title.to_string(),
+            u => format!("{} ({u})", self.title),
+        }
+    }
+}
+
+/// Every metric, in results.csv order. The objective a sweep ranks by default is the first.
+pub const METRICS: &[MetricDef] = &[
+    MetricDef {
+        name: "max_pitch_rate",
+        unit: "rad/s",
+        title: "Maximum pitch rate",
+        description: "largest |pitch rate| over the whole launch, 0 <= t <= t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_pitch_rate),
+    },
+    MetricDef {
+        name: "pitch_rate_at_tipoff",
+        unit: "rad/s",
+        title: "Pitch rate at tip-off",
+        description: "pitch rate when the rear shoe leaves the rail (t = t_R)",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.pitch_rate_at_tipoff),
+    },
+    MetricDef {
+        name: "pitch_at_tipoff",
+        unit: "rad",
+        title: "Pitch at tip-off",
+        description: "pitch angle (nose down positive) at t = t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.pitch_at_tipoff),
+    },
+    MetricDef {
+        name: "t_front_off",
+        unit: "s",
+        title: "Front shoe off",
+        description: "time the front shoe leaves the rail, t_F",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.t_front_off),
+    },
+    MetricDef {
+        name: "t_rear_off",
+        unit: "s",
+        title: "Rear shoe off",
+        description: "time the rear shoe leaves the rail (tip-off), t_R",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.t_rear_off),
+    },
+    MetricDef {
+        name: "max_cg_displacement",
+        unit: "m",
+        title: "Maximum CG displacement",
+        description: "largest |transverse CG displacement| over 0 <= t <= t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_cg_displacement),
+    },
+    MetricDef {
+        name: "exit_speed",
+        unit: "m/s",
+        title: "Exit speed",
+        description: "speed along the rail at t = t_R",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.exit_speed),
+    },
+    MetricDef {
+        name: "min_rear_force",
+        unit: "N",
+        title: "Least rear contact force",
+        description: "least rear contact force (R, then R* after t_F); below 0 the shoe would pull on the rail",
+        sense: Sense::Higher,
+        needs_rigid: false,
+        get: |m| Some(m.summary.min_rear_force),
+    },
+    MetricDef {
+        name: "min_front_force",
+        unit: "N",
+        title: "Least front contact force",
+        description: "least front contact force over the two-shoe phase; below 0 the shoe would pull on the rail",
+        sense: Sense::Higher,
+        needs_rigid: false,
+        get: |m| Some(m.summary.min_front_force),
+    },
+    MetricDef {
+        name: "steps",
+        unit: "1",
+        title: "Time steps",
+        description: "time steps the integrator took",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.steps as f64),
+    },
+    MetricDef {
+        name: "rigid_max_pitch_rate",
+        unit: "rad/s",
+        title: "Rigid-guideway maximum pitch rate",
+        description: "max_pitch_rate of the same design on a rigid guideway (guideway: both)",
+        sense: Sense::Lower,
+        needs_rigid: true,
+        get: |m| m.rigid.map(|r| r.max_pitch_rate),
+    },
+    MetricDef {
+        name: "elastic_rigid_ratio",
+        unit: "1",
+        title: "Elastic / rigid maximum pitch rate",
+        description: "max_pitch_rate on the elastic guideway over that on the rigid one (guideway: both)",
+        sense: Sense::Lower,
+        needs_rigid: true,
+        get: |m| m.rigid.map(|r| m.summary.max_pitch_rate / r.max_pitch_rate),
+    },
 ];
 
+/// The metric a sweep ranks by unless told otherwise.
+pub const OBJECTIVE: &MetricDef = &METRICS[0];
+
+/// The metric called `name`, if there is one.
+pub fn metric(name: &str) -> Option<&'static MetricDef> {
+    METRICS.iter().find(|m| m.name == name)
+}
+
+/// Every metric name, in table order.
+pub fn metric_names() -> impl Iterator<Item = &'static str> {
+    METRICS.iter().map(|m| m.name)
+}
+
 impl Summary {
-    /// A metric by its name in [`METRICS`] (or `steps`).
+    /// A metric of this run alone by its name in [`METRICS`] (None for the rigid comparisons).
     pub fn metric(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "max_pitch_rate" => self.max_pitch_rate,
-            "pitch_rate_at_tipoff" => self.pitch_rate_at_tipoff,
-            "pitch_at_tipoff" => self.pitch_at_tipoff,
-            "t_front_off" => self.t_front_off,
-            "t_rear_off" => self.t_rear_off,
-            "max_cg_displacement" => self.max_cg_displacement,
-            "exit_speed" => self.exit_speed,
-            "min_rear_force" => self.min_rear_force,
-            "min_front_force" => self.min_front_force,
-            "steps" => self.steps as f64,
-            _ => return None,
-        })
+        Measured {
+            summary: *self,
+            rigid: None,
+        }
+        .value(name)
     }
 }
 
@@ -165,5 +328,61 @@ impl History {
             opt(s.front_force),
             if s.front_force.is_some() { "R,F" } else { "R*" }.to_string(),
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every metric is complete, named once, and every field of [`Summary`] is a metric.
+    #[test]
+    fn every_metric_has_one_complete_entry() {
+        let names: Vec<&str> = metric_names().collect();
+        let mut unique = names.clone();
+        unique.sort();
+        unique.dedup();
+        assert_eq!(unique.len(), names.len(), "names are unique");
+        let s = crate::simulate(
+            &crate::model::Params {
+                n: 2,
+                ..Default::default()
+            },
+            Default::default(),
+        )
+        .unwrap();
+        let json = serde_json::to_value(s).unwrap();
+        for field in json.as_object().unwrap().keys() {
+            assert!(
+                metric(field).is_some(),
+                "Summary field {field} has no metric entry"
+            );
+        }
+        let both = Measured {
+            summary: s,
+            rigid: Some(s),
+        };
+        for m in METRICS {
+            assert!(
+                !m.unit.is_empty() && !m.title.is_empty() && !m.description.is_empty(),
+                "{}",
+                m.name
+            );
+            let v = (m.get)(&both).unwrap_or_else(|| panic!("{} has a value", m.name));
+            if let Some(field) = json.get(m.name) {
+                assert_eq!(Some(v), field.as_f64(), "{} reads its own field", m.name);
+            }
+            assert_eq!(
+                m.needs_rigid,
+                (m.get)(&Measured {
+                    rigid: None,
+                    ..both
+                })
+                .is_none(),
+                "{}",
+                m.name
+            );
+        }
+        assert_eq!(both.value("elastic_rigid_ratio"), Some(1.0));
     }
 }

@@ -5,6 +5,7 @@ use assert_cmd::Command;
 use assert_cmd::cargo::cargo_bin;
 use std::path::Path;
 use tipoff::chart::{Cell, Grid};
+use tipoff::sweep::results::{RunState, Schema, SweepMeta};
 
 fn tipoff() -> Command {
     Command::new(cargo_bin!("tipoff"))
@@ -133,23 +134,40 @@ fn plot_reads_results_and_runs_no_simulation() {
     let dir = tmp.path();
     let spec = r#"{"name": "hand", "base": {"N": 4}, "axes": {"L": {"values": [6, 7, 8]}, "d": {"values": [2.6, 3.0, 3.4]}}}"#;
     let plan = tipoff::sweep::Plan::from_str(spec, "hand.json", 100).unwrap();
-    let meta = serde_json::json!({"tool": "tipoff", "fingerprint": plan.fingerprint(), "spec": plan, "status": "complete"});
-    std::fs::write(dir.join("sweep.json"), meta.to_string()).unwrap();
-    let header = tipoff::sweep::store::header(&plan).join(",");
-    let mut csv = header + "\n";
+    let meta = SweepMeta::new(
+        &plan,
+        "all".into(),
+        RunState::Complete,
+        &Default::default(),
+        0.0,
+        0,
+    );
+    meta.write(dir).unwrap();
+    // Every column found by name from the schema: the metric charted gets its made-up value,
+    // every other numeric column 1.
+    let schema = Schema::of(&plan);
+    let names: Vec<&str> = schema.names().collect();
+    let mut csv = schema.header_line();
     for i in 0..9u64 {
         let c = plan.coordinates(i);
         let (status, value) = match i {
-            4 => ("invalid", String::new()),
-            5 => ("failed", String::new()),
-            _ => ("ok", format!("{}", c[0] * 0.1 + c[1])),
+            4 => ("invalid", None),
+            5 => ("failed", None),
+            _ => ("ok", Some(c[0] * 0.1 + c[1])),
         };
-        let empty = if value.is_empty() {
-            ",".repeat(9)
-        } else {
-            format!("{value},1,1,1,1,1,1,1,1,1")
-        };
-        csv += &format!("{i},{},{},{status},,{empty},2.5\n", c[0], c[1]);
+        let fields: Vec<String> = names
+            .iter()
+            .map(|&n| match n {
+                "index" => i.to_string(),
+                "L" => c[0].to_string(),
+                "d" => c[1].to_string(),
+                "status" => status.to_string(),
+                "reason" => String::new(),
+                "max_pitch_rate" => value.map(|v| v.to_string()).unwrap_or_default(),
+                _ => value.map(|_| "1".to_string()).unwrap_or_default(),
+            })
+            .collect();
+        csv += &(fields.join(",") + "\n");
     }
     std::fs::write(dir.join("results.csv"), csv).unwrap();
     tipoff()

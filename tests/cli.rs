@@ -109,7 +109,9 @@ fn readable_summary_without_json() {
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
-        text.contains("max pitch rate") && text.contains("rad/s"),
+        text.contains("Maximum pitch rate")
+            && text.contains("rad/s")
+            && text.contains("max_pitch_rate"),
         "{text}"
     );
 }

@@ -6,7 +6,7 @@ use clap::Parser;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use serde_json::{Map, Value, json};
-use tipoff::model::{PARAM_NAMES, Params};
+use tipoff::model::{Params, param_names};
 use tipoff::sweep::Plan;
 
 const FILE: &str = "fuzz.json";
@@ -29,7 +29,7 @@ fn key() -> impl Strategy<Value = String> {
         "step",
     ]
     .into_iter()
-    .chain(PARAM_NAMES)
+    .chain(param_names())
     .collect();
     prop_oneof![
         8 => proptest::sample::select(known).prop_map(String::from),
@@ -82,7 +82,7 @@ fn spec_like() -> impl Strategy<Value = Value> {
         (number(), number(), number()).prop_map(|(a, b, c)| json!({"from": a, "to": b, "step": c})),
         value(),
     ];
-    let param = proptest::sample::select(PARAM_NAMES.to_vec());
+    let param = proptest::sample::select(param_names().collect::<Vec<_>>());
     (
         prop_oneof![Just(json!("ok")), leaf()],
         proptest::collection::vec((param.clone(), axis), 0..4),
@@ -120,7 +120,7 @@ fn check_spec(text: &str) -> Result<(), TestCaseError> {
     match Plan::from_str(text, FILE, MAX_POINTS) {
         Ok(plan) => {
             prop_assert!(plan.points >= 1 && plan.points <= MAX_POINTS);
-            for a in &plan.axes {
+            for a in &plan.grid.axes {
                 prop_assert!(a.values.iter().all(|v| v.is_finite()));
             }
             // Every point either is a valid launch or says why not; none panics.
@@ -259,7 +259,7 @@ fn args() -> impl Strategy<Value = Vec<String>> {
             "--shard", "--metric", "--where", "--top", "--refine", "--array", "--time", "--cpus-per-task", "--submit",
             "--partition", "--target-time", "--help", "-h", "--", "-",
         ]).prop_map(String::from),
-        2 => proptest::sample::select(PARAM_NAMES.to_vec()).prop_flat_map(|n| number().prop_map(move |v| format!("{n}={v}"))),
+        2 => proptest::sample::select(param_names().collect::<Vec<_>>()).prop_flat_map(|n| number().prop_map(move |v| format!("{n}={v}"))),
         1 => number().prop_map(|v| v.to_string()),
         1 => "[ -~]{0,12}",
         1 => proptest::sample::select(vec!["2/4", "4/4", "0/0", "L<=10", "d>>3", "01:00:00", "-1", "1e400", "NaN"]).prop_map(String::from),
@@ -290,7 +290,7 @@ fn generated_argument_lists_never_panic() {
                 }
                 let _ = tipoff::sweep::exec::parse_shard(a);
                 let _ = tipoff::sweep::slurm::parse_duration(a);
-                let names: Vec<String> = PARAM_NAMES.iter().map(|s| s.to_string()).collect();
+                let names: Vec<String> = param_names().map(String::from).collect();
                 if let Err(e) = tipoff::optimum::Constraint::parse(a, &names) {
                     prop_assert!(e.to_string().starts_with("--where "));
                 }

@@ -210,7 +210,7 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
         r#"{"name": "k", "axes": {"L": {"from": 6, "to": 12, "count": 40}, "d": {"from": 2.6, "to": 4.6, "count": 50}}}"#,
     );
     let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
-    assert!(sweep(&spec, &whole, &[]).status.success());
+    assert!(sweep(&spec, &whole, &["--threads", "2"]).status.success());
     let mut child = std::process::Command::new(cargo_bin!("tipoff"))
         .args([
             "sweep",
@@ -218,6 +218,9 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
             "--out",
             killed.to_str().unwrap(),
             "--quiet",
+            // Pinned, so the kill lands mid-run on any machine.
+            "--threads",
+            "1",
         ])
         .spawn()
         .unwrap();
@@ -248,26 +251,15 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
         meta.contains("\"running\""),
         "sweep.json says the run did not finish"
     );
-    assert!(sweep(&spec, &killed, &["--resume"]).status.success());
+    assert!(
+        sweep(&spec, &killed, &["--resume", "--threads", "2"])
+            .status
+            .success()
+    );
     assert_eq!(
         std::fs::read(&results).unwrap(),
         std::fs::read(whole.join("results.csv")).unwrap()
     );
-}
-
-#[test]
-fn resume_cuts_a_torn_last_line() {
-    let tmp = tempfile::tempdir().unwrap();
-    let spec = write_spec(tmp.path(), "grid.json", GRID);
-    let out = tmp.path().join("out");
-    assert!(sweep(&spec, &out, &[]).status.success());
-    let full = std::fs::read(out.join("results.csv")).unwrap();
-    // Keep two rows and half of the third, as a kill during a write would.
-    let text = String::from_utf8(full.clone()).unwrap();
-    let cut: usize = text.lines().take(3).map(|l| l.len() + 1).sum::<usize>() + 10;
-    std::fs::write(out.join("results.csv"), &full[..cut]).unwrap();
-    assert!(sweep(&spec, &out, &["--resume"]).status.success());
-    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), full);
 }
 
 #[test]
@@ -493,4 +485,152 @@ fn shards_merge_into_the_bytes_of_an_unsharded_run() {
     assert!(
         String::from_utf8_lossy(&out.stderr).contains("shard 1/2 was written by a different spec")
     );
+}
+
+/// Every file under `dir`, with its bytes.
+fn snapshot(dir: &Path) -> std::collections::BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                out.insert(p.clone(), std::fs::read(&p).unwrap());
+            }
+        }
+    }
+    out
+}
+
+fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).to_string()
+}
+
+#[test]
+fn a_resume_over_a_changed_header_is_refused_and_touches_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let path = out.join("results.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, text.replacen("max_pitch_rate", "max_rate", 1)).unwrap();
+    let before = snapshot(&out);
+    let res = sweep(&spec, &out, &["--resume"]);
+    assert!(!res.status.success());
+    let err = stderr(&res);
+    assert!(
+        err.contains("results.csv: its header does not match this spec")
+            && err.contains("is `max_rate` where this spec writes `max_pitch_rate`")
+            && err.contains("--out"),
+        "{err}"
+    );
+    assert_eq!(snapshot(&out), before, "every byte as it was");
+}
+
+#[test]
+fn a_resume_over_another_fingerprint_is_refused_and_touches_nothing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let meta = out.join("sweep.json");
+    let text = std::fs::read_to_string(&meta).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let fp = v["fingerprint"].as_str().unwrap();
+    std::fs::write(&meta, text.replace(fp, "0123456789abcdef")).unwrap();
+    let before = snapshot(&out);
+    for extra in [&["--resume"][..], &[][..]] {
+        let res = sweep(&spec, &out, extra);
+        assert!(!res.status.success());
+        let err = stderr(&res);
+        assert!(err.contains("fingerprint 0123456789abcdef"), "{err}");
+        assert_eq!(snapshot(&out), before, "every byte as it was ({extra:?})");
+    }
+}
+
+#[test]
+fn a_torn_line_is_the_only_thing_a_resume_cuts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let path = out.join("results.csv");
+    let full = std::fs::read(&path).unwrap();
+    let text = String::from_utf8(full.clone()).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let prefix: usize = lines[..3].iter().map(|l| l.len() + 1).sum();
+    // Two whole rows then half a row: recovered, the whole rows kept byte for byte.
+    std::fs::write(&path, &full[..prefix + 10]).unwrap();
+    assert!(sweep(&spec, &out, &["--resume"]).status.success());
+    assert_eq!(std::fs::read(&path).unwrap(), full);
+    // A whole row out of place is not a torn line: refused, nothing cut.
+    let swapped = format!("{}\n{}\n{}\n{}\n", lines[0], lines[1], lines[3], lines[2]);
+    std::fs::write(&path, &swapped).unwrap();
+    let before = snapshot(&out);
+    let res = sweep(&spec, &out, &["--resume"]);
+    assert!(!res.status.success());
+    assert!(
+        stderr(&res).contains("line 3 is not point 1"),
+        "{}",
+        stderr(&res)
+    );
+    assert_eq!(snapshot(&out), before);
+    // A stranger's results.csv (no sweep.json records it) is not replaced by a fresh run.
+    let stranger = tmp.path().join("stranger");
+    std::fs::create_dir_all(&stranger).unwrap();
+    std::fs::write(stranger.join("results.csv"), "a,b\n1,2\n").unwrap();
+    let res = sweep(&spec, &stranger, &[]);
+    assert!(!res.status.success());
+    assert!(
+        stderr(&res).contains("records no sweep that wrote it"),
+        "{}",
+        stderr(&res)
+    );
+    assert_eq!(
+        std::fs::read(stranger.join("results.csv")).unwrap(),
+        b"a,b\n1,2\n"
+    );
+}
+
+#[test]
+fn a_failed_merge_leaves_every_shard_as_it_was() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let parts = tmp.path().join("parts");
+    for k in 0..2 {
+        assert!(
+            sweep(&spec, &parts, &["--shard", &format!("{k}/2")])
+                .status
+                .success()
+        );
+    }
+    let merge = || {
+        tipoff()
+            .args(["merge", parts.to_str().unwrap()])
+            .output()
+            .unwrap()
+    };
+    // Shard 1 with a renamed column; then shard 1 with a torn last row.
+    let shard1 = parts.join("shard-1-of-2/results.csv");
+    let good = std::fs::read_to_string(&shard1).unwrap();
+    let torn = good[..good.len() - 5].to_string();
+    for (text, needle) in [
+        (
+            good.replacen("reason", "why", 1),
+            "its header does not match",
+        ),
+        (torn, "shard 1/2 is incomplete (2 of 3 rows)"),
+    ] {
+        std::fs::write(&shard1, &text).unwrap();
+        let before = snapshot(&parts);
+        let res = merge();
+        assert!(!res.status.success());
+        assert!(stderr(&res).contains(needle), "{}", stderr(&res));
+        assert_eq!(snapshot(&parts), before, "merge only reads shards");
+    }
+    std::fs::write(&shard1, &good).unwrap();
+    assert!(merge().status.success());
 }

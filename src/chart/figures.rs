@@ -56,7 +56,7 @@ fn cells_by_index(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
 /// Grid index of axis indices `idx` (first axis slowest).
 fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
     idx.iter()
-        .zip(&table.plan.axes)
+        .zip(&table.plan.grid.axes)
         .fold(0u64, |acc, (&i, a)| acc * a.values.len() as u64 + i as u64)
 }
 
@@ -65,11 +65,11 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
     check_metric(table, metric)?;
     let cells = cells_by_index(table, metric);
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
-    let varying: Vec<usize> = (0..table.plan.axes.len())
-        .filter(|&k| table.plan.axes[k].values.len() >= 2)
+    let varying: Vec<usize> = (0..table.plan.grid.axes.len())
+        .filter(|&k| table.plan.grid.axes[k].values.len() >= 2)
         .collect();
     let index_of = |idx: &[usize]| {
-        let mut full = vec![0; table.plan.axes.len()];
+        let mut full = vec![0; table.plan.grid.axes.len()];
         for (&k, &i) in varying.iter().zip(idx) {
             full[k] = i;
         }
@@ -79,9 +79,11 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
         map.get(&index_of(idx)).copied().unwrap_or(Cell::Failed)
     };
     let cell = |idx: &[usize]| cell_in(&cells, idx);
-    let title = format!("{}: {metric}", table.plan.name);
+    let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
+    let title = format!("{}: {readable}", table.plan.name);
     let single: Vec<String> = table
         .plan
+        .grid
         .axes
         .iter()
         .filter(|a| a.values.len() == 1)
@@ -95,7 +97,8 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
             .collect::<Vec<_>>()
             .join(" ")
     );
-    let axes: Vec<&crate::sweep::Axis> = varying.iter().map(|&k| &table.plan.axes[k]).collect();
+    let axes: Vec<&crate::sweep::Axis> =
+        varying.iter().map(|&k| &table.plan.grid.axes[k]).collect();
     let mut files = Vec::new();
     match axes.len() {
         0 => {}

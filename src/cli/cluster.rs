@@ -16,7 +16,7 @@ pub struct MergeArgs {
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     let merged = merge(&args.dir)?;
     let table = crate::sweep::table::ResultsTable::read(&args.dir)?;
-    let charts = crate::chart::figures::draw_sweep(&table, "max_pitch_rate")?;
+    let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
     let t = &merged.tally;
     println!(
         "{}: merged {} shards, {} points ({} ok, {} invalid, {} failed)",

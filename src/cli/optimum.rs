@@ -1,7 +1,7 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::{LineFigure, Series, save};
-use crate::optimum::{Constraint, EngineObjective, constraint_names, rank, refine};
+use crate::optimum::{Constraint, PlanObjective, constraint_names, rank, refine};
 use crate::sweep::table::{ResultsTable, short};
 use std::path::PathBuf;
 
@@ -36,7 +36,8 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         .collect::<Result<Vec<_>, _>>()?;
     let mut opt = rank(&table, &args.metric, &constraints, args.top.max(1))?;
     if args.refine {
-        let objective = EngineObjective::new(&table, &args.metric, &constraints)?;
+        let engine = crate::evaluate::Engine;
+        let objective = PlanObjective::new(&table.plan, &engine, &args.metric, &constraints)?;
         let starts: Vec<_> = opt.top.iter().take(3).cloned().collect();
         opt.refined = refine(&table, &starts, &objective, 14);
     }
@@ -78,7 +79,13 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         print!("{text}");
         return Ok(0);
     }
-    let axes: Vec<&str> = table.plan.axes.iter().map(|a| a.name.as_str()).collect();
+    let axes: Vec<&str> = table
+        .plan
+        .grid
+        .axes
+        .iter()
+        .map(|a| a.name.as_str())
+        .collect();
     println!(
         "lowest {} among ok points{}:",
         args.metric,

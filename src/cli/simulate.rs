@@ -1,8 +1,9 @@
 //! `tipoff simulate`: one launch, its summary, and optionally its time history.
 
+use crate::evaluate::Setup;
 use crate::input::{ParamSource, parse_assignment};
 use crate::model::{Conventions, Drive, Guideway, Options, Params};
-use crate::response::{HISTORY_COLUMNS, History, Summary};
+use crate::response::{HISTORY_COLUMNS, History, METRICS, Measured, Sense, Summary};
 use anyhow::Context;
 use std::path::PathBuf;
 
@@ -52,15 +53,16 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .set(&name, value)
             .with_context(|| format!("--set {item}"))?;
     }
-    let options = Options {
+    let setup = Setup {
         conventions: args.conventions,
         drive: args.speed.map_or(Drive::Thrust, Drive::Speed),
-        guideway: if args.rigid {
-            Guideway::Rigid
-        } else {
-            Guideway::Elastic
-        },
+        ..Setup::default()
     };
+    let options = setup.options(if args.rigid {
+        Guideway::Rigid
+    } else {
+        Guideway::Elastic
+    });
     let (summary, history) = if args.out.is_some() {
         let (s, h) = crate::simulate_with_history(&params, options)?;
         (s, Some(h))
@@ -172,25 +174,30 @@ fn print_summary(p: &Params, o: Options, s: &Summary) {
         "tipoff: {guideway} guideway, {} conventions, dt = {} s",
         o.conventions, p.dt
     );
-    let rows: [(&str, f64, &str); 9] = [
-        ("front shoe off   t_F", s.t_front_off, "s"),
-        ("rear shoe off    t_R", s.t_rear_off, "s"),
-        ("max pitch rate", s.max_pitch_rate, "rad/s"),
-        ("pitch rate at t_R", s.pitch_rate_at_tipoff, "rad/s"),
-        ("pitch at t_R", s.pitch_at_tipoff, "rad"),
-        ("max CG displacement", s.max_cg_displacement, "m"),
-        ("exit speed", s.exit_speed, "m/s"),
-        ("min rear force", s.min_rear_force, "N"),
-        ("min front force", s.min_front_force, "N"),
-    ];
-    for (name, value, unit) in rows {
-        println!("  {name:<22} {value:>14.6} {unit}");
+    let measured = Measured {
+        summary: *s,
+        rigid: None,
+    };
+    for m in METRICS {
+        let Some(value) = (m.get)(&measured) else {
+            continue;
+        };
+        let unit = if m.unit == "1" { "" } else { m.unit };
+        let value = if m.unit == "1" && value.fract() == 0.0 {
+            format!("{value:>14}")
+        } else {
+            format!("{value:>14.6}")
+        };
+        println!("  {:<26} {value} {unit:<6} {}", m.title, m.name);
     }
-    println!("  {:<22} {:>14}", "steps", s.steps);
-    for (name, v) in [("rear", s.min_rear_force), ("front", s.min_front_force)] {
-        if v < 0.0 {
+    for m in METRICS
+        .iter()
+        .filter(|m| m.sense == Sense::Higher && m.unit == "N")
+    {
+        if (m.get)(&measured).is_some_and(|v| v < 0.0) {
             println!(
-                "  warning: the {name} contact force goes negative: that shoe would have to pull on the rail"
+                "  warning: {} is negative: that shoe would have to pull on the rail",
+                m.name
             );
         }
     }

@@ -1,5 +1,6 @@
 //! `tipoff sweep` and `tipoff plan`.
 
+use crate::response::OBJECTIVE;
 use crate::sweep::exec::{RunConfig, execute};
 use crate::sweep::{DEFAULT_MAX_POINTS, Engine, Plan};
 use std::path::{Path, PathBuf};
@@ -78,7 +79,7 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.
     let charts = if cfg.shard.is_none() {
         let table = crate::sweep::table::ResultsTable::read(&cfg.dir)?;
-        crate::chart::figures::draw_sweep(&table, "max_pitch_rate")?
+        crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?
     } else {
         Vec::new()
     };
@@ -103,13 +104,14 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         );
         if let Some((index, value)) = t.best {
             let coords: Vec<String> = plan
-                .axes
-                .iter()
+                .factors()
                 .zip(plan.coordinates(index))
-                .map(|(a, x)| format!("{} = {x}", a.name))
+                .map(|(name, x)| format!("{name} = {x}"))
                 .collect();
             eprintln!(
-                "best: max_pitch_rate = {value:.6} rad/s at index {index} ({})",
+                "best: {} = {value:.6} {} at index {index} ({})",
+                OBJECTIVE.name,
+                OBJECTIVE.unit,
                 coords.join(", ")
             );
         }
@@ -126,7 +128,7 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
         "conventions {}, guideway {:?}",
         plan.conventions, plan.guideway
     );
-    for a in &plan.axes {
+    for a in &plan.grid.axes {
         let (lo, hi) = a
             .values
             .iter()
@@ -149,7 +151,7 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
     samples.dedup();
     let start = std::time::Instant::now();
     for &i in &samples {
-        crate::sweep::runner::run_point(&plan, i, &Engine);
+        plan.evaluate(i, &Engine);
     }
     let per_point = start.elapsed().as_secs_f64() / samples.len() as f64;
     let estimate = per_point * plan.points as f64 / threads as f64;

@@ -16,7 +16,10 @@ mod vehicle;
 pub(crate) use lanes::Avx;
 pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk, near, turn};
 pub use motion::{Drive, Kinematics, State};
-pub use params::{MAX_MODES, MAX_STEPS, PARAM_NAMES, ParamError, Params, suggest};
+pub use params::{
+    Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, param, param_list,
+    param_names, suggest,
+};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
 
 use serde::{Deserialize, Serialize};

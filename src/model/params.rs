@@ -1,6 +1,7 @@
 //! The inputs of one simulation, named as in MODEL.md's table so that the CLI, spec files and
-//! results all speak the same names. `Default` is the paper's Table 1; `validate` is the one
-//! place that decides whether a parameter set describes a launch the model can handle.
+//! results all speak the same names. `Default` is the paper's Table 1; [`PARAMS`] is the one
+//! table every reader of a parameter goes through (names, units, ranges, accessors), so that
+//! adding a parameter is one entry there plus its physics.
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -71,11 +72,53 @@ impl Default for Params {
     }
 }
 
-/// The ASCII names of every parameter, in Table 1 order.
-pub const PARAM_NAMES: [&str; 15] = [
-    "EI", "rho_A", "xi", "L", "theta_E", "m", "J", "d", "d1", "zeta_R", "t_b", "P_max", "g", "dt",
-    "N",
-];
+/// Whether a parameter takes any real value or whole numbers only.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// Any finite real number in range.
+    Real,
+    /// Whole numbers only (a grid over it stays on whole numbers; refinement leaves it alone).
+    Integer,
+}
+
+/// One end of a parameter's valid range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// No bound on this side (beyond being finite).
+    Free,
+    /// The value itself is allowed.
+    Closed(f64),
+    /// Only values strictly beyond it are allowed.
+    Open(f64),
+}
+
+/// One parameter: everything the CLI, specs, results, charts and docs need to know of it.
+#[derive(Debug, Clone, Copy)]
+pub struct ParamDef {
+    /// The ASCII name used everywhere (`--set NAME=…`, spec keys, CSV columns).
+    pub name: &'static str,
+    /// SI unit ("1" for a dimensionless number).
+    pub unit: &'static str,
+    /// Real or integer.
+    pub kind: Kind,
+    /// A readable title for charts and tables, e.g. "Guideway length".
+    pub title: &'static str,
+    /// What it is, in a sentence.
+    pub description: &'static str,
+    /// Lower end of the valid range.
+    pub min: Bound,
+    /// Upper end of the valid range.
+    pub max: Bound,
+    /// A constraint relating it to other parameters, checked by [`Params::validate`], for docs.
+    pub relation: &'static str,
+    /// Appended to a range error: why the range ends where it does.
+    pub note: &'static str,
+    /// Reads it from a parameter set.
+    pub get: fn(&Params) -> f64,
+    /// Writes an already checked value into a parameter set.
+    pub set: fn(&mut Params, f64),
+}
 
 /// Most modes a run may use; more is refused up front rather than run for hours.
 pub const MAX_MODES: usize = 2000;
@@ -85,12 +128,303 @@ const MODES_LIMIT: &str = "(the limit tipoff::model::MAX_MODES: Table 1 converge
 /// Most time steps a run may take.
 pub const MAX_STEPS: f64 = 1e8;
 
+const POS: Bound = Bound::Open(0.0);
+const NONNEG: Bound = Bound::Closed(0.0);
+const FREE: Bound = Bound::Free;
+
+/// Every parameter, in Table 1 order (the order of [`Params`]'s fields and of every listing).
+pub const PARAMS: &[ParamDef] = &[
+    ParamDef {
+        name: "EI",
+        unit: "N·m²",
+        kind: Kind::Real,
+        title: "Flexural rigidity",
+        description: "flexural rigidity of the guideway",
+        min: POS,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.ei,
+        set: |p, v| p.ei = v,
+    },
+    ParamDef {
+        name: "rho_A",
+        unit: "kg/m",
+        kind: Kind::Real,
+        title: "Guideway mass per length",
+        description: "mass per unit length of the guideway",
+        min: POS,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.rho_a,
+        set: |p, v| p.rho_a = v,
+    },
+    ParamDef {
+        name: "xi",
+        unit: "1",
+        kind: Kind::Real,
+        title: "Damping ratio",
+        description: "modal damping ratio of the guideway, the same for every mode",
+        min: NONNEG,
+        max: Bound::Open(1.0),
+        relation: "",
+        note: "",
+        get: |p| p.xi,
+        set: |p, v| p.xi = v,
+    },
+    ParamDef {
+        name: "L",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Guideway length",
+        description: "guideway length, the simply supported span",
+        min: POS,
+        max: FREE,
+        relation: "zeta_R + d < L",
+        note: "",
+        get: |p| p.l,
+        set: |p, v| p.l = v,
+    },
+    ParamDef {
+        name: "theta_E",
+        unit: "rad",
+        kind: Kind::Real,
+        title: "Inclination",
+        description: "inclination of the guideway above the horizontal",
+        min: NONNEG,
+        max: Bound::Open(std::f64::consts::FRAC_PI_2),
+        relation: "",
+        note: "",
+        get: |p| p.theta_e,
+        set: |p, v| p.theta_e = v,
+    },
+    ParamDef {
+        name: "m",
+        unit: "kg",
+        kind: Kind::Real,
+        title: "Vehicle mass",
+        description: "vehicle mass",
+        min: POS,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.m,
+        set: |p, v| p.m = v,
+    },
+    ParamDef {
+        name: "J",
+        unit: "kg·m²",
+        kind: Kind::Real,
+        title: "Pitch inertia",
+        description: "vehicle pitch moment of inertia about its CG",
+        min: NONNEG,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.j,
+        set: |p, v| p.j = v,
+    },
+    ParamDef {
+        name: "d",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Shoe spacing",
+        description: "distance between the rear and the front shoe",
+        min: POS,
+        max: FREE,
+        relation: "zeta_R + d < L",
+        note: "",
+        get: |p| p.d,
+        set: |p, v| p.d = v,
+    },
+    ParamDef {
+        name: "d1",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Rear shoe to CG",
+        description: "distance from the rear shoe to the vehicle's CG",
+        min: NONNEG,
+        max: FREE,
+        relation: "d1 <= d",
+        note: "",
+        get: |p| p.d1,
+        set: |p, v| p.d1 = v,
+    },
+    ParamDef {
+        name: "zeta_R",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Rear shoe start",
+        description: "rear-shoe position at t = 0, from the lower end of the guideway",
+        min: NONNEG,
+        max: FREE,
+        relation: "zeta_R + d < L",
+        note: "",
+        get: |p| p.zeta_r,
+        set: |p, v| p.zeta_r = v,
+    },
+    ParamDef {
+        name: "t_b",
+        unit: "s",
+        kind: Kind::Real,
+        title: "Thrust build-up time",
+        description: "time over which the thrust ramps linearly from 0 to P_max",
+        min: NONNEG,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.t_b,
+        set: |p, v| p.t_b = v,
+    },
+    ParamDef {
+        name: "P_max",
+        unit: "N",
+        kind: Kind::Real,
+        title: "Thrust",
+        description: "thrust after build-up",
+        min: POS,
+        max: FREE,
+        relation: "P_max > m g sin(theta_E)",
+        note: "",
+        get: |p| p.p_max,
+        set: |p, v| p.p_max = v,
+    },
+    ParamDef {
+        name: "g",
+        unit: "m/s²",
+        kind: Kind::Real,
+        title: "Gravity",
+        description: "gravitational acceleration",
+        min: POS,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.g,
+        set: |p, v| p.g = v,
+    },
+    ParamDef {
+        name: "dt",
+        unit: "s",
+        kind: Kind::Real,
+        title: "Time step",
+        description: "time step of the integrator",
+        min: POS,
+        max: FREE,
+        relation: "dt <= each phase's length",
+        note: "",
+        get: |p| p.dt,
+        set: |p, v| p.dt = v,
+    },
+    ParamDef {
+        name: "N",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Modes",
+        description: "number of guideway modes in the modal superposition",
+        min: Bound::Closed(1.0),
+        max: Bound::Closed(MAX_MODES as f64),
+        relation: "",
+        note: MODES_LIMIT,
+        get: |p| p.n as f64,
+        set: |p, v| p.n = v as usize,
+    },
+];
+
+/// The parameter called `name`, if there is one.
+pub fn param(name: &str) -> Option<&'static ParamDef> {
+    PARAMS.iter().find(|d| d.name == name)
+}
+
+/// Every parameter name, in table order.
+pub fn param_names() -> impl Iterator<Item = &'static str> {
+    PARAMS.iter().map(|d| d.name)
+}
+
+/// Every parameter name, comma separated, for messages.
+pub fn param_list() -> String {
+    param_names().collect::<Vec<_>>().join(", ")
+}
+
+fn bound_text(x: f64) -> String {
+    if x == std::f64::consts::FRAC_PI_2 {
+        "pi/2".into()
+    } else {
+        x.to_string()
+    }
+}
+
+impl ParamDef {
+    /// Whether `value` lies in this parameter's range (finite, whole for integers).
+    pub fn admits(&self, value: f64) -> bool {
+        let lo = match self.min {
+            Bound::Free => true,
+            Bound::Closed(a) => value >= a,
+            Bound::Open(a) => value > a,
+        };
+        let hi = match self.max {
+            Bound::Free => true,
+            Bound::Closed(b) => value <= b,
+            Bound::Open(b) => value < b,
+        };
+        value.is_finite() && lo && hi && (self.kind == Kind::Real || value.fract() == 0.0)
+    }
+
+    /// The valid range in words, e.g. `0 <= xi < 1` or `a finite number > 0`.
+    pub fn range_text(&self) -> String {
+        let unit = match self.unit {
+            "1" => String::new(),
+            u => format!(" {u}"),
+        };
+        let lo = match self.min {
+            Bound::Closed(a) => Some(format!("{} <=", bound_text(a))),
+            Bound::Open(a) => Some(format!("{} <", bound_text(a))),
+            Bound::Free => None,
+        };
+        let hi = match self.max {
+            Bound::Closed(b) => Some(format!("<= {}", bound_text(b))),
+            Bound::Open(b) => Some(format!("< {}", bound_text(b))),
+            Bound::Free => None,
+        };
+        match (self.kind, lo, hi) {
+            (Kind::Integer, _, _) => format!(
+                "a whole number of {} from {} to {}",
+                self.title.to_lowercase(),
+                bound_text(match self.min {
+                    Bound::Closed(a) | Bound::Open(a) => a,
+                    Bound::Free => f64::NEG_INFINITY,
+                }),
+                bound_text(match self.max {
+                    Bound::Closed(b) | Bound::Open(b) => b,
+                    Bound::Free => f64::INFINITY,
+                })
+            ),
+            (_, Some(lo), Some(hi)) => format!("{lo} {} {hi}{unit}", self.name),
+            (_, Some(lo), None) => {
+                let (num, op) = lo.rsplit_once(' ').expect("a bound and its operator");
+                let op = if op == "<" { ">" } else { ">=" };
+                format!("a finite number {op} {num}{unit}")
+            }
+            (_, None, Some(hi)) => format!("a finite number {hi}{unit}"),
+            (_, None, None) => "a finite number".into(),
+        }
+    }
+
+    /// `title (unit)`, e.g. "Guideway length L (m)", for chart axes.
+    pub fn axis_title(&self) -> String {
+        match self.unit {
+            "1" => format!("{} {}", self.title, self.name),
+            u => format!("{} {} ({u})", self.title, self.name),
+        }
+    }
+}
+
 /// Why a parameter set was refused.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ParamError {
-    /// A name that is not one of [`PARAM_NAMES`].
-    #[error("unknown parameter `{name}`{hint}; valid names: {}", PARAM_NAMES.join(", "))]
+    /// A name that is not in [`PARAMS`].
+    #[error("unknown parameter `{name}`{hint}; valid names: {}", param_list())]
     UnknownName {
         /// The name given.
         name: String,
@@ -154,72 +488,42 @@ pub enum ParamError {
     },
 }
 
-impl Params {
-    /// Sets one parameter by its ASCII name (as in [`PARAM_NAMES`]).
-    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
-        match name {
-            "EI" => self.ei = value,
-            "rho_A" => self.rho_a = value,
-            "xi" => self.xi = value,
-            "L" => self.l = value,
-            "theta_E" => self.theta_e = value,
-            "m" => self.m = value,
-            "J" => self.j = value,
-            "d" => self.d = value,
-            "d1" => self.d1 = value,
-            "zeta_R" => self.zeta_r = value,
-            "t_b" => self.t_b = value,
-            "P_max" => self.p_max = value,
-            "g" => self.g = value,
-            "dt" => self.dt = value,
-            "N" => {
-                if !(value.is_finite()
-                    && value >= 1.0
-                    && value.fract() == 0.0
-                    && value <= MAX_MODES as f64)
-                {
-                    return Err(ParamError::OutOfRange {
-                        name: "N",
-                        value,
-                        expected: format!(
-                            "a whole number of modes from 1 to {MAX_MODES} {MODES_LIMIT}"
-                        ),
-                    });
-                }
-                self.n = value as usize;
-            }
-            _ => {
-                return Err(ParamError::UnknownName {
-                    name: name.to_string(),
-                    hint: suggest(name, &PARAM_NAMES)
-                        .map(|s| format!(", did you mean `{s}`?"))
-                        .unwrap_or_default(),
-                });
-            }
+impl ParamDef {
+    /// The error for `value` outside this parameter's range.
+    fn out_of_range(&self, value: f64) -> ParamError {
+        let note = match self.note {
+            "" => String::new(),
+            n => format!(" {n}"),
+        };
+        ParamError::OutOfRange {
+            name: self.name,
+            value,
+            expected: format!("{}{note}", self.range_text()),
         }
+    }
+}
+
+impl Params {
+    /// Sets one parameter by its name in [`PARAMS`]. Integer parameters refuse fractions and
+    /// values out of range here (they cannot be stored otherwise); real ones are range-checked
+    /// by [`Params::validate`].
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        let def = param(name).ok_or_else(|| ParamError::UnknownName {
+            name: name.to_string(),
+            hint: suggest(name, &param_names().collect::<Vec<_>>())
+                .map(|s| format!(", did you mean `{s}`?"))
+                .unwrap_or_default(),
+        })?;
+        if def.kind == Kind::Integer && !def.admits(value) {
+            return Err(def.out_of_range(value));
+        }
+        (def.set)(self, value);
         Ok(())
     }
 
-    /// Reads one parameter by its ASCII name.
+    /// Reads one parameter by its name in [`PARAMS`].
     pub fn get(&self, name: &str) -> Option<f64> {
-        Some(match name {
-            "EI" => self.ei,
-            "rho_A" => self.rho_a,
-            "xi" => self.xi,
-            "L" => self.l,
-            "theta_E" => self.theta_e,
-            "m" => self.m,
-            "J" => self.j,
-            "d" => self.d,
-            "d1" => self.d1,
-            "zeta_R" => self.zeta_r,
-            "t_b" => self.t_b,
-            "P_max" => self.p_max,
-            "g" => self.g,
-            "dt" => self.dt,
-            "N" => self.n as f64,
-            _ => return None,
-        })
+        param(name).map(|d| (d.get)(self))
     }
 
     /// Distance from the front shoe to the upper end at t = 0, m: always L − zeta_R − d.
@@ -227,44 +531,20 @@ impl Params {
         self.l - self.zeta_r - self.d
     }
 
-    /// Checks every range that does not depend on the motion (see
-    /// [`crate::model::Launch::new`] for the thrust and phase-length checks).
+    /// Checks every parameter's range and the relations between them that do not depend on
+    /// the motion (see [`crate::model::Launch::new`] for the thrust and phase-length checks).
     pub fn validate(&self) -> Result<(), ParamError> {
-        let pos = "a finite number > 0";
-        check("EI", self.ei, self.ei > 0.0, pos)?;
-        check("rho_A", self.rho_a, self.rho_a > 0.0, pos)?;
-        check("xi", self.xi, (0.0..1.0).contains(&self.xi), "0 <= xi < 1")?;
-        check("L", self.l, self.l > 0.0, pos)?;
-        check(
-            "theta_E",
-            self.theta_e,
-            (0.0..std::f64::consts::FRAC_PI_2).contains(&self.theta_e),
-            "0 <= theta_E < pi/2 rad",
-        )?;
-        check("m", self.m, self.m > 0.0, pos)?;
-        check("J", self.j, self.j >= 0.0, "a finite number >= 0 (kg m^2)")?;
-        check("d", self.d, self.d > 0.0, pos)?;
-        check(
-            "d1",
-            self.d1,
-            self.d1 >= 0.0 && self.d1 <= self.d,
-            &format!("0 <= d1 <= d = {} (the CG between the shoes)", self.d),
-        )?;
-        check(
-            "zeta_R",
-            self.zeta_r,
-            self.zeta_r >= 0.0,
-            "a finite number >= 0",
-        )?;
-        check("t_b", self.t_b, self.t_b >= 0.0, "a finite number >= 0")?;
-        check("P_max", self.p_max, self.p_max > 0.0, pos)?;
-        check("g", self.g, self.g > 0.0, pos)?;
-        check("dt", self.dt, self.dt > 0.0, pos)?;
-        if self.n < 1 || self.n > MAX_MODES {
+        for def in PARAMS {
+            let value = (def.get)(self);
+            if !def.admits(value) {
+                return Err(def.out_of_range(value));
+            }
+        }
+        if self.d1 > self.d {
             return Err(ParamError::OutOfRange {
-                name: "N",
-                value: self.n as f64,
-                expected: format!("a whole number of modes from 1 to {MAX_MODES} {MODES_LIMIT}"),
+                name: "d1",
+                value: self.d1,
+                expected: format!("0 <= d1 <= d = {} (the CG between the shoes)", self.d),
             });
         }
         if self.zeta_r + self.d >= self.l {
@@ -274,18 +554,6 @@ impl Params {
             });
         }
         Ok(())
-    }
-}
-
-fn check(name: &'static str, value: f64, ok: bool, expected: &str) -> Result<(), ParamError> {
-    if value.is_finite() && ok {
-        Ok(())
-    } else {
-        Err(ParamError::OutOfRange {
-            name,
-            value,
-            expected: expected.to_string(),
-        })
     }
 }
 
@@ -324,11 +592,56 @@ mod tests {
         let p = Params::default();
         p.validate().unwrap();
         assert!((p.zeta_f() - 4.2).abs() < 1e-12);
-        for name in PARAM_NAMES {
+        for name in param_names() {
             let v = p.get(name).unwrap();
             let mut q = p;
             q.set(name, v).unwrap();
             assert_eq!(p, q, "{name}");
+        }
+    }
+
+    /// The table is complete: one entry per field of [`Params`], in field order, each with a
+    /// unit, a title, a description and accessors that reach its own field and no other.
+    #[test]
+    fn every_field_has_one_complete_entry() {
+        let json = serde_json::to_value(Params::default()).unwrap();
+        let fields: Vec<&str> = json
+            .as_object()
+            .unwrap()
+            .keys()
+            .map(|k| k.as_str())
+            .collect();
+        assert_eq!(fields, param_names().collect::<Vec<_>>());
+        let base = Params::default();
+        for def in PARAMS {
+            assert!(!def.unit.is_empty(), "{}: unit", def.name);
+            assert!(!def.title.is_empty(), "{}: title", def.name);
+            assert!(!def.description.is_empty(), "{}: description", def.name);
+            assert!(
+                def.admits((def.get)(&base)),
+                "{}: default in range",
+                def.name
+            );
+            let mut p = base;
+            let moved = (def.get)(&base) + 1.0;
+            (def.set)(&mut p, moved);
+            assert_eq!(
+                (def.get)(&p),
+                moved,
+                "{}: get reads what set wrote",
+                def.name
+            );
+            let changed: Vec<&str> = PARAMS
+                .iter()
+                .filter(|o| (o.get)(&p) != (o.get)(&base))
+                .map(|o| o.name)
+                .collect();
+            assert_eq!(
+                changed,
+                [def.name],
+                "{}: set touches only its field",
+                def.name
+            );
         }
     }
 
@@ -342,8 +655,8 @@ mod tests {
 
     #[test]
     fn invalid_values_are_named() {
-        let cases: [(&str, f64, &str); 8] = [
-            ("EI", -1.0, "EI = -1"),
+        let cases: [(&str, f64, &str); 9] = [
+            ("EI", -1.0, "EI = -1: a finite number > 0"),
             ("rho_A", 0.0, "rho_A = 0"),
             ("m", f64::NAN, "m = NaN"),
             ("L", 0.0, "L = 0"),
@@ -351,6 +664,7 @@ mod tests {
             ("dt", 0.0, "dt = 0"),
             ("xi", 1.0, "0 <= xi < 1"),
             ("zeta_R", -0.1, "zeta_R = -0.1"),
+            ("theta_E", 2.0, "0 <= theta_E < pi/2 rad"),
         ];
         for (name, value, want) in cases {
             let mut p = Params::default();
@@ -361,8 +675,23 @@ mod tests {
         let mut p = Params::default();
         p.set("J", -1.0).unwrap();
         assert!(p.validate().is_err());
-        assert!(p.clone().set("N", 0.0).is_err());
+        let msg = p.clone().set("N", 0.0).unwrap_err().to_string();
+        assert!(
+            msg.contains("a whole number of modes from 1 to 2000"),
+            "{msg}"
+        );
+        assert!(msg.contains("MAX_MODES"), "{msg}");
         assert!(p.clone().set("N", 2.5).is_err());
+        let p = Params {
+            d1: 4.0,
+            ..Params::default()
+        };
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("d1 <= d = 3.7")
+        );
     }
 
     #[test]

@@ -2,8 +2,9 @@
 //! current, and show progress. The CLI's `sweep` is a thin call to [`execute`].
 
 use super::plan::Plan;
+use super::results::{RUNS_LOG, RunState, SweepMeta, part_name, shard_dir};
 use super::runner::{self, Evaluator};
-use super::store::{ResultsWriter, StoreError, SweepMeta, Tally, write_meta};
+use super::store::{ResultsWriter, StoreError, Tally};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -46,7 +47,7 @@ pub fn shard_range(points: u64, k: u64, n: u64) -> std::ops::Range<u64> {
 pub fn part_dir(cfg: &RunConfig) -> PathBuf {
     match cfg.shard {
         None => cfg.dir.clone(),
-        Some((k, n)) => cfg.dir.join(format!("shard-{k}-of-{n}")),
+        Some((k, n)) => shard_dir(&cfg.dir, k, n),
     }
 }
 
@@ -60,10 +61,7 @@ pub fn execute<E: Evaluator>(
         None => 0..plan.points,
         Some((k, n)) => shard_range(plan.points, k, n),
     };
-    let part = match cfg.shard {
-        None => "all".to_string(),
-        Some((k, n)) => format!("{k}/{n}"),
-    };
+    let part = part_name(cfg.shard);
     let dir = part_dir(cfg);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(cfg.threads)
@@ -72,31 +70,15 @@ pub fn execute<E: Evaluator>(
             path: "thread pool".into(),
             source: std::io::Error::other(e),
         })?;
-    let (mut writer, kept) =
-        ResultsWriter::open(&dir, "results.csv", plan, range.clone(), cfg.resume)?;
+    let (mut writer, kept) = ResultsWriter::open(&dir, plan, range.clone(), cfg.resume)?;
     if !cfg.resume {
         // A fresh start: the history of earlier runs no longer describes these rows.
-        let _ = std::fs::remove_file(dir.join("runs.log"));
+        let _ = std::fs::remove_file(dir.join(RUNS_LOG));
     }
     let save = |status, tally: &Tally, wall: f64, computed: u64| {
-        let meta = SweepMeta {
-            tool: "tipoff",
-            version: env!("CARGO_PKG_VERSION"),
-            fingerprint: plan.fingerprint(),
-            spec: plan,
-            part: part.clone(),
-            status,
-            counts: tally,
-            wall_time_s: wall,
-            points_per_second: if wall > 0.0 {
-                computed as f64 / wall
-            } else {
-                0.0
-            },
-        };
-        write_meta(&dir, &meta)
+        SweepMeta::new(plan, part.clone(), status, tally, wall, computed).write(&dir)
     };
-    save("running", &writer.tally, 0.0, 0)?;
+    save(RunState::Running, &writer.tally, 0.0, 0)?;
     let total = range.end - range.start;
     let bar = if cfg.progress {
         ProgressBar::new(total)
@@ -126,9 +108,9 @@ pub fn execute<E: Evaluator>(
     })?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    save("complete", &writer.tally, wall, computed)?;
+    save(RunState::Complete, &writer.tally, wall, computed)?;
     // One line per finished run: what a resume kept and what it computed.
-    let log = dir.join("runs.log");
+    let log = dir.join(RUNS_LOG);
     let line = serde_json::json!({"part": part, "kept": kept, "computed": computed, "threads": cfg.threads, "wall_time_s": wall});
     let mut f = std::fs::OpenOptions::new()
         .create(true)

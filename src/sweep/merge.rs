@@ -4,7 +4,10 @@
 
 use super::exec::shard_range;
 use super::plan::Plan;
-use super::store::{ResultsWriter, StoreError, SweepMeta, ensure_same_spec, write_meta};
+use super::results::{
+    RESULTS_CSV, RunState, SWEEP_JSON, SweepMeta, ensure_same_spec, parse_shard_dir, part_name,
+};
+use super::store::{StoreError, scan};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -43,22 +46,19 @@ fn shard_dirs(dir: &Path) -> Result<Vec<(u64, u64, PathBuf)>, MergeError> {
         path: dir.display().to_string(),
         source,
     })?;
-    let mut out = Vec::new();
-    for e in entries.flatten() {
-        let name = e.file_name().to_string_lossy().to_string();
-        let parsed = name
-            .strip_prefix("shard-")
-            .and_then(|r| r.split_once("-of-"))
-            .and_then(|(k, n)| Some((k.parse::<u64>().ok()?, n.parse::<u64>().ok()?)));
-        if let Some((k, n)) = parsed {
-            out.push((k, n, e.path()));
-        }
-    }
+    let mut out: Vec<(u64, u64, PathBuf)> = entries
+        .flatten()
+        .filter_map(|e| {
+            let (k, n) = parse_shard_dir(&e.file_name().to_string_lossy())?;
+            Some((k, n, e.path()))
+        })
+        .collect();
     out.sort();
     Ok(out)
 }
 
-/// Merges DIR/shard-K-of-N/ into DIR/results.csv and DIR/sweep.json.
+/// Merges DIR/shard-K-of-N/ into DIR/results.csv and DIR/sweep.json. The shards are only read:
+/// a merge that fails, at any point, leaves every shard exactly as it was.
 pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
     let fail = |message: String| MergeError::Shards {
         dir: dir.display().to_string(),
@@ -84,47 +84,44 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
         )));
     }
     // One spec for all: the first shard's plan, checked against every shard's fingerprint.
-    let read_meta = |p: &Path| -> Result<serde_json::Value, MergeError> {
-        let path = p.join("sweep.json");
-        let text = std::fs::read_to_string(&path).map_err(|source| StoreError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        serde_json::from_str(&text).map_err(|e| fail(format!("{}: not JSON: {e}", path.display())))
+    let read_meta = |p: &Path| -> Result<SweepMeta, MergeError> {
+        SweepMeta::read(p)?.ok_or_else(|| {
+            fail(format!(
+                "{} is missing: that shard has not started",
+                p.join(SWEEP_JSON).display()
+            ))
+        })
     };
-    let first = read_meta(&shards[0].2)?;
-    let plan: Plan = serde_json::from_value(first["spec"].clone()).map_err(|e| {
-        fail(format!(
-            "{}: spec: {e}",
-            shards[0].2.join("sweep.json").display()
-        ))
-    })?;
+    let plan = read_meta(&shards[0].2)?.spec;
     let fingerprint = plan.fingerprint();
     let mut wall = 0.0;
+    let mut tally = super::Tally::default();
     for (k, _, path) in &shards {
         let meta = read_meta(path)?;
-        if meta["fingerprint"].as_str() != Some(fingerprint.as_str()) {
+        if meta.fingerprint != fingerprint {
             return Err(fail(format!(
                 "shard {k}/{n} was written by a different spec or tipoff version (fingerprint {}, expected {fingerprint})",
-                meta["fingerprint"].as_str().unwrap_or("none")
+                meta.fingerprint
             )));
         }
         let range = shard_range(plan.points, *k, n);
-        let (_, kept) = ResultsWriter::open(path, "results.csv", &plan, range.clone(), true)?;
+        let scanned = scan(&path.join(RESULTS_CSV), &plan, range.clone())?;
         let want = range.end - range.start;
-        if kept != want || meta["status"] != "complete" {
+        if scanned.rows != want || scanned.torn || meta.status != RunState::Complete {
             return Err(fail(format!(
-                "shard {k}/{n} is incomplete ({kept} of {want} rows): finish it with tipoff sweep SPEC --out DIR --shard {k}/{n} --resume"
+                "shard {k}/{n} is incomplete ({} of {want} rows): finish it with tipoff sweep SPEC --out DIR --shard {k}/{n} --resume",
+                scanned.rows
             )));
         }
-        wall += meta["wall_time_s"].as_f64().unwrap_or(0.0);
+        tally.extend(&scanned.tally);
+        wall += meta.wall_time_s;
     }
     ensure_same_spec(dir, &fingerprint)?;
     // Header once, then each shard's rows in order; written aside and renamed into place.
     let tmp = dir.join(".results.csv.tmp");
     let mut out = Vec::new();
     for (i, (_, _, path)) in shards.iter().enumerate() {
-        let p = path.join("results.csv");
+        let p = path.join(RESULTS_CSV);
         let text = std::fs::read(&p).map_err(|source| StoreError::Io {
             path: p.display().to_string(),
             source,
@@ -140,28 +137,19 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
         move |source| StoreError::Io { path: p, source }
     };
     std::fs::write(&tmp, &out).map_err(io(&tmp))?;
-    let results = dir.join("results.csv");
+    let results = dir.join(RESULTS_CSV);
     std::fs::rename(&tmp, &results).map_err(io(&results))?;
-    let (writer, kept) = ResultsWriter::open(dir, "results.csv", &plan, 0..plan.points, true)?;
-    debug_assert_eq!(kept, plan.points);
-    let meta = SweepMeta {
-        tool: "tipoff",
-        version: env!("CARGO_PKG_VERSION"),
-        fingerprint,
-        spec: &plan,
-        part: "all".into(),
-        status: "complete",
-        counts: &writer.tally,
-        wall_time_s: wall,
-        points_per_second: if wall > 0.0 {
-            plan.points as f64 / wall
-        } else {
-            0.0
-        },
-    };
-    write_meta(dir, &meta)?;
+    SweepMeta::new(
+        &plan,
+        part_name(None),
+        RunState::Complete,
+        &tally,
+        wall,
+        plan.points,
+    )
+    .write(dir)?;
     Ok(Merged {
-        tally: writer.tally.clone(),
+        tally,
         plan,
         shards: n,
         results,

@@ -1,16 +1,18 @@
 //! Design sweeps: a spec file expands into a grid ([`plan`]), the grid runs in parallel
 //! ([`runner`]), and rows land in a results directory as they finish ([`store`]). The sweep
-//! knows nothing of the physics beyond calling the engine through [`runner::Evaluator`].
+//! knows nothing of the physics beyond calling the engine through
+//! [`crate::evaluate::Evaluator`]; [`results`] alone knows the layout of a results directory.
 
 pub mod exec;
 pub mod merge;
 pub mod plan;
+pub mod results;
 pub mod runner;
 pub mod slurm;
 pub mod spec;
 pub mod store;
 pub mod table;
 
-pub use plan::{Axis, DEFAULT_MAX_POINTS, Plan, SpecError};
+pub use plan::{Axis, DEFAULT_MAX_POINTS, Design, Grid, Plan, SpecError};
 pub use runner::{Engine, Evaluator, Row, Status};
 pub use store::{ResultsWriter, StoreError, Tally};

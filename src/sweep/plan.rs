@@ -1,9 +1,15 @@
-//! Stage two of reading a spec: every value checked and the grid resolved. A [`Plan`] is a
-//! validated, self-contained description of the sweep: the grid, the base parameters in force
-//! and the run options, from which any point can be rebuilt by its index alone.
+//! Stage two of reading a spec: every value checked and the design resolved. A [`Plan`] is a
+//! validated, self-contained description of the study: its design (today a full grid), the base
+//! parameters in force and the run setup, from which any point can be rebuilt by its index
+//! alone. The store, the runner, shards, resume and merge see a plan only through
+//! [`Plan::points`], [`Plan::factors`] and [`Plan::evaluate`], so a design of another kind (a
+//! list of points, samples drawn as a pure function of (seed, index)) slots in beside the grid
+//! without touching them.
 
+use super::runner::Row;
 use super::spec::{AxisSpec, GuidewayChoice, SpecFile};
-use crate::model::{Conventions, PARAM_NAMES, Params, suggest};
+use crate::evaluate::{Evaluation, Evaluator, Setup};
+use crate::model::{Conventions, Kind, Params, param, param_list, param_names, suggest};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use thiserror::Error;
@@ -32,6 +38,64 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
+/// A design: a set of points, each a pure function of its index, over named factors.
+pub trait Design {
+    /// Number of points.
+    fn len(&self) -> u64;
+    /// Whether it has no points (a valid plan never has none).
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The names of the factors each point gives a value to, in column order.
+    fn factors(&self) -> impl Iterator<Item = &str>;
+    /// The factors' values at point `index`.
+    fn coordinates(&self, index: u64) -> Vec<f64>;
+}
+
+/// A full factorial grid over its axes, the first varying slowest.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Grid {
+    /// The axes, first varying slowest.
+    pub axes: Vec<Axis>,
+}
+
+impl Grid {
+    /// The axis indices of grid point `index` (first axis slowest).
+    pub fn indices(&self, mut index: u64) -> Vec<usize> {
+        let mut out = vec![0; self.axes.len()];
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            let n = a.values.len() as u64;
+            out[k] = (index % n) as usize;
+            index /= n;
+        }
+        out
+    }
+
+    /// The axis called `name`, with its position.
+    pub fn axis(&self, name: &str) -> Option<(usize, &Axis)> {
+        self.axes.iter().enumerate().find(|(_, a)| a.name == name)
+    }
+}
+
+impl Design for Grid {
+    fn len(&self) -> u64 {
+        self.axes.iter().map(|a| a.values.len() as u64).product()
+    }
+
+    fn factors(&self) -> impl Iterator<Item = &str> {
+        self.axes.iter().map(|a| a.name.as_str())
+    }
+
+    fn coordinates(&self, index: u64) -> Vec<f64> {
+        self.indices(index)
+            .iter()
+            .zip(&self.axes)
+            .map(|(&i, a)| a.values[i])
+            .collect()
+    }
+}
+
 /// A validated sweep (it round-trips through sweep.json, which is how a merge rebuilds it).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Plan {
@@ -41,8 +105,9 @@ pub struct Plan {
     pub description: String,
     /// Every parameter value in force before the axes are applied.
     pub base: Params,
-    /// The axes, first varying slowest.
-    pub axes: Vec<Axis>,
+    /// The design: a grid over the swept parameters (written as `axes`).
+    #[serde(rename = "axes")]
+    pub grid: Grid,
     /// Paper or consistent.
     pub conventions: Conventions,
     /// Which guideway model(s).
@@ -106,25 +171,22 @@ impl Plan {
         let mut axes = Vec::new();
         for (name, a) in &spec.axes.0 {
             let here = format!("$.axes.{name}");
-            if !PARAM_NAMES.contains(&name.as_str()) {
-                let hint = suggest(name, &PARAM_NAMES)
+            let Some(def) = param(name) else {
+                let hint = suggest(name, &param_names().collect::<Vec<_>>())
                     .map(|s| format!(", did you mean `{s}`?"))
                     .unwrap_or_default();
                 return Err(err(
                     here,
-                    format!(
-                        "unknown parameter `{name}`{hint}; valid: {}",
-                        PARAM_NAMES.join(", ")
-                    ),
+                    format!("unknown parameter `{name}`{hint}; valid: {}", param_list()),
                 ));
-            }
+            };
             if spec.base.0.iter().any(|(b, _)| b == name) {
                 return Err(err(
                     here,
                     format!("`{name}` is both in `base` and in `axes`; remove it from one"),
                 ));
             }
-            if name == "d1" && spec.cg_fraction.is_some() {
+            if spec.cg_fraction.is_some() && CG_FRACTION_SETS.contains(&name.as_str()) {
                 return Err(err(
                     here,
                     "`d1` cannot be swept when `cg_fraction` sets it; drop one".into(),
@@ -134,7 +196,7 @@ impl Plan {
             // anything is allocated.
             let so_far: u64 = axes.iter().map(|a: &Axis| a.values.len() as u64).product();
             let limit = (max_points / so_far.max(1)).min(MAX_AXIS_VALUES);
-            let values = axis_values(a, name, limit, max_points)
+            let values = axis_values(a, def, limit, max_points)
                 .map_err(|(field, m)| err(format!("{here}{field}"), m))?;
             axes.push(Axis {
                 name: name.clone(),
@@ -148,7 +210,12 @@ impl Plan {
                     format!("{f}: expected 0 <= cg_fraction <= 1 (d1 = cg_fraction * d)"),
                 ));
             }
-            if spec.base.0.iter().any(|(b, _)| b == "d1") {
+            if spec
+                .base
+                .0
+                .iter()
+                .any(|(b, _)| CG_FRACTION_SETS.contains(&b.as_str()))
+            {
                 return Err(err(
                     "$.base.d1".into(),
                     "`d1` is set by `cg_fraction`; give one of them".into(),
@@ -174,7 +241,7 @@ impl Plan {
             name: spec.name,
             description: spec.description,
             base,
-            axes,
+            grid: Grid { axes },
             conventions: spec.conventions,
             guideway: spec.guideway,
             cg_fraction: spec.cg_fraction,
@@ -182,32 +249,22 @@ impl Plan {
         })
     }
 
-    /// The axis indices of grid point `index` (first axis slowest).
-    pub fn indices(&self, mut index: u64) -> Vec<usize> {
-        let mut out = vec![0; self.axes.len()];
-        for (k, a) in self.axes.iter().enumerate().rev() {
-            let n = a.values.len() as u64;
-            out[k] = (index % n) as usize;
-            index /= n;
-        }
-        out
+    /// The names of the factors each point sets, in column order.
+    pub fn factors(&self) -> impl Iterator<Item = &str> {
+        self.grid.factors()
     }
 
-    /// The swept values at grid point `index`, in axis order.
+    /// The factors' values at point `index`.
     pub fn coordinates(&self, index: u64) -> Vec<f64> {
-        self.indices(index)
-            .iter()
-            .zip(&self.axes)
-            .map(|(&i, a)| a.values[i])
-            .collect()
+        self.grid.coordinates(index)
     }
 
-    /// The parameters of grid point `index` (not yet validated: an invalid point is a result).
+    /// The parameters of point `index` (not yet validated: an invalid point is a result).
     pub fn params(&self, index: u64) -> Params {
         self.point(index).1
     }
 
-    /// The swept values and the parameters of grid point `index`, the coordinates computed once.
+    /// The factors' values and the parameters of point `index`, the coordinates computed once.
     pub fn point(&self, index: u64) -> (Vec<f64>, Params) {
         let coords = self.coordinates(index);
         // Names and N values were checked when the plan was built.
@@ -217,11 +274,59 @@ impl Plan {
         (coords, params)
     }
 
+    /// How every point runs besides its parameters.
+    pub fn setup(&self) -> Setup {
+        Setup {
+            conventions: self.conventions,
+            guideway: self.guideway,
+            ..Setup::default()
+        }
+    }
+
+    /// Evaluates point `index`: the one path from a plan's point to a results row.
+    pub fn evaluate<E: Evaluator>(&self, index: u64, eval: &E) -> Row {
+        let (coords, params) = self.point(index);
+        let Evaluation {
+            status,
+            reason,
+            measured,
+        } = self.setup().evaluate(&params, eval);
+        Row {
+            index,
+            coords,
+            params,
+            status,
+            reason,
+            measured,
+        }
+    }
+
+    /// Evaluates the design at arbitrary factor values (between grid points, for refinement);
+    /// None if a value cannot be set (a fractional N).
+    pub fn evaluate_at<E: Evaluator>(
+        &self,
+        coords: &[f64],
+        eval: &E,
+    ) -> Option<(Params, Evaluation)> {
+        let params = self.params_at(coords)?;
+        Some((params, self.setup().evaluate(&params, eval)))
+    }
+
+    /// The parameters that follow from others rather than from the spec's values (d1 with
+    /// `cg_fraction`).
+    pub fn derived(&self) -> &'static [&'static str] {
+        if self.cg_fraction.is_some() {
+            &CG_FRACTION_SETS
+        } else {
+            &[]
+        }
+    }
+
     /// The parameters at arbitrary swept values (axis order), on or between grid points; None
     /// if a value cannot be set (a fractional N).
     pub fn params_at(&self, coords: &[f64]) -> Option<Params> {
         let mut p = self.base;
-        for (a, &x) in self.axes.iter().zip(coords) {
+        for (a, &x) in self.grid.axes.iter().zip(coords) {
             p.set(&a.name, x).ok()?;
         }
         if let Some(f) = self.cg_fraction {
@@ -245,12 +350,15 @@ impl Plan {
     }
 }
 
+/// What `cg_fraction` sets: d1 = cg_fraction · d.
+const CG_FRACTION_SETS: [&str; 1] = ["d1"];
+
 /// Most values one axis may have.
 const MAX_AXIS_VALUES: u64 = 10_000_000;
 
 fn axis_values(
     a: &AxisSpec,
-    name: &str,
+    def: &crate::model::ParamDef,
     limit: u64,
     max_points: u64,
 ) -> Result<Vec<f64>, (String, String)> {
@@ -385,8 +493,9 @@ fn axis_values(
             return Err((
                 String::new(),
                 format!(
-                    "axis `{name}` needs exactly one of {{\"values\": [...]}}, {{\"from\", \"to\", \"count\"}} \
-                     or {{\"from\", \"to\", \"step\"}}"
+                    "axis `{}` needs exactly one of {{\"values\": [...]}}, {{\"from\", \"to\", \"count\"}} \
+                     or {{\"from\", \"to\", \"step\"}}",
+                    def.name
                 ),
             ));
         }
@@ -397,17 +506,10 @@ fn axis_values(
             format!("the range produces {bad}: keep from, to and step within ±1e300"),
         ));
     }
-    if name == "N"
-        && values
-            .iter()
-            .any(|v| v.fract() != 0.0 || *v < 1.0 || *v > crate::model::MAX_MODES as f64)
-    {
+    if def.kind == Kind::Integer && values.iter().any(|v| !def.admits(*v)) {
         return Err((
             String::new(),
-            format!(
-                "N takes whole numbers of modes from 1 to {}",
-                crate::model::MAX_MODES
-            ),
+            format!("{} takes {}", def.name, def.range_text()),
         ));
     }
     let mut sorted = values.clone();
@@ -498,7 +600,7 @@ mod tests {
             100,
         )
         .unwrap();
-        let v = &p.axes[0].values;
+        let v = &p.grid.axes[0].values;
         assert_eq!((v[0], v[40], v.len()), (6.0, 12.0, 41));
         assert_eq!(v[20], 9.0);
         let p = Plan::from_str(
@@ -508,10 +610,10 @@ mod tests {
         )
         .unwrap();
         assert_eq!(
-            p.axes[0].values[2], 2.8,
+            p.grid.axes[0].values[2], 2.8,
             "not 2.6 + 2 * 0.1 = 2.8000000000000003"
         );
-        assert_eq!(p.axes[0].values.len(), 31);
+        assert_eq!(p.grid.axes[0].values.len(), 31);
     }
 
     #[test]

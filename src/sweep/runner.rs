@@ -3,127 +3,26 @@
 //! starts, so memory holds one chunk and a kill loses at most the chunk in flight.
 
 use super::plan::Plan;
-use super::spec::GuidewayChoice;
-use crate::model::{Guideway, Options, Params};
-use crate::response::Summary;
-use crate::{SimError, simulate};
+pub use crate::evaluate::{Engine, Evaluator, Status};
+use crate::model::Params;
+use crate::response::Measured;
 use rayon::prelude::*;
 
-/// Runs one simulation; a mock stands in for the engine in fast tests.
-pub trait Evaluator: Sync {
-    /// The summary of one run, or why there is none.
-    fn evaluate(&self, params: &Params, options: Options) -> Result<Summary, SimError>;
-}
-
-/// The real simulation engine.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Engine;
-
-impl Evaluator for Engine {
-    fn evaluate(&self, params: &Params, options: Options) -> Result<Summary, SimError> {
-        simulate(params, options)
-    }
-}
-
-/// What became of a grid point.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    /// Simulated.
-    Ok,
-    /// Its inputs do not describe a valid launch (by design of the grid, not an error).
-    Invalid,
-    /// The simulation failed.
-    Failed,
-}
-
-impl Status {
-    /// The name written in results.csv.
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Ok => "ok",
-            Status::Invalid => "invalid",
-            Status::Failed => "failed",
-        }
-    }
-
-    /// Parses a name written by [`Status::name`].
-    pub fn parse(s: &str) -> Option<Status> {
-        match s {
-            "ok" => Some(Status::Ok),
-            "invalid" => Some(Status::Invalid),
-            "failed" => Some(Status::Failed),
-            _ => None,
-        }
-    }
-}
-
-/// One grid point's result: a row of results.csv.
+/// One point's result: a row of results.csv.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
-    /// Grid index.
+    /// The point's index in the plan.
     pub index: u64,
-    /// The swept values, in axis order.
+    /// The values of the plan's factors (the swept values, in axis order).
     pub coords: Vec<f64>,
+    /// Every parameter in force at the point.
+    pub params: Params,
     /// Outcome.
     pub status: Status,
     /// Why it is invalid or failed (empty when ok).
     pub reason: String,
-    /// The engine's summary (elastic, or rigid when only the rigid guideway runs).
-    pub summary: Option<Summary>,
-    /// d1 in force, m.
-    pub d1: f64,
-    /// Rigid-guideway max pitch rate, with `guideway: both`.
-    pub rigid_max_pitch_rate: Option<f64>,
-}
-
-/// Evaluates grid point `index` of `plan`.
-pub fn run_point<E: Evaluator>(plan: &Plan, index: u64, eval: &E) -> Row {
-    let (coords, params) = plan.point(index);
-    let opts = |guideway| Options {
-        conventions: plan.conventions,
-        guideway,
-        ..Options::default()
-    };
-    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| match plan.guideway {
-        GuidewayChoice::Elastic => eval
-            .evaluate(&params, opts(Guideway::Elastic))
-            .map(|s| (s, None)),
-        GuidewayChoice::Rigid => eval
-            .evaluate(&params, opts(Guideway::Rigid))
-            .map(|s| (s, None)),
-        GuidewayChoice::Both => {
-            let elastic = eval.evaluate(&params, opts(Guideway::Elastic))?;
-            let rigid = eval.evaluate(&params, opts(Guideway::Rigid))?;
-            Ok((elastic, Some(rigid.max_pitch_rate)))
-        }
-    }));
-    let (status, reason, summary, rigid) = match result {
-        Ok(Ok((s, rigid))) => (Status::Ok, String::new(), Some(s), rigid),
-        Ok(Err(SimError::Invalid(e))) => (Status::Invalid, e.to_string(), None, None),
-        Ok(Err(e)) => (Status::Failed, e.to_string(), None, None),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_default();
-            (
-                Status::Failed,
-                format!("internal error (panic): {what}"),
-                None,
-                None,
-            )
-        }
-    };
-    Row {
-        index,
-        coords,
-        status,
-        reason,
-        summary,
-        d1: params.d1,
-        rigid_max_pitch_rate: rigid,
-    }
+    /// What was measured (when ok).
+    pub measured: Option<Measured>,
 }
 
 /// Receives rows in grid order, a chunk at a time.
@@ -154,7 +53,7 @@ pub fn run<E: Evaluator, S: Sink>(
         start = part.end;
         let rows: Vec<Row> = pool.install(|| {
             part.into_par_iter()
-                .map(|i| run_point(plan, i, eval))
+                .map(|i| plan.evaluate(i, eval))
                 .collect()
         });
         sink.write(&rows)?;
@@ -166,7 +65,9 @@ pub fn run<E: Evaluator, S: Sink>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::ParamError;
+    use crate::SimError;
+    use crate::model::{Options, ParamError};
+    use crate::response::Summary;
 
     /// Answers instantly: fails on L > 9, panics on L = 7, else a summary whose metric is L·d.
     struct Mock;
@@ -227,7 +128,10 @@ mod tests {
                 "{}",
                 sink.0[2].reason
             );
-            assert_eq!(sink.0[5].summary.unwrap().max_pitch_rate, 8.0 * 4.0);
+            assert_eq!(
+                sink.0[5].measured.unwrap().summary.max_pitch_rate,
+                8.0 * 4.0
+            );
             assert_eq!(sink.0[5].coords, vec![8.0, 4.0]);
         }
     }

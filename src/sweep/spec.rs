@@ -52,18 +52,7 @@ pub struct AxisSpec {
     pub step: Option<f64>,
 }
 
-/// Which guideway models each point runs on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum GuidewayChoice {
-    /// The elastic guideway.
-    #[default]
-    Elastic,
-    /// The rigid guideway.
-    Rigid,
-    /// Both, with the elastic/rigid ratio.
-    Both,
-}
+pub use crate::evaluate::GuidewayChoice;
 
 /// A JSON object kept in written order that refuses duplicate keys.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,12 +1,15 @@
-//! results.csv and sweep.json in a sweep directory. results.csv is append-only and always a
-//! prefix of the finished file (rows go out in grid order), so a killed sweep leaves at worst a
-//! torn last line, which a resume cuts off before carrying on. sweep.json is replaced
-//! atomically (write, then rename), so it is never half-written.
+//! Writing results.csv. The file is append-only and always a prefix of the finished file (rows
+//! go out in plan order), so a killed sweep leaves at worst a torn last line. A resume keeps
+//! every complete row and cuts only that torn tail; a file that does not match the spec — another
+//! header, a row out of place, a stranger's file — is refused and left byte for byte as it was.
+//! Nothing here ever truncates a file that holds rows, except for that torn tail.
 
 use super::plan::Plan;
-use super::runner::{Row, Sink, Status};
-use crate::response::METRICS;
-use serde::Serialize;
+use super::results::{RESULTS_CSV, Schema, ensure_same_spec};
+use super::runner::{Row, Sink};
+use crate::evaluate::Status;
+use crate::response::OBJECTIVE;
+use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
 use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -39,6 +42,17 @@ pub enum StoreError {
         /// This spec's.
         expected: String,
     },
+    /// A results file whose columns are not this spec's.
+    #[error(
+        "{path}: its header does not match this spec: {difference}; the file is kept as it is: \
+         choose another directory with --out, or remove the file yourself to start afresh"
+    )]
+    Header {
+        /// The file.
+        path: String,
+        /// What differs.
+        difference: String,
+    },
     /// A file is not what tipoff writes.
     #[error("{path}: {message}")]
     Corrupt {
@@ -56,51 +70,8 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StoreError + '_ {
     }
 }
 
-/// The column names of results.csv for a plan.
-pub fn header(plan: &Plan) -> Vec<String> {
-    let mut h = vec!["index".to_string()];
-    h.extend(plan.axes.iter().map(|a| a.name.clone()));
-    h.extend(["status", "reason"].map(String::from));
-    h.extend(METRICS.iter().map(|m| m.to_string()));
-    h.extend(["steps", "d1"].map(String::from));
-    if plan.guideway == super::spec::GuidewayChoice::Both {
-        h.extend(["rigid_max_pitch_rate", "elastic_rigid_ratio"].map(String::from));
-    }
-    h
-}
-
-/// One row as CSV fields.
-pub fn record(plan: &Plan, row: &Row) -> Vec<String> {
-    let mut r = vec![row.index.to_string()];
-    r.extend(row.coords.iter().map(|x| x.to_string()));
-    r.push(row.status.name().to_string());
-    r.push(row.reason.replace(['\n', '\r'], " "));
-    match &row.summary {
-        Some(s) => {
-            r.extend(
-                METRICS
-                    .iter()
-                    .map(|m| s.metric(m).expect("a known metric").to_string()),
-            );
-            r.push(s.steps.to_string());
-        }
-        None => r.extend(std::iter::repeat_n(String::new(), METRICS.len() + 1)),
-    }
-    r.push(row.d1.to_string());
-    if plan.guideway == super::spec::GuidewayChoice::Both {
-        match (&row.summary, row.rigid_max_pitch_rate) {
-            (Some(s), Some(rigid)) => {
-                r.push(rigid.to_string());
-                r.push((s.max_pitch_rate / rigid).to_string());
-            }
-            _ => r.extend([String::new(), String::new()]),
-        }
-    }
-    r
-}
-
 /// Counts and the best point so far.
-#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Tally {
     /// Points with status ok.
     pub ok: u64,
@@ -108,21 +79,33 @@ pub struct Tally {
     pub invalid: u64,
     /// Points with status failed.
     pub failed: u64,
-    /// Lowest max_pitch_rate among ok points: (index, value).
+    /// Lowest value of the objective ([`OBJECTIVE`]) among ok points: (index, value).
     pub best: Option<(u64, f64)>,
 }
 
 impl Tally {
-    fn add(&mut self, index: u64, status: Status, max_pitch_rate: Option<f64>) {
+    fn add(&mut self, index: u64, status: Status, objective: Option<f64>) {
         match status {
             Status::Ok => self.ok += 1,
             Status::Invalid => self.invalid += 1,
             Status::Failed => self.failed += 1,
         }
-        if let Some(v) = max_pitch_rate.filter(|v| v.is_finite())
+        if let Some(v) = objective.filter(|v| v.is_finite())
             && self.best.is_none_or(|(_, b)| v < b)
         {
             self.best = Some((index, v));
+        }
+    }
+
+    /// Adds the counts of a later block of points (shards, in order).
+    pub fn extend(&mut self, later: &Tally) {
+        self.ok += later.ok;
+        self.invalid += later.invalid;
+        self.failed += later.failed;
+        if let Some((i, v)) = later.best
+            && self.best.is_none_or(|(_, b)| v < b)
+        {
+            self.best = Some((i, v));
         }
     }
 
@@ -132,203 +115,258 @@ impl Tally {
     }
 }
 
+/// What an existing results file holds, read without changing it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Scan {
+    /// Byte length of the header and the complete rows.
+    pub end: u64,
+    /// Complete rows, the first at the range's start.
+    pub rows: u64,
+    /// Their counts.
+    pub tally: Tally,
+    /// Whether an incomplete last line (a kill mid-write) follows them.
+    pub torn: bool,
+    /// Whether the file is empty or holds only part of the header (nothing to keep).
+    pub blank: bool,
+}
+
+/// Reads the results file at `path` for the points `range` of `plan`, refusing anything that is
+/// not a prefix of what this spec writes there. Only reads.
+pub fn scan(path: &Path, plan: &Plan, range: std::ops::Range<u64>) -> Result<Scan, StoreError> {
+    let mut text = Vec::new();
+    File::open(path)
+        .and_then(|mut f| f.read_to_end(&mut text))
+        .map_err(io(path))?;
+    scan_bytes(&text, path, &Schema::of(plan), range)
+}
+
+fn scan_bytes(
+    text: &[u8],
+    path: &Path,
+    schema: &Schema,
+    range: std::ops::Range<u64>,
+) -> Result<Scan, StoreError> {
+    let head = schema.header_line();
+    let corrupt = |message: String| StoreError::Corrupt {
+        path: path.display().to_string(),
+        message,
+    };
+    let Some(head_len) = text.iter().position(|&b| b == b'\n').map(|n| n + 1) else {
+        // No complete header line: empty, or killed while writing the header.
+        if head.as_bytes().starts_with(text) {
+            return Ok(Scan {
+                blank: true,
+                ..Scan::default()
+            });
+        }
+        return Err(StoreError::Header {
+            path: path.display().to_string(),
+            difference: "its first line is not a results header".into(),
+        });
+    };
+    let found: Vec<String> = parse_line(&text[..head_len])
+        .map(|r| r.iter().map(String::from).collect())
+        .unwrap_or_default();
+    if let Some(difference) = schema.header_difference(&found) {
+        return Err(StoreError::Header {
+            path: path.display().to_string(),
+            difference,
+        });
+    }
+    let status_col = schema.names().position(|n| n == "status");
+    let objective = schema.names().position(|n| n == OBJECTIVE.name);
+    let mut scan = Scan {
+        end: head_len as u64,
+        ..Scan::default()
+    };
+    let mut at = head_len;
+    let mut line_no = 1;
+    while at < text.len() {
+        line_no += 1;
+        let Some(len) = text[at..].iter().position(|&b| b == b'\n') else {
+            scan.torn = true;
+            break;
+        };
+        let line = &text[at..at + len + 1];
+        let expected = range.start + scan.rows;
+        let bad = |what: &str| {
+            corrupt(format!(
+                "line {line_no} {what}; the file is kept as it is: choose another directory with \
+                 --out, or repair or remove the file yourself"
+            ))
+        };
+        if expected >= range.end {
+            return Err(bad(&format!(
+                "is past the last of the {} points this part holds",
+                range.end - range.start
+            )));
+        }
+        let rec = parse_line(line).ok_or_else(|| bad("is not a CSV record"))?;
+        if rec.len() != schema.len() {
+            return Err(bad(&format!(
+                "has {} fields where the header has {}",
+                rec.len(),
+                schema.len()
+            )));
+        }
+        if rec.get(0).and_then(|s| s.parse::<u64>().ok()) != Some(expected) {
+            return Err(bad(&format!(
+                "is not point {expected} (rows are written in order)"
+            )));
+        }
+        let status = status_col
+            .and_then(|k| Status::parse(&rec[k]))
+            .ok_or_else(|| bad("has no status ok, invalid or failed"))?;
+        let value = objective.and_then(|k| rec[k].parse().ok());
+        scan.tally.add(expected, status, value);
+        scan.rows += 1;
+        at += len + 1;
+        scan.end = at as u64;
+    }
+    Ok(scan)
+}
+
+fn parse_line(line: &[u8]) -> Option<csv::StringRecord> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line)
+        .records()
+        .next()?
+        .ok()
+}
+
 /// An open results file being appended to.
 pub struct ResultsWriter {
     path: PathBuf,
     out: BufWriter<File>,
-    plan: Plan,
+    schema: Schema,
     /// What has been written so far, including rows kept from before a resume.
     pub tally: Tally,
 }
 
-/// Metadata written as sweep.json.
-#[derive(Debug, Serialize)]
-pub struct SweepMeta<'a> {
-    /// Always "tipoff".
-    pub tool: &'static str,
-    /// The tool's version.
-    pub version: &'static str,
-    /// Hash of the resolved spec.
-    pub fingerprint: String,
-    /// The resolved spec: every parameter in force, every grid value.
-    pub spec: &'a Plan,
-    /// Which grid points this directory holds: "all", or "K/N" for a shard.
-    pub part: String,
-    /// "running" or "complete".
-    pub status: &'static str,
-    /// Points recorded, by status, and the best.
-    pub counts: &'a Tally,
-    /// Wall time of the last run, s (timing).
-    pub wall_time_s: f64,
-    /// Points per second of the last run (timing).
-    pub points_per_second: f64,
-}
-
-/// Writes sweep.json atomically.
-pub fn write_meta(dir: &Path, meta: &SweepMeta) -> Result<(), StoreError> {
-    let path = dir.join("sweep.json");
-    let tmp = dir.join(".sweep.json.tmp");
-    let text = serde_json::to_string_pretty(meta).expect("metadata serializes") + "\n";
-    std::fs::write(&tmp, text).map_err(io(&tmp))?;
-    std::fs::rename(&tmp, &path).map_err(io(&path))
-}
-
-/// Refuses a directory whose sweep.json records another spec's fingerprint: finished results
-/// of a different spec are never overwritten.
-pub fn ensure_same_spec(dir: &Path, fingerprint: &str) -> Result<(), StoreError> {
-    match recorded_fingerprint(dir)? {
-        Some((found, name)) if found != fingerprint => Err(StoreError::OtherSpec {
-            dir: dir.display().to_string(),
-            name,
-            found,
-            expected: fingerprint.to_string(),
-        }),
-        _ => Ok(()),
-    }
-}
-
-/// Reads the fingerprint and name recorded in DIR/sweep.json, if there is one.
-pub fn recorded_fingerprint(dir: &Path) -> Result<Option<(String, String)>, StoreError> {
-    let path = dir.join("sweep.json");
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(io(&path)(e)),
-    };
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| StoreError::Corrupt {
-        path: path.display().to_string(),
-        message: format!("not JSON: {e}"),
-    })?;
-    let fp = v["fingerprint"].as_str().unwrap_or_default().to_string();
-    let name = v["spec"]["name"].as_str().unwrap_or_default().to_string();
-    Ok(Some((fp, name)))
-}
-
 impl ResultsWriter {
-    /// Opens `dir/file` for the grid points `range` of `plan`. Refuses a directory written by
-    /// another spec. With `resume`, keeps the complete rows already there that match `range` in
-    /// order (cutting off a torn tail) and returns how many; otherwise starts the file afresh.
+    /// Opens DIR/results.csv for the points `range` of `plan`. Refuses a directory recorded as
+    /// another spec's. With `resume`, keeps the complete rows already there (cutting off a torn
+    /// last line) and returns how many; a file that is not this spec's prefix is refused. Without
+    /// `resume`, starts afresh — but only over a file that DIR/sweep.json records as this
+    /// spec's.
     pub fn open(
         dir: &Path,
-        file: &str,
         plan: &Plan,
         range: std::ops::Range<u64>,
         resume: bool,
     ) -> Result<(Self, u64), StoreError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
-        ensure_same_spec(dir, &plan.fingerprint())?;
-        let path = dir.join(file);
-        let head = csv_line(&header(plan));
-        let mut tally = Tally::default();
-        let mut kept = 0;
-        let file = if resume && path.exists() {
+        let meta = ensure_same_spec(dir, &plan.fingerprint())?;
+        let path = dir.join(RESULTS_CSV);
+        let schema = Schema::of(plan);
+        let exists = path.exists();
+        let (file, kept, tally) = if resume && exists {
+            let scan = scan(&path, plan, range)?;
             let mut f = OpenOptions::new()
-                .read(true)
                 .write(true)
                 .open(&path)
                 .map_err(io(&path))?;
-            let mut text = Vec::new();
-            f.read_to_end(&mut text).map_err(io(&path))?;
-            let (end, rows) = scan(&text, &head, plan, range, &mut tally);
-            kept = rows;
-            if end == 0 {
+            if scan.blank {
                 f.set_len(0).map_err(io(&path))?;
-                f.write_all(head.as_bytes()).map_err(io(&path))?;
-            } else {
-                f.set_len(end as u64).map_err(io(&path))?;
+                f.write_all(schema.header_line().as_bytes())
+                    .map_err(io(&path))?;
+            } else if scan.torn {
+                // The one cut a resume makes: the incomplete line a kill left.
+                f.set_len(scan.end).map_err(io(&path))?;
             }
             f.seek(SeekFrom::End(0)).map_err(io(&path))?;
-            f
+            (f, scan.rows, scan.tally)
         } else {
+            if exists && meta.is_none() {
+                return Err(StoreError::Corrupt {
+                    path: path.display().to_string(),
+                    message: format!(
+                        "exists, but {} records no sweep that wrote it; it is kept: choose another \
+                         directory with --out, or remove the file yourself",
+                        dir.join(super::results::SWEEP_JSON).display()
+                    ),
+                });
+            }
             let mut f = File::create(&path).map_err(io(&path))?;
-            f.write_all(head.as_bytes()).map_err(io(&path))?;
-            f
+            f.write_all(schema.header_line().as_bytes())
+                .map_err(io(&path))?;
+            (f, 0, Tally::default())
         };
         Ok((
             ResultsWriter {
                 path,
                 out: BufWriter::new(file),
-                plan: plan.clone(),
+                schema,
                 tally,
             },
             kept,
         ))
     }
-}
 
-/// The byte length of the valid prefix of an existing results file (0 if even its header is
-/// wrong) and how many rows it holds.
-fn scan(
-    text: &[u8],
-    head: &str,
-    plan: &Plan,
-    range: std::ops::Range<u64>,
-    tally: &mut Tally,
-) -> (usize, u64) {
-    if !text.starts_with(head.as_bytes()) {
-        return (0, 0);
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
-    let columns = header(plan);
-    let metric = columns
-        .iter()
-        .position(|c| c == "max_pitch_rate")
-        .expect("a metric column");
-    let mut end = head.len();
-    let mut rows = 0;
-    while range.start + rows < range.end {
-        let expected = range.start + rows;
-        let Some(len) = text[end..].iter().position(|&b| b == b'\n') else {
-            break;
-        };
-        let line = &text[end..end + len + 1];
-        let mut reader = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .from_reader(line);
-        let Some(Ok(rec)) = reader.records().next() else {
-            break;
-        };
-        let index_ok = rec.get(0).and_then(|s| s.parse::<u64>().ok()) == Some(expected);
-        let status = rec.get(plan.axes.len() + 1).and_then(Status::parse);
-        match (index_ok && rec.len() == columns.len(), status) {
-            (true, Some(status)) => {
-                tally.add(
-                    expected,
-                    status,
-                    rec.get(metric).and_then(|s| s.parse().ok()),
-                );
-            }
-            _ => break,
-        }
-        end += len + 1;
-        rows += 1;
-    }
-    (end, rows)
-}
-
-fn csv_line(fields: &[String]) -> String {
-    let mut w = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(Vec::new());
-    w.write_record(fields).expect("writing to memory");
-    String::from_utf8(w.into_inner().expect("writing to memory")).expect("UTF-8 fields")
 }
 
 impl Sink for ResultsWriter {
     fn write(&mut self, rows: &[Row]) -> std::io::Result<()> {
         for row in rows {
-            self.out
-                .write_all(csv_line(&record(&self.plan, row)).as_bytes())?;
-            self.tally
-                .add(row.index, row.status, row.summary.map(|s| s.max_pitch_rate));
+            self.out.write_all(self.schema.line(row).as_bytes())?;
+            let objective = row.measured.as_ref().and_then(|m| (OBJECTIVE.get)(m));
+            self.tally.add(row.index, row.status, objective);
         }
         // Hand the chunk to the OS now: a killed process then loses nothing already written.
         self.out.flush()
     }
 }
 
-impl ResultsWriter {
-    /// The file being written.
-    pub fn path(&self) -> &Path {
-        &self.path
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plan() -> Plan {
+        Plan::from_str(
+            r#"{"name": "s", "axes": {"d": {"values": [3, 3.5, 4]}}}"#,
+            "s.json",
+            100,
+        )
+        .unwrap()
+    }
+
+    fn scan_text(text: &str, range: std::ops::Range<u64>) -> Result<Scan, StoreError> {
+        let p = plan();
+        scan_bytes(text.as_bytes(), Path::new("r.csv"), &Schema::of(&p), range)
+    }
+
+    #[test]
+    fn a_scan_keeps_complete_rows_and_notes_a_torn_tail() {
+        let p = plan();
+        let head = Schema::of(&p).header_line();
+        let cols = Schema::of(&p).len();
+        let row = |i: u64| {
+            let mut f = vec![String::new(); cols];
+            f[0] = i.to_string();
+            f[2] = "invalid".into();
+            f.join(",") + "\n"
+        };
+        let text = format!("{head}{}{}", row(0), row(1));
+        let s = scan_text(&text, 0..3).unwrap();
+        assert_eq!((s.rows, s.torn, s.end), (2, false, text.len() as u64));
+        let s = scan_text(&format!("{text}2,3.5,o"), 0..3).unwrap();
+        assert_eq!((s.rows, s.torn, s.end), (2, true, text.len() as u64));
+        assert!(scan_text(&head[..5], 0..3).unwrap().blank);
+        // A row out of place, or one too many, is refused rather than cut.
+        let e = scan_text(&format!("{head}{}", row(1)), 0..3).unwrap_err();
+        assert!(e.to_string().contains("line 2 is not point 0"), "{e}");
+        let e = scan_text(&text, 0..1).unwrap_err();
+        assert!(e.to_string().contains("line 3 is past the last"), "{e}");
+        let e = scan_text(&text.replace("index", "idx"), 0..3).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("column 1 is `idx` where this spec writes `index`"),
+            "{e}"
+        );
     }
 }

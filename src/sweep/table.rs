@@ -1,7 +1,10 @@
 //! A finished (or partial) sweep directory read back: the resolved spec from sweep.json and
 //! the rows of results.csv. Charts and the optimum work from this and nothing else.
 
-use super::runner::Status;
+use super::results::{RESULTS_CSV, SWEEP_JSON, SweepMeta};
+use crate::evaluate::Status;
+use crate::model::{PARAMS, param};
+use crate::response::metric;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -25,13 +28,13 @@ pub enum TableError {
 pub struct ResultRow {
     /// Grid index.
     pub index: u64,
-    /// Swept values, axis order.
+    /// The plan's factor values (the swept values, axis order).
     pub coords: Vec<f64>,
     /// ok, invalid or failed.
     pub status: Status,
     /// Reason when not ok.
     pub reason: String,
-    /// Every numeric column after `reason`, by name (metrics, steps, d1, rigid columns).
+    /// Every other numeric column, by name (metrics, parameter columns).
     pub values: BTreeMap<String, f64>,
 }
 
@@ -42,33 +45,31 @@ pub struct ResultsTable {
     pub dir: PathBuf,
     /// The resolved spec the results were written from.
     pub plan: super::Plan,
-    /// Numeric column names after `reason`, in file order.
+    /// The names of the numeric columns (metrics, parameter columns), in file order.
     pub columns: Vec<String>,
     /// The rows, in grid order.
     pub rows: Vec<ResultRow>,
 }
 
 impl ResultsTable {
-    /// Reads DIR/sweep.json and DIR/results.csv.
+    /// Reads DIR/sweep.json and DIR/results.csv. Columns are found by name: the plan's factors,
+    /// `index`, `status` and `reason` must be there; every other column is read as numbers.
     pub fn read(dir: &Path) -> Result<Self, TableError> {
-        let meta_path = dir.join("sweep.json");
+        let meta_path = dir.join(SWEEP_JSON);
         let err = |path: &Path, message: String| TableError::Read {
             path: path.to_path_buf(),
             message,
         };
-        let text = std::fs::read_to_string(&meta_path).map_err(|e| {
-            err(
-                &meta_path,
-                format!("{e} (is this a tipoff results directory?)"),
-            )
-        })?;
-        let meta: serde_json::Value =
-            serde_json::from_str(&text).map_err(|e| err(&meta_path, e.to_string()))?;
-        let spec = &meta["spec"];
-        let plan: super::Plan = serde_json::from_value(spec.clone())
-            .map_err(|e| err(&meta_path, format!("spec: {e}")))?;
-        let axes = &plan.axes;
-        let csv_path = dir.join("results.csv");
+        let meta = SweepMeta::read(dir)
+            .map_err(|e| err(&meta_path, e.to_string()))?
+            .ok_or_else(|| {
+                err(
+                    &meta_path,
+                    "not found (is this a tipoff results directory?)".into(),
+                )
+            })?;
+        let plan = meta.spec;
+        let csv_path = dir.join(RESULTS_CSV);
         let mut reader =
             csv::Reader::from_path(&csv_path).map_err(|e| err(&csv_path, e.to_string()))?;
         let header: Vec<String> = reader
@@ -77,14 +78,23 @@ impl ResultsTable {
             .iter()
             .map(String::from)
             .collect();
-        let first_value = axes.len() + 3;
-        if header.len() < first_value || header[0] != "index" {
-            return Err(err(
-                &csv_path,
-                "not a tipoff results.csv (unexpected header)".into(),
-            ));
-        }
-        let columns = header[first_value..].to_vec();
+        let find = |name: &str| {
+            header.iter().position(|h| h == name).ok_or_else(|| {
+                err(
+                    &csv_path,
+                    format!("no column `{name}`: not a results.csv of this sweep"),
+                )
+            })
+        };
+        let (index_col, status_col, reason_col) =
+            (find("index")?, find("status")?, find("reason")?);
+        let factor_cols = plan.factors().map(find).collect::<Result<Vec<_>, _>>()?;
+        let value_cols: Vec<usize> = (0..header.len())
+            .filter(|k| {
+                ![index_col, status_col, reason_col].contains(k) && !factor_cols.contains(k)
+            })
+            .collect();
+        let columns: Vec<String> = value_cols.iter().map(|&k| header[k].clone()).collect();
         let mut rows = Vec::new();
         for rec in reader.records() {
             // A torn last line of a killed sweep is not a row.
@@ -94,21 +104,21 @@ impl ResultsTable {
             }
             let num = |s: &str| s.parse::<f64>().ok();
             let (Some(index), Some(status)) =
-                (rec[0].parse().ok(), Status::parse(&rec[axes.len() + 1]))
+                (rec[index_col].parse().ok(), Status::parse(&rec[status_col]))
             else {
                 break;
             };
             rows.push(ResultRow {
                 index,
-                coords: (1..=axes.len())
-                    .map(|i| num(&rec[i]).unwrap_or(f64::NAN))
+                coords: factor_cols
+                    .iter()
+                    .map(|&k| num(&rec[k]).unwrap_or(f64::NAN))
                     .collect(),
                 status,
-                reason: rec[axes.len() + 2].to_string(),
-                values: columns
+                reason: rec[reason_col].to_string(),
+                values: value_cols
                     .iter()
-                    .zip(rec.iter().skip(first_value))
-                    .filter_map(|(c, v)| Some((c.clone(), num(v)?)))
+                    .filter_map(|&k| Some((header[k].clone(), num(&rec[k])?)))
                     .collect(),
             });
         }
@@ -125,14 +135,15 @@ impl ResultsTable {
         row.values.get(column).copied()
     }
 
-    /// A compact description of everything held fixed: the non-swept parameters.
+    /// A compact description of everything held fixed: the parameters no factor sets.
     pub fn fixed_description(&self) -> String {
         let p = &self.plan;
-        let swept: Vec<&str> = p.axes.iter().map(|a| a.name.as_str()).collect();
-        let mut parts: Vec<String> = crate::model::PARAM_NAMES
+        let swept: Vec<&str> = p.factors().collect();
+        let derived = p.derived();
+        let mut parts: Vec<String> = PARAMS
             .iter()
-            .filter(|n| !(swept.contains(n) || (**n == "d1" && p.cg_fraction.is_some())))
-            .map(|n| format!("{n}={}", short(p.base.get(n).unwrap_or(f64::NAN))))
+            .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
+            .map(|d| format!("{}={}", d.name, short((d.get)(&p.base))))
             .collect();
         if let Some(f) = p.cg_fraction {
             parts.push(format!("d1={f}·d"));
@@ -160,28 +171,20 @@ pub fn short(x: f64) -> String {
     }
 }
 
-/// The unit of a parameter or metric, for axis titles.
+/// The unit of a parameter or metric, from their tables ("" when dimensionless or unknown).
 pub fn unit(name: &str) -> &'static str {
-    match name {
-        "EI" => "N·m²",
-        "rho_A" => "kg/m",
-        "L" | "d" | "d1" | "zeta_R" | "max_cg_displacement" => "m",
-        "theta_E" | "pitch_at_tipoff" => "rad",
-        "m" => "kg",
-        "J" => "kg·m²",
-        "t_b" | "dt" | "t_front_off" | "t_rear_off" => "s",
-        "P_max" | "min_rear_force" | "min_front_force" => "N",
-        "g" => "m/s²",
-        "max_pitch_rate" | "pitch_rate_at_tipoff" | "rigid_max_pitch_rate" => "rad/s",
-        "exit_speed" => "m/s",
-        _ => "",
-    }
+    let u = param(name)
+        .map(|d| d.unit)
+        .or_else(|| metric(name).map(|m| m.unit))
+        .unwrap_or("");
+    if u == "1" { "" } else { u }
 }
 
-/// `name (unit)`, or just the name for dimensionless quantities.
+/// A readable axis title from the tables: "Maximum pitch rate (rad/s)", "Guideway length L (m)";
+/// the bare name for anything else.
 pub fn titled(name: &str) -> String {
-    match unit(name) {
-        "" => name.to_string(),
-        u => format!("{name} ({u})"),
-    }
+    param(name)
+        .map(|d| d.axis_title())
+        .or_else(|| metric(name).map(|m| m.axis_title()))
+        .unwrap_or_else(|| name.to_string())
 }
