@@ -16,6 +16,7 @@ pub mod evaluate;
 pub mod input;
 pub mod model;
 pub mod optimum;
+pub mod reference;
 pub mod response;
 pub mod solver;
 pub mod sweep;

@@ -323,7 +323,7 @@ impl<E: Evaluator> Objective for PlanObjective<'_, E> {
 /// within the neighbouring grid cells of its start (and never outside the axis range). Whole-
 /// number axes (integer parameters such as N) stay on the grid. The result is never worse than the best start.
 pub fn refine(
-    table: &ResultsTable,
+    plan: &Plan,
     starts: &[Design],
     objective: &impl Objective,
     evaluations_per_axis: usize,
@@ -331,8 +331,7 @@ pub fn refine(
     let best = starts.first()?;
     let mut winner = (best.clone(), best.value);
     for start in starts {
-        let mut x: Vec<f64> = table
-            .plan
+        let mut x: Vec<f64> = plan
             .grid
             .axes
             .iter()
@@ -340,7 +339,7 @@ pub fn refine(
             .collect();
         let mut fx = start.value;
         for _round in 0..2 {
-            for (k, axis) in table.plan.grid.axes.iter().enumerate() {
+            for (k, axis) in plan.grid.axes.iter().enumerate() {
                 let whole = param(&axis.name).is_some_and(|d| d.kind == Kind::Integer);
                 if whole || axis.values.len() < 2 {
                     continue;
@@ -368,23 +367,22 @@ pub fn refine(
             }
         }
         if fx < winner.1 {
-            let mut params: BTreeMap<String, f64> = table
-                .plan
+            let mut params: BTreeMap<String, f64> = plan
                 .grid
                 .axes
                 .iter()
                 .zip(&x)
                 .map(|(a, &v)| (a.name.clone(), v))
                 .collect();
-            if let Some(f) = table.plan.cg_fraction {
+            if let Some(f) = plan.cg_fraction {
                 params.insert(
                     "d1".into(),
-                    f * params.get("d").copied().unwrap_or(table.plan.base.d),
+                    f * params.get("d").copied().unwrap_or(plan.base.d),
                 );
             } else {
                 params.insert(
                     "d1".into(),
-                    params.get("d1").copied().unwrap_or(table.plan.base.d1),
+                    params.get("d1").copied().unwrap_or(plan.base.d1),
                 );
             }
             winner = (
@@ -455,6 +453,53 @@ mod tests {
             msg.contains("unknown name `Q`; valid: L, d, max_pitch_rate"),
             "{msg}"
         );
+    }
+
+    /// Refinement goes through the plan's evaluation like the sweep, so it runs on a mock and
+    /// refines any metric of the table, the rigid comparison included.
+    #[test]
+    fn refinement_runs_on_any_evaluator_and_any_metric() {
+        use crate::SimError;
+        use crate::model::{Guideway, Options, Params};
+        use crate::response::Summary;
+        struct Bowl;
+        impl Evaluator for Bowl {
+            fn evaluate(&self, p: &Params, o: Options) -> Result<Summary, SimError> {
+                let mut s = crate::simulate(
+                    &Params {
+                        n: 1,
+                        dt: 1e-3,
+                        ..Params::default()
+                    },
+                    Options::default(),
+                )?;
+                s.max_pitch_rate = match o.guideway {
+                    Guideway::Elastic => 1.0 + (p.l - 7.3).powi(2) + (p.d - 3.1).powi(2),
+                    Guideway::Rigid => 2.0,
+                };
+                Ok(s)
+            }
+        }
+        let plan = Plan::from_str(
+            r#"{"name": "b", "guideway": "both", "axes": {"L": {"values": [6, 7, 8]}, "d": {"values": [2.6, 3.0, 3.4]}}}"#,
+            "b.json",
+            100,
+        )
+        .unwrap();
+        let objective = PlanObjective::new(&plan, &Bowl, "elastic_rigid_ratio", &[]).unwrap();
+        let v = objective.value(&[7.0, 3.0]).unwrap();
+        assert!((v - 0.55).abs() < 1e-12, "{v}");
+        let start = Design {
+            params: [("L".to_string(), 7.0), ("d".to_string(), 3.0)].into(),
+            metric: "elastic_rigid_ratio".into(),
+            value: 0.55,
+            index: Some(4),
+        };
+        let refined = refine(&plan, &[start], &objective, 40).unwrap();
+        assert!((refined.params["L"] - 7.3).abs() < 1e-4, "{refined:?}");
+        assert!((refined.params["d"] - 3.1).abs() < 1e-4, "{refined:?}");
+        assert!((refined.value - 0.5).abs() < 1e-8);
+        assert!(PlanObjective::new(&plan, &Bowl, "max_rate", &[]).is_err());
     }
 
     #[test]

@@ -160,3 +160,40 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         "bad.json: $.L: expected a number, found a string",
     );
 }
+
+#[test]
+fn params_lists_every_parameter_and_metric() {
+    let out = tipoff().args(["params", "--json"]).output().unwrap();
+    assert!(out.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names = |k: &str| -> Vec<String> {
+        v[k].as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    let params: Vec<String> = tipoff::model::param_names().map(String::from).collect();
+    assert_eq!(names("parameters"), params);
+    assert_eq!(
+        names("metrics"),
+        tipoff::response::metric_names()
+            .map(String::from)
+            .collect::<Vec<_>>()
+    );
+    let l = &v["parameters"][3];
+    assert_eq!(
+        (
+            l["name"].as_str(),
+            l["unit"].as_str(),
+            l["default"].as_f64()
+        ),
+        (Some("L"), Some("m"), Some(8.0))
+    );
+    let text = tipoff().arg("params").output().unwrap();
+    let text = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        text.contains("theta_E") && text.contains("0 <= theta_E < pi/2 rad"),
+        "{text}"
+    );
+}

@@ -3,6 +3,7 @@
 
 mod cluster;
 mod optimum;
+mod params;
 mod plot;
 mod reproduce;
 mod simulate;
@@ -33,6 +34,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Rank a sweep's designs, best d for each L, and refine between grid points.
     Optimum(optimum::OptimumArgs),
+    /// List every parameter (unit, Table 1 default, valid range) and every metric.
+    Params(params::ParamsArgs),
     /// Join the shards of a sweep (DIR/shard-K-of-N/) into DIR/results.csv.
     Merge(cluster::MergeArgs),
     /// Write (and with --submit, submit) Slurm job-array scripts for a sweep.
@@ -49,6 +52,7 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Plan(args) => sweep::run_plan(args),
         Command::Plot(args) => plot::run(args),
         Command::Optimum(args) => optimum::run(args),
+        Command::Params(args) => params::run(args),
         Command::Merge(args) => cluster::run_merge(args),
         Command::Slurm(args) => cluster::run_slurm(args),
     }

@@ -39,7 +39,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         let engine = crate::evaluate::Engine;
         let objective = PlanObjective::new(&table.plan, &engine, &args.metric, &constraints)?;
         let starts: Vec<_> = opt.top.iter().take(3).cloned().collect();
-        opt.refined = refine(&table, &starts, &objective, 14);
+        opt.refined = refine(&table.plan, &starts, &objective, 14);
     }
     let mut json = serde_json::to_value(&opt)?;
     if let Some(top) = json.get_mut("top").and_then(|t| t.as_array_mut()) {
