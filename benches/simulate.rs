@@ -27,6 +27,15 @@ fn bench(c: &mut Criterion) {
     c.bench_function("simulate/table1-rigid", |b| {
         b.iter(|| tipoff::simulate(black_box(&p), rigid).unwrap())
     });
+    // The excitation record live: a misaligned thrust (force and moment every step).
+    let tilted = Params {
+        thrust_angle: 0.003,
+        thrust_arm: 0.002,
+        ..p
+    };
+    c.bench_function("simulate/table1-misaligned", |b| {
+        b.iter(|| tipoff::simulate(black_box(&tilted), Options::default()).unwrap())
+    });
     let p20 = Params { n: 20, ..p };
     c.bench_function("simulate/table1-N20", |b| {
         b.iter(|| tipoff::simulate(black_box(&p20), Options::default()).unwrap())

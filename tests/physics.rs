@@ -272,3 +272,96 @@ fn every_compiled_copy_of_the_solver_computes_the_same_bits() {
         );
     }
 }
+
+/// Misalignment on the rigid guideway after the ramp: θ̈* = r1/(J2 d)(ḡ + P sin δ/m) +
+/// P e/(m J2 d²) is constant, so θ̄̇(t_R) = θ̈* (t_R − t_F); the contact forces of the two-shoe
+/// phase follow eqs. (6)–(7) with f_T and M_T; and the axial force P cos δ sets the exit times.
+#[test]
+fn misaligned_thrust_on_the_rigid_guideway_has_its_closed_form() {
+    for conventions in [Conventions::Paper, Conventions::Consistent] {
+        for (delta, e) in [(0.0035, 0.0), (0.0, 0.004), (-0.002, 0.003)] {
+            let p = Params {
+                thrust_angle: delta,
+                thrust_arm: e,
+                ..Params::default()
+            };
+            let o = Options {
+                conventions,
+                ..rigid()
+            };
+            let (s, h) = simulate_with_history(&p, o).unwrap();
+            let dv = Derived::new(&p);
+            let (f, mt) = (p.p_max * delta.sin(), p.p_max * e);
+            let closed =
+                dv.r1 / (dv.j2 * p.d) * (dv.gbar + f / p.m) + mt / (p.m * dv.j2 * p.d * p.d);
+            for row in &h.samples {
+                match row.phase {
+                    Phase::TipOff => {
+                        let acc = row.pitch_acc.unwrap();
+                        assert!((acc - closed).abs() <= 1e-9 * closed, "{acc} vs {closed}");
+                    }
+                    Phase::TwoShoe if row.t > p.t_b => {
+                        // Eqs. (6)–(7) on a rigid rail (a = 0): the weight, f_T and M_T alone.
+                        let g = dv.gbar + f / p.m;
+                        let rear = p.m * (g * dv.r2 - mt / (p.m * p.d));
+                        let front = p.m * (g * dv.r1 + mt / (p.m * p.d));
+                        assert!((row.rear_force - rear).abs() < 1e-9 * rear);
+                        assert!((row.front_force.unwrap() - front).abs() < 1e-9 * front);
+                        assert_eq!((row.pitch, row.pitch_rate), (0.0, 0.0));
+                    }
+                    Phase::TwoShoe => {}
+                }
+            }
+            let want = closed * (s.t_rear_off - s.t_front_off);
+            assert!(
+                (s.pitch_rate_at_tipoff - want).abs() <= 1e-9 * want,
+                "{conventions:?} δ={delta} e={e}: {} vs {want}",
+                s.pitch_rate_at_tipoff
+            );
+            // The exit times are those of the axial thrust P cos δ alone.
+            let axial = Params {
+                p_max: p.p_max * delta.cos(),
+                ..Params::default()
+            };
+            let plain = simulate(&axial, o).unwrap();
+            assert_eq!(
+                (s.t_front_off, s.t_rear_off),
+                (plain.t_front_off, plain.t_rear_off)
+            );
+        }
+    }
+}
+
+/// An aligned thrust (δ = e = 0) is the paper's model bit for bit, on both guideways.
+#[test]
+fn zero_misalignment_changes_no_bit() {
+    for guideway in [Guideway::Elastic, Guideway::Rigid] {
+        for conventions in [Conventions::Paper, Conventions::Consistent] {
+            let o = Options {
+                conventions,
+                guideway,
+                ..Options::default()
+            };
+            let base = simulate_with_history(&Params::default(), o).unwrap();
+            let zero = Params {
+                thrust_angle: 0.0,
+                thrust_arm: -0.0,
+                ..Params::default()
+            };
+            assert_eq!(
+                simulate_with_history(&zero, o).unwrap().1.samples,
+                base.1.samples
+            );
+            // And a misaligned one changes the response (the terms are live).
+            let tilted = Params {
+                thrust_angle: 1e-3,
+                ..Params::default()
+            };
+            let t = simulate(&tilted, o).unwrap();
+            assert_ne!(
+                t.max_pitch_rate, base.0.max_pitch_rate,
+                "{guideway:?} {conventions:?}"
+            );
+        }
+    }
+}

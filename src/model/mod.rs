@@ -6,12 +6,14 @@
 //! column); keeping it in that form, instead of assembling N×N matrices, is what lets a time
 //! step cost O(N).
 
+mod excitation;
 mod lanes;
 mod modes;
 pub mod motion;
 mod params;
 mod vehicle;
 
+pub use excitation::{Excitation, RailOffset};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::Avx;
 pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk, near, turn};
@@ -129,7 +131,7 @@ impl Launch {
         match options.drive {
             Drive::Thrust => {
                 let weight = p.m * p.g * p.theta_e.sin();
-                if p.p_max <= weight {
+                if p.p_max * p.thrust_angle.cos() <= weight {
                     return Err(ParamError::NoClimb {
                         p_max: p.p_max,
                         weight,
@@ -257,13 +259,15 @@ impl Operators {
         }
     }
 
-    /// Evaluates the operators of `phase` with the vehicle in state `st`.
-    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State) {
+    /// Evaluates the operators of `phase` with the vehicle in state `st` and the beam's load
+    /// weights `load` (see [`Launch::loads`]).
+    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State, load: [f64; 2]) {
         launch.modes.shapes_pair(st.z, &mut self.shapes);
         self.coriolis = 2.0 * st.zd;
         self.centripetal = st.zd * st.zd;
         self.slope = launch.kappa() * st.zdd;
-        (self.b, self.load) = launch.coupling(phase);
+        self.b = launch.coupling(phase).0;
+        self.load = load;
     }
 
     /// The generalized load Q of mode i.

@@ -120,10 +120,11 @@ impl Kinematics {
     /// The motion for a drive and a convention.
     pub fn new(p: &super::Params, drive: Drive, conventions: Conventions) -> Self {
         match drive {
+            // The axial part of a misaligned thrust drives the motion.
             Drive::Thrust => Self::thrust(
                 p.zeta_r,
                 p.m,
-                p.p_max,
+                p.p_max * p.thrust_angle.cos(),
                 p.t_b,
                 p.g,
                 p.theta_e,

@@ -6,9 +6,11 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// The parameters of one launch: guideway, vehicle, thrust and solver.
+/// The parameters of one launch: guideway, vehicle, thrust and solver. A parameter missing when
+/// read back (a sweep.json written before it existed) takes its default, which is always the
+/// value that reproduces what older versions computed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Params {
     /// Flexural rigidity of the guideway, N·m² (> 0; default 1.2e7).
     #[serde(rename = "EI")]
@@ -48,6 +50,12 @@ pub struct Params {
     /// Number of guideway modes (1 ≤ N ≤ 2000; default 10).
     #[serde(rename = "N")]
     pub n: usize,
+    /// Thrust misalignment: angle between the thrust line and the vehicle axis, rad, positive
+    /// turning the thrust towards the rail (|δ| < π/2; default 0, the paper's aligned thrust).
+    pub thrust_angle: f64,
+    /// Thrust misalignment: perpendicular distance of the thrust line from the CG, m, positive
+    /// when the thrust's moment about the CG is nose-down (default 0).
+    pub thrust_arm: f64,
 }
 
 impl Default for Params {
@@ -68,6 +76,8 @@ impl Default for Params {
             g: 9.81,
             dt: 1e-4,
             n: 10,
+            thrust_angle: 0.0,
+            thrust_arm: 0.0,
         }
     }
 }
@@ -329,6 +339,32 @@ pub const PARAMS: &[ParamDef] = &[
         get: |p| p.n as f64,
         set: |p, v| p.n = v as usize,
     },
+    ParamDef {
+        name: "thrust_angle",
+        unit: "rad",
+        kind: Kind::Real,
+        title: "Thrust misalignment angle",
+        description: "angle between thrust line and vehicle axis (positive: thrust turned towards the rail); gives f_T = P sin(thrust_angle), the axial force is P cos(thrust_angle)",
+        min: Bound::Open(-std::f64::consts::FRAC_PI_2),
+        max: Bound::Open(std::f64::consts::FRAC_PI_2),
+        relation: "",
+        note: "",
+        get: |p| p.thrust_angle,
+        set: |p, v| p.thrust_angle = v,
+    },
+    ParamDef {
+        name: "thrust_arm",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Thrust misalignment arm",
+        description: "perpendicular distance of the thrust line from the CG (positive: nose-down moment); gives M_T = P thrust_arm",
+        min: FREE,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.thrust_arm,
+        set: |p, v| p.thrust_arm = v,
+    },
 ];
 
 /// The parameter called `name`, if there is one.
@@ -349,6 +385,8 @@ pub fn param_list() -> String {
 fn bound_text(x: f64) -> String {
     if x == std::f64::consts::FRAC_PI_2 {
         "pi/2".into()
+    } else if x == -std::f64::consts::FRAC_PI_2 {
+        "-pi/2".into()
     } else {
         x.to_string()
     }

@@ -2,7 +2,7 @@
 //! (29)–(39). The tip-off pitch is stateful (it starts from the pitch at t_F), which is why a
 //! [`Tracker`] follows a run rather than a pure function per instant.
 
-use super::{Conventions, Params, Phase, State};
+use super::{Conventions, Excitation, Params, Phase, State};
 
 /// Constants of eq. (8) and the load factors of eqs. (11) and (20).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -126,6 +126,12 @@ pub struct Tracker {
     pivot: f64,
     /// m j/J2, the tip-off rear force per unit of ḡ − a_R.
     rear_star: f64,
+    /// 1/m, 1/(m d): the excitation's force and moment per unit of acceleration and of shoe load.
+    inv_m: f64,
+    inv_md: f64,
+    /// 1/(m J2 d²) and r1/(J2 d): the tip-off pitch acceleration and rear force per unit moment.
+    moment_pivot: f64,
+    moment_rear: f64,
     d1: f64,
     conventions: Conventions,
     t_f: f64,
@@ -145,6 +151,10 @@ impl Tracker {
             inv_d: 1.0 / p.d,
             pivot: dv.r1 / (dv.j2 * p.d),
             rear_star: p.m * dv.j / dv.j2,
+            inv_m: 1.0 / p.m,
+            inv_md: 1.0 / (p.m * p.d),
+            moment_pivot: 1.0 / (p.m * dv.j2 * p.d * p.d),
+            moment_rear: dv.r1 / (dv.j2 * p.d),
             d1: p.d1,
             conventions,
             t_f: t_front_off,
@@ -153,16 +163,24 @@ impl Tracker {
         }
     }
 
-    /// The vehicle's response at time t in `phase` given the rail motion under its shoes.
-    /// Tip-off samples must come in time order, starting at t_F.
-    pub fn sample(&mut self, phase: Phase, t: f64, s: &ShoeMotion) -> Sample {
+    /// The vehicle's response at time t in `phase` given the rail motion under its shoes and
+    /// the excitation `x` at t. Tip-off samples must come in time order, starting at t_F.
+    ///
+    /// The shoes ride on the running surface, y = u + r, so the excitation's offsets add to the
+    /// rail's deflection, rates and accelerations; its force adds to ḡ and its moment enters
+    /// eqs. (6)–(7) and (35) as MODEL.md derives. A zero excitation adds zeros: the same bits.
+    pub fn sample(&mut self, phase: Phase, t: f64, s: &ShoeMotion, x: &Excitation) -> Sample {
         let dv = &self.dv;
-        let (ur, uf) = (s.u[0], s.u[1]);
-        let (ar, af) = (s.acc[0], s.acc[1]);
+        let [rr, rf] = x.rail;
+        let (ur, uf) = (s.u[0] + rr.r, s.u[1] + rf.r);
+        let (dur, duf) = (s.du[0] + rr.rd, s.du[1] + rf.rd);
+        let (ar, af) = (s.acc[0] + rr.rdd, s.acc[1] + rf.rdd);
+        let g = dv.gbar + x.force * self.inv_m;
         match phase {
             Phase::TwoShoe => {
                 let pitch = (uf - ur) * self.inv_d;
-                let pitch_rate = (s.du[1] - s.du[0]) * self.inv_d;
+                let pitch_rate = (duf - dur) * self.inv_d;
+                let mt = x.moment * self.inv_md;
                 self.start = (pitch, pitch_rate);
                 Sample {
                     t,
@@ -170,16 +188,16 @@ impl Tracker {
                     zeta: s.state.z,
                     zeta_rate: s.state.zd,
                     cg: dv.r1 * uf + dv.r2 * ur,
-                    cg_rate: dv.r1 * s.du[1] + dv.r2 * s.du[0],
+                    cg_rate: dv.r1 * duf + dv.r2 * dur,
                     pitch,
                     pitch_rate,
                     pitch_acc: None,
-                    rear_force: self.m * (dv.gbar * dv.r2 - dv.j3 * ar + dv.j1 * af),
-                    front_force: Some(self.m * (dv.gbar * dv.r1 + dv.j1 * ar - dv.j2 * af)),
+                    rear_force: self.m * (g * dv.r2 - mt - dv.j3 * ar + dv.j1 * af),
+                    front_force: Some(self.m * (g * dv.r1 + mt + dv.j1 * ar - dv.j2 * af)),
                 }
             }
             Phase::TipOff => {
-                let acc = self.pivot * (dv.gbar - ar);
+                let acc = self.pivot * (g - ar) + x.moment * self.moment_pivot;
                 let tau = t - self.t_f;
                 let (pitch, pitch_rate) = match self.conventions {
                     // Eqs. (36)–(37), with the instantaneous θ̈*(t).
@@ -208,11 +226,11 @@ impl Tracker {
                     zeta: s.state.z,
                     zeta_rate: s.state.zd,
                     cg: ur + self.d1 * pitch,
-                    cg_rate: s.du[0] + self.d1 * pitch_rate,
+                    cg_rate: dur + self.d1 * pitch_rate,
                     pitch,
                     pitch_rate,
                     pitch_acc: Some(acc),
-                    rear_force: self.rear_star * (dv.gbar - ar),
+                    rear_force: self.rear_star * (g - ar) - x.moment * self.moment_rear,
                     front_force: None,
                 }
             }

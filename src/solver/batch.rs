@@ -4,28 +4,34 @@
 //! [`LANES`] steps at a time on vectors instead, and turns every angle from one exact sin/cos
 //! at the batch's start by a small rotation.
 
-use crate::model::{LANES, Lanes, Launch, State, Vector, near, turn};
+use crate::model::{Excitation, LANES, Lanes, Launch, Phase, State, Vector, near, turn};
 
-/// What a step needs of the vehicle's motion, none of which depends on the guideway's state:
-/// the vehicle's state at the step's start and intermediate times and (sin, cos) of πζ/L there.
+/// What a step needs that does not depend on the guideway's state: the vehicle's state at the
+/// step's start and intermediate times, (sin, cos) of πζ/L there, the beam's load weights at the
+/// intermediate time, and the excitation at the start (for the vehicle's response there).
 #[derive(Debug, Clone, Copy)]
 pub struct StepMotion {
     pub(super) start: State,
     pub(super) mid: State,
     pub(super) sc_start: (f64, f64),
     pub(super) sc_mid: (f64, f64),
+    pub(super) load: [f64; 2],
+    /// The excitation at the step's start.
+    pub excitation: Excitation,
 }
 
 impl StepMotion {
-    /// The motion of a step from t whose intermediate time is `lead` later (see
+    /// The motion of a step of `phase` from t whose intermediate time is `lead` later (see
     /// [`super::Stepper::lead`]), its angles computed afresh.
-    pub fn new(launch: &Launch, t: f64, lead: f64) -> Self {
+    pub fn new(launch: &Launch, phase: Phase, t: f64, lead: f64) -> Self {
         let (start, mid) = (launch.kinematics.at(t), launch.kinematics.at(t + lead));
         StepMotion {
             start,
             mid,
             sc_start: launch.modes.sin_cos(start.z),
             sc_mid: launch.modes.sin_cos(mid.z),
+            load: launch.loads(phase, &launch.excitation(t + lead)),
+            excitation: launch.excitation(t),
         }
     }
 }
@@ -63,6 +69,11 @@ pub(super) struct Batch {
     first: usize,
     start: Track,
     mid: Track,
+    /// The phase's constant load weights, when the launch is steady (no excitation).
+    steady: Option<[f64; 2]>,
+    /// Otherwise, per step: load weights at the intermediate time, excitation at the start.
+    load: Vec<[f64; 2]>,
+    excitation: Vec<Excitation>,
 }
 
 impl Batch {
@@ -71,25 +82,46 @@ impl Batch {
     pub(super) fn motion(&self, i: usize) -> StepMotion {
         let j = i - self.first;
         let ((start, sc_start), (mid, sc_mid)) = (self.start.get(j), self.mid.get(j));
+        let (load, excitation) = match self.steady {
+            Some(load) => (load, Excitation::default()),
+            None => (self.load[j], self.excitation[j]),
+        };
         StepMotion {
             start,
             mid,
             sc_start,
             sc_mid,
+            load,
+            excitation,
         }
     }
 
-    /// Plans the steps from `time(first)` to `time(last)`, [`LANES`] at a time: kinematics at
-    /// their start and intermediate (`lead` later) times, and the angles there turned from one
-    /// exact sin/cos at the batch's start.
+    /// Plans the steps of `phase` from `time(first)` to `time(last)`, [`LANES`] at a time:
+    /// kinematics at their start and intermediate (`lead` later) times, the angles there turned
+    /// from one exact sin/cos at the batch's start, and the excitation unless the launch is
+    /// steady.
     #[inline(always)]
     pub(super) fn plan<V: Vector>(
         &mut self,
         launch: &Launch,
+        phase: Phase,
         (first, last): (usize, usize),
         lead: f64,
         time: impl Fn(usize) -> f64,
     ) {
+        if launch.steady() {
+            self.steady = Some(launch.coupling(phase).1);
+        } else {
+            self.steady = None;
+            self.load.clear();
+            self.excitation.clear();
+            for i in first..last {
+                let t = time(i);
+                self.load
+                    .push(launch.loads(phase, &launch.excitation(t + lead)));
+                self.excitation.push(launch.excitation(t));
+            }
+        }
         let (modes, l) = (&launch.modes, V::splat);
         let x0 = launch.kinematics.at(time(first)).z;
         let (s0, c0) = modes.sin_cos(x0);
@@ -140,9 +172,17 @@ mod tests {
         let mut batch = Batch::default();
         // A whole batch across the end of the thrust ramp (t_b = 0.1 s), then a partial one.
         for (first, last) in [(0, BATCH), (64, n)] {
-            batch.plan::<Lanes>(&launch, (first, last), lead, time);
+            batch.plan::<Lanes>(&launch, Phase::TwoShoe, (first, last), lead, time);
             for i in first..last {
-                let (got, want) = (batch.motion(i), StepMotion::new(&launch, time(i), lead));
+                let (got, want) = (
+                    batch.motion(i),
+                    StepMotion::new(&launch, Phase::TwoShoe, time(i), lead),
+                );
+                assert_eq!(
+                    (got.load, got.excitation),
+                    (want.load, want.excitation),
+                    "{i}"
+                );
                 assert_eq!((got.start, got.mid), (want.start, want.mid), "{i}");
                 for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {
                     assert!(

@@ -3,7 +3,9 @@
 //! solved by nalgebra's LU. The fast path must agree with it to round-off.
 
 use super::{Alpha, RHO_INF, Stepper};
-use crate::model::{Conventions, Launch, ModalState, Options, Params, Phase};
+use crate::model::{
+    Conventions, Excitation, Launch, ModalState, Options, Params, Phase, RailOffset,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// (M, C, K, Q) at time t in `phase`, straight from the paper's element formulas.
@@ -63,12 +65,32 @@ fn assemble(
             c[(i, j)] += pc;
             kk[(i, j)] += pk;
         }
-        q[i] = match phase {
-            Phase::TwoShoe => dv.rho_f * (dv.r2 * sr(i) + dv.r1 * sf(i)),
-            Phase::TipOff => dv.rho_f_star * sr(i),
-        };
+        q[i] = dense_load(launch, phase, &launch.excitation(t), sr(i), sf(i));
     }
     (m, c, kk, q)
+}
+
+/// Q_i for mode shapes (s_R, s_F) = (`sr`, `sf`) under excitation `x`, straight from MODEL.md's
+/// formulas (eqs. 13 and 23 with the misalignment force and moment, and the rail's r̈ moved to
+/// the right-hand side), not from [`Launch::loads`].
+fn dense_load(launch: &Launch, phase: Phase, x: &Excitation, sr: f64, sf: f64) -> f64 {
+    let (p, dv) = (&launch.params, &launch.derived);
+    let g = dv.gbar + x.force / p.m;
+    let mt = x.moment / (p.m * p.d);
+    let (rr, rf) = (x.rail[0].rdd, x.rail[1].rdd);
+    match phase {
+        Phase::TwoShoe => {
+            let a = dv.a;
+            dv.rho_m * ((dv.r2 * g - mt) * sr + (dv.r1 * g + mt) * sf)
+                - dv.rho_m
+                    * (sr * (a[0][0] * rr + a[0][1] * rf) + sf * (a[1][0] * rr + a[1][1] * rf))
+        }
+        Phase::TipOff => {
+            dv.rho_m_star * g * sr
+                - 2.0 / (p.rho_a * p.l) * (dv.r1 * x.moment / (dv.j2 * p.d)) * sr
+                - dv.rho_m_star * rr * sr
+        }
+    }
 }
 
 /// One dense generalized-α step from (y, v, a) at t with step h.
@@ -124,10 +146,20 @@ fn rel_err(fast: &[f64], dense: &DVector<f64>) -> f64 {
 #[test]
 fn structured_step_matches_dense_lu() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
-        for (ei, n) in [(1.2e7, 10), (1.2e7, 25), (1.2e15, 10), (1.2e7, 1)] {
+        // The last two carry a misaligned thrust: the excitation reaches the fast path's loads.
+        for (ei, n, delta, e) in [
+            (1.2e7, 10, 0.0, 0.0),
+            (1.2e7, 25, 0.0, 0.0),
+            (1.2e15, 10, 0.0, 0.0),
+            (1.2e7, 1, 0.0, 0.0),
+            (1.2e7, 10, 0.02, 0.0),
+            (1.2e7, 25, -0.01, 0.03),
+        ] {
             let p = Params {
                 ei,
                 n,
+                thrust_angle: delta,
+                thrust_arm: e,
                 ..Params::default()
             };
             let launch = Launch::new(
@@ -167,8 +199,55 @@ fn structured_step_matches_dense_lu() {
 }
 
 #[test]
+fn load_weights_match_the_dense_load_for_every_excitation_term() {
+    let launch = Launch::new(&Params::default(), Options::default()).unwrap();
+    let rail = |r: f64| RailOffset {
+        r,
+        rd: 2.0 * r,
+        rdd: 3.0 * r,
+    };
+    let terms = [
+        Excitation::default(),
+        Excitation {
+            force: 700.0,
+            ..Excitation::default()
+        },
+        Excitation {
+            moment: 350.0,
+            ..Excitation::default()
+        },
+        Excitation {
+            rail: [rail(0.4), rail(-0.7)],
+            ..Excitation::default()
+        },
+        Excitation {
+            force: -300.0,
+            moment: 90.0,
+            rail: [rail(0.2), rail(0.5)],
+        },
+    ];
+    for x in terms {
+        for phase in [Phase::TwoShoe, Phase::TipOff] {
+            let w = launch.loads(phase, &x);
+            for (sr, sf) in [(0.3, -0.8), (1.0, 0.0), (-0.45, 0.9)] {
+                let fast = w[0] * sr + w[1] * sf;
+                let dense = dense_load(&launch, phase, &x, sr, sf);
+                assert!(
+                    (fast - dense).abs() <= 1e-12 * dense.abs().max(1.0),
+                    "{phase:?} {x:?}: {fast} vs {dense}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn initial_acceleration_solves_the_dense_system() {
-    let p = Params::default();
+    let p = Params {
+        thrust_angle: 0.01,
+        thrust_arm: 0.02,
+        ..Params::default()
+    };
     for conventions in [Conventions::Paper, Conventions::Consistent] {
         let launch = Launch::new(
             &p,

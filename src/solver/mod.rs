@@ -16,7 +16,9 @@ pub use stepper::Stepper;
 
 #[cfg(target_arch = "x86_64")]
 use crate::model::Avx;
-use crate::model::{Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector};
+use crate::model::{
+    Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
+};
 use batch::{BATCH, Batch};
 use thiserror::Error;
 
@@ -182,8 +184,9 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                 st: &Stepper,
                 phase: Phase,
                 t: f64,
-                motion: &ShoeMotion| {
-        let sample = tracker.sample(phase, t, motion);
+                motion: &ShoeMotion,
+                excitation: &Excitation| {
+        let sample = tracker.sample(phase, t, motion, excitation);
         // Any non-finite coordinate reaches these sums; find which only when one does.
         if !(sample.cg.is_finite()
             && sample.pitch_rate.is_finite()
@@ -211,18 +214,37 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         for first in (0..n).step_by(BATCH) {
             let last = (first + BATCH).min(n);
             if elastic {
-                batch.plan::<V>(launch, (first, last), st.lead(), time);
+                batch.plan::<V>(launch, phase, (first, last), st.lead(), time);
             }
             for i in first..last {
-                let motion = if elastic {
-                    st.step_with::<V>(launch, &batch.motion(i))
+                if elastic {
+                    let step = batch.motion(i);
+                    let motion = st.step_with::<V>(launch, &step);
+                    emit(
+                        &mut tracker,
+                        obs,
+                        &st,
+                        phase,
+                        time(i),
+                        &motion,
+                        &step.excitation,
+                    )?;
                 } else {
-                    launch.rigid_shoe_motion(time(i))
-                };
-                emit(&mut tracker, obs, &st, phase, time(i), &motion)?;
+                    let (t, x) = (time(i), launch.excitation(time(i)));
+                    emit(
+                        &mut tracker,
+                        obs,
+                        &st,
+                        phase,
+                        t,
+                        &launch.rigid_shoe_motion(t),
+                        &x,
+                    )?;
+                }
             }
         }
-        emit(&mut tracker, obs, &st, phase, t1, &shoes(&st, t1))?;
+        let x = launch.excitation(t1);
+        emit(&mut tracker, obs, &st, phase, t1, &shoes(&st, t1), &x)?;
         steps += n;
     }
     Ok(RunEnd {

@@ -89,10 +89,9 @@ pub struct Stepper {
     pub state: ModalState,
     work: Vec<Work>,
     coef: Coefficients,
-    /// The phase being stepped, and its shoe coupling B and load weights
-    /// (see [`Launch::coupling`]).
+    /// The phase being stepped, and its shoe coupling B (see [`Launch::coupling`]).
     phase: Phase,
-    coupling: ([[f64; 2]; 2], [f64; 2]),
+    b: [[f64; 2]; 2],
     ops: Operators,
 }
 
@@ -118,15 +117,17 @@ impl Stepper {
             work,
             coef: Coefficients::new(alpha, 0.0),
             phase: Phase::TwoShoe,
-            coupling: launch.coupling(Phase::TwoShoe),
+            b: launch.coupling(Phase::TwoShoe).0,
             ops: Operators::new(m.len()),
         }
     }
 
     /// Sets Y to the static deflection of eq. (16), Ẏ = 0, and Ÿ from the equation of motion.
     pub fn start(&mut self, launch: &Launch) {
+        // The static deflection under the vehicle's weight alone, whatever the excitation.
+        let weight = launch.coupling(Phase::TwoShoe).1;
         self.ops
-            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0));
+            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0), weight);
         for i in 0..launch.modes.len() {
             let w = launch.modes.omega[i];
             self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
@@ -136,7 +137,8 @@ impl Stepper {
 
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64) {
-        self.ops.fill(launch, phase, launch.kinematics.at(t));
+        let load = launch.loads(phase, &launch.excitation(t));
+        self.ops.fill(launch, phase, launch.kinematics.at(t), load);
         let o = &self.ops;
         let groups = || {
             self.state
@@ -181,7 +183,7 @@ impl Stepper {
     pub fn set_step(&mut self, launch: &Launch, phase: Phase, h: f64) {
         let c = Coefficients::new(self.alpha, h);
         self.coef = c;
-        (self.phase, self.coupling) = (phase, launch.coupling(phase));
+        (self.phase, self.b) = (phase, launch.coupling(phase).0);
         let Alpha {
             am,
             af,
@@ -213,7 +215,7 @@ impl Stepper {
     /// t + (1 − α_f) h. Returns the rail's motion under the shoes at t, from the state before
     /// the step (projected in the same pass as the step's first sums).
     pub fn step(&mut self, launch: &Launch, t: f64) -> ShoeMotion {
-        let motion = StepMotion::new(launch, t, self.lead());
+        let motion = StepMotion::new(launch, self.phase, t, self.lead());
         self.step_with::<Lanes>(launch, &motion)
     }
 
@@ -251,7 +253,7 @@ impl Stepper {
         motion: &StepMotion,
     ) -> ShoeMotion {
         let mid = motion.mid;
-        let (b, load) = self.coupling;
+        let (b, load) = (self.b, motion.load);
         let c = &self.coef;
         let l = V::splat;
         let (hv, ha, hb, am, one_am) = (

@@ -1,0 +1,91 @@
+//! The prescribed, time-varying loads of a launch: what the thrust and the running surface do at
+//! an instant, none of which depends on the guideway's state. The step reads them from its
+//! prescribed motion ([`crate::solver::StepMotion`]), the vehicle's response from the sample's,
+//! and the dense reference from here, so a new load (a thrust curve, a rail irregularity) is a
+//! change to [`Launch::excitation`] and its physics alone. A launch without any ([`Launch::steady`])
+//! skips them: its steps cost and compute what they did before the record existed.
+//!
+//! Signs (MODEL.md): transverse forces and offsets are positive towards the rail (the direction
+//! of gravity's normal component), moments positive nose-down.
+
+use super::{Drive, Launch, Phase};
+
+/// The running surface under one shoe: offset r from straight, and its total rate and
+/// acceleration along the moving shoe (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RailOffset {
+    /// r, m.
+    pub r: f64,
+    /// ṙ, m/s.
+    pub rd: f64,
+    /// r̈, m/s².
+    pub rdd: f64,
+}
+
+/// The excitation at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Excitation {
+    /// Transverse force on the vehicle besides gravity, f_T = P sin δ, N.
+    pub force: f64,
+    /// Moment on the vehicle about its CG, M_T = P e, N·m.
+    pub moment: f64,
+    /// The running surface under the rear (0) and front (1) shoe.
+    pub rail: [RailOffset; 2],
+}
+
+impl Launch {
+    /// Whether the launch has no excitation beyond the paper's (aligned thrust, straight rail):
+    /// then every [`Excitation`] is zero and the loads are the per-phase constants.
+    pub fn steady(&self) -> bool {
+        self.params.thrust_angle == 0.0 && self.params.thrust_arm == 0.0
+    }
+
+    /// The thrust P(t), N: the paper's ramp to P_max over t_b (0 at constant speed).
+    pub fn thrust(&self, t: f64) -> f64 {
+        let p = &self.params;
+        match self.options.drive {
+            Drive::Speed(_) => 0.0,
+            Drive::Thrust if p.t_b > 0.0 && t < p.t_b => p.p_max * t.max(0.0) / p.t_b,
+            Drive::Thrust => p.p_max,
+        }
+    }
+
+    /// The excitation at time t.
+    pub fn excitation(&self, t: f64) -> Excitation {
+        if self.steady() {
+            return Excitation::default();
+        }
+        let p = &self.params;
+        let thrust = self.thrust(t);
+        Excitation {
+            force: thrust * p.thrust_angle.sin(),
+            moment: thrust * p.thrust_arm,
+            rail: [RailOffset::default(); 2],
+        }
+    }
+
+    /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
+    /// They are the weight's per-phase constants plus what the excitation adds (MODEL.md,
+    /// "Launch imperfections"), in that order, so a zero excitation leaves their bits alone.
+    #[inline]
+    pub fn loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
+        let (b, base) = self.coupling(phase);
+        let dv = &self.derived;
+        let (m, d) = (self.params.m, self.params.d);
+        let f = x.force / m;
+        let [rr, rf] = [x.rail[0].rdd, x.rail[1].rdd];
+        match phase {
+            Phase::TwoShoe => {
+                let mt = x.moment / (m * d);
+                [
+                    base[0] + dv.rho_m * (dv.r2 * f - mt) - (b[0][0] * rr + b[0][1] * rf),
+                    base[1] + dv.rho_m * (dv.r1 * f + mt) - (b[1][0] * rr + b[1][1] * rf),
+                ]
+            }
+            Phase::TipOff => {
+                let mt = 2.0 / (self.params.rho_a * self.params.l) * dv.r1 * x.moment / (dv.j2 * d);
+                [base[0] + dv.rho_m_star * f - mt - b[0][0] * rr, 0.0]
+            }
+        }
+    }
+}
