@@ -36,6 +36,7 @@ pub struct Excitation {
 impl Launch {
     /// Whether the launch has no excitation beyond the paper's (aligned thrust, straight rail):
     /// then every [`Excitation`] is zero and the loads are the per-phase constants.
+    #[inline(always)]
     pub fn steady(&self) -> bool {
         self.params.thrust_angle == 0.0 && self.params.thrust_arm == 0.0
     }
@@ -51,6 +52,7 @@ impl Launch {
     }
 
     /// The excitation at time t.
+    #[inline(always)]
     pub fn excitation(&self, t: f64) -> Excitation {
         if self.steady() {
             return Excitation::default();

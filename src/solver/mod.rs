@@ -157,6 +157,27 @@ fn run_avx2<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveEr
     run::<Avx, O>(launch, obs)
 }
 
+/// Turns the rail's motion at t into the vehicle's response and hands it to `obs`; a response
+/// that is not finite ends the run, naming the first mode that went wrong.
+#[inline(always)]
+fn emit<O: Observer>(
+    (tracker, obs): (&mut Tracker, &mut O),
+    st: &Stepper,
+    phase: Phase,
+    t: f64,
+    motion: &ShoeMotion,
+    excitation: &Excitation,
+) -> Result<(), SolveError> {
+    let sample = tracker.sample(phase, t, motion, excitation);
+    // Any non-finite coordinate reaches these sums; find which only when one does.
+    if !(sample.cg.is_finite() && sample.pitch_rate.is_finite() && sample.rear_force.is_finite()) {
+        let mode = st.non_finite_mode().unwrap_or(0);
+        return Err(SolveError::NonFinite { t, mode });
+    }
+    obs.observe(&sample);
+    Ok(())
+}
+
 #[inline(always)]
 fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     let p = &launch.params;
@@ -179,25 +200,6 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
     ];
     let mut batch = Batch::default();
-    let emit = |tracker: &mut Tracker,
-                obs: &mut O,
-                st: &Stepper,
-                phase: Phase,
-                t: f64,
-                motion: &ShoeMotion,
-                excitation: &Excitation| {
-        let sample = tracker.sample(phase, t, motion, excitation);
-        // Any non-finite coordinate reaches these sums; find which only when one does.
-        if !(sample.cg.is_finite()
-            && sample.pitch_rate.is_finite()
-            && sample.rear_force.is_finite())
-        {
-            let mode = st.non_finite_mode().unwrap_or(0);
-            return Err(SolveError::NonFinite { t, mode });
-        }
-        obs.observe(&sample);
-        Ok(())
-    };
     for (phase, t0, t1) in phases {
         let n = steps_for(t1 - t0, p.dt);
         let h = (t1 - t0) / n as f64;
@@ -221,8 +223,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                     let step = batch.motion(i);
                     let motion = st.step_with::<V>(launch, &step);
                     emit(
-                        &mut tracker,
-                        obs,
+                        (&mut tracker, obs),
                         &st,
                         phase,
                         time(i),
@@ -232,8 +233,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                 } else {
                     let (t, x) = (time(i), launch.excitation(time(i)));
                     emit(
-                        &mut tracker,
-                        obs,
+                        (&mut tracker, obs),
                         &st,
                         phase,
                         t,
@@ -244,7 +244,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
             }
         }
         let x = launch.excitation(t1);
-        emit(&mut tracker, obs, &st, phase, t1, &shoes(&st, t1), &x)?;
+        emit((&mut tracker, obs), &st, phase, t1, &shoes(&st, t1), &x)?;
         steps += n;
     }
     Ok(RunEnd {
