@@ -60,7 +60,7 @@ impl Launch {
         let p = &self.params;
         let thrust = self.thrust(t);
         Excitation {
-            force: thrust * p.thrust_angle.sin(),
+            force: thrust * self.derived.thrust_sin,
             moment: thrust * p.thrust_arm,
             rail: [RailOffset::default(); 2],
         }

@@ -31,6 +31,8 @@ pub struct Derived {
     pub rho_m_star: f64,
     /// ρ_M* ḡ.
     pub rho_f_star: f64,
+    /// sin(thrust_angle): the transverse share of the thrust.
+    pub thrust_sin: f64,
 }
 
 impl Derived {
@@ -56,6 +58,7 @@ impl Derived {
             rho_f: rho_m * gbar,
             rho_m_star,
             rho_f_star: rho_m_star * gbar,
+            thrust_sin: p.thrust_angle.sin(),
         }
     }
 
