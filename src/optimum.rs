@@ -132,6 +132,10 @@ pub struct Design {
     pub index: Option<u64>,
 }
 
+/// The trade-off the paper's Figure 14 is read for: the best of the second parameter for each
+/// value of the first (the best shoe spacing d for each guideway length L).
+pub const TRADE_OFF: (&str, &str) = ("L", "d");
+
 /// The best shoe spacing for one guideway length.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TradeOff {
@@ -187,8 +191,8 @@ fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> De
         .zip(&row.coords)
         .map(|(a, &x)| (a.name.clone(), x))
         .collect();
-    if let Some(d1) = row.values.get("d1") {
-        params.insert("d1".into(), *d1);
+    for name in table.plan.derived() {
+        params.extend(row.values.get(*name).map(|v| (name.to_string(), *v)));
     }
     Design {
         params,
@@ -227,8 +231,8 @@ pub fn rank(
     let (best_row, best_value) = *ok.first().ok_or(OptimumError::Empty)?;
     let mut best_d_per_l = Vec::new();
     if let (Some(kl), Some(kd)) = (
-        table.plan.grid.axes.iter().position(|a| a.name == "L"),
-        table.plan.grid.axes.iter().position(|a| a.name == "d"),
+        table.plan.grid.axis(TRADE_OFF.0).map(|(k, _)| k),
+        table.plan.grid.axis(TRADE_OFF.1).map(|(k, _)| k),
     ) {
         let mut per_l: BTreeMap<u64, (f64, f64, f64)> = BTreeMap::new();
         for &(r, v) in &ok {
@@ -368,22 +372,15 @@ pub fn refine(
         }
         if fx < winner.1 {
             let mut params: BTreeMap<String, f64> = plan
-                .grid
-                .axes
-                .iter()
+                .factors()
                 .zip(&x)
-                .map(|(a, &v)| (a.name.clone(), v))
+                .map(|(name, &v)| (name.to_string(), v))
                 .collect();
-            if let Some(f) = plan.cg_fraction {
-                params.insert(
-                    "d1".into(),
-                    f * params.get("d").copied().unwrap_or(plan.base.d),
-                );
-            } else {
-                params.insert(
-                    "d1".into(),
-                    params.get("d1").copied().unwrap_or(plan.base.d1),
-                );
+            // The parameters that follow the swept ones (d1 with cg_fraction).
+            if let Some(p) = plan.params_at(&x) {
+                for name in plan.derived() {
+                    params.extend(p.get(name).map(|v| (name.to_string(), v)));
+                }
             }
             winner = (
                 Design {

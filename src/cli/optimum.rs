@@ -58,7 +58,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
                 "the best d at each L is in optimum.json; fixed: {}",
                 table.fixed_description()
             ),
-            x: "L".into(),
+            x: crate::optimum::TRADE_OFF.0.into(),
             y: args.metric.clone(),
             series: vec![Series {
                 label: "best d".into(),
@@ -100,7 +100,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         "rank",
         "index",
         axes.iter()
-            .chain(["d1"].iter())
+            .chain(table.plan.derived())
             .map(|a| format!("{a:>9}"))
             .collect::<String>(),
         args.metric
@@ -108,7 +108,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     for (k, d) in opt.top.iter().enumerate() {
         let cols: String = axes
             .iter()
-            .chain(["d1"].iter())
+            .chain(table.plan.derived())
             .map(|a| format!("{:>9}", d.params.get(*a).map_or("-".into(), |v| short(*v))))
             .collect();
         println!(
