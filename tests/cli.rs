@@ -40,18 +40,12 @@ fn fails_with(args: &[&str], needle: &str) {
 #[test]
 fn json_summary_has_every_field_in_si_units() {
     let v = json(&[]);
-    for field in [
-        "t_front_off",
-        "t_rear_off",
-        "max_pitch_rate",
-        "pitch_rate_at_tipoff",
-        "pitch_at_tipoff",
-        "max_cg_displacement",
-        "exit_speed",
-        "min_rear_force",
-        "min_front_force",
-        "steps",
-    ] {
+    // Every metric of a single run (not the rigid comparisons of a sweep).
+    for field in tipoff::response::METRICS
+        .iter()
+        .filter(|m| !m.needs_rigid)
+        .map(|m| m.name)
+    {
         assert!(v[field].is_number(), "{field} missing from {v}");
     }
     assert!((v["t_front_off"].as_f64().unwrap() - 0.5136).abs() < 1e-4);

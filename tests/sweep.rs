@@ -52,13 +52,8 @@ fn grid_count_order_and_exact_values() {
         .clone();
     let names: Vec<&str> = header.iter().collect();
     assert_eq!(&names[..5], ["index", "L", "d", "status", "reason"]);
-    for m in [
-        "max_pitch_rate",
-        "pitch_rate_at_tipoff",
-        "t_front_off",
-        "min_front_force",
-        "d1",
-    ] {
+    let metrics = tipoff::response::METRICS.iter().filter(|m| !m.needs_rigid);
+    for m in metrics.map(|m| m.name).chain(["d1"]) {
         assert!(names.contains(&m), "{m}");
     }
     let rows = rows(&out);
