@@ -130,6 +130,77 @@ pub struct Design {
     /// The grid index (absent for refined designs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub index: Option<u64>,
+    /// The axes at whose end the design sits: the true optimum may lie beyond the grid.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub on_edge: Vec<Edge>,
+}
+
+/// A design at one end of a swept axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Edge {
+    /// The swept parameter.
+    pub parameter: String,
+    /// Its value there, the axis's lowest or highest.
+    pub value: f64,
+    /// "lowest" or "highest".
+    pub end: &'static str,
+}
+
+/// The axes (of two or more values) at whose end the design `params` sits.
+pub fn edges(plan: &Plan, params: &BTreeMap<String, f64>) -> Vec<Edge> {
+    plan.grid
+        .axes
+        .iter()
+        .filter(|a| a.values.len() >= 2)
+        .filter_map(|a| {
+            let x = *params.get(&a.name)?;
+            let (lo, hi) = a
+                .values
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                    (l.min(v), h.max(v))
+                });
+            let end = if x <= lo {
+                "lowest"
+            } else if x >= hi {
+                "highest"
+            } else {
+                return None;
+            };
+            Some(Edge {
+                parameter: a.name.clone(),
+                value: x,
+                end,
+            })
+        })
+        .collect()
+}
+
+/// A warning for a design on the grid's edge, e.g. "on the edge L = 12 m of the grid (its
+/// highest value): extend the axis"; empty when the design is inside.
+pub fn edge_warning(on_edge: &[Edge]) -> String {
+    if on_edge.is_empty() {
+        return String::new();
+    }
+    let parts: Vec<String> = on_edge
+        .iter()
+        .map(|e| {
+            let unit = param(&e.parameter).map_or("", |d| if d.unit == "1" { "" } else { d.unit });
+            format!("{} = {} {unit}", e.parameter, e.value)
+                .trim_end()
+                .to_string()
+                + &format!(" ({})", e.end)
+        })
+        .collect();
+    let axes = if on_edge.len() == 1 {
+        "the axis"
+    } else {
+        "those axes"
+    };
+    format!(
+        "on the edge {} of the grid: extend {axes}",
+        parts.join(", ")
+    )
 }
 
 /// The trade-off the paper's Figure 14 is read for: the best of the second parameter for each
@@ -195,6 +266,7 @@ fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> De
         params.extend(row.values.get(*name).map(|v| (name.to_string(), *v)));
     }
     Design {
+        on_edge: edges(&table.plan, &params),
         params,
         metric: metric.to_string(),
         value,
@@ -384,6 +456,7 @@ pub fn refine(
             }
             winner = (
                 Design {
+                    on_edge: edges(plan, &params),
                     params,
                     metric: best.metric.clone(),
                     value: fx,
@@ -491,12 +564,25 @@ mod tests {
             metric: "elastic_rigid_ratio".into(),
             value: 0.55,
             index: Some(4),
+            on_edge: Vec::new(),
         };
         let refined = refine(&plan, &[start], &objective, 40).unwrap();
         assert!((refined.params["L"] - 7.3).abs() < 1e-4, "{refined:?}");
         assert!((refined.params["d"] - 3.1).abs() < 1e-4, "{refined:?}");
         assert!((refined.value - 0.5).abs() < 1e-8);
         assert!(PlanObjective::new(&plan, &Bowl, "max_rate", &[]).is_err());
+        assert!(refined.on_edge.is_empty());
+        // A bowl centred past the grid's end: the refinement stops on the edge and says so.
+        let edge = edges(
+            &plan,
+            &[("L".to_string(), 8.0), ("d".to_string(), 3.0)].into(),
+        );
+        assert_eq!(edge.len(), 1);
+        assert_eq!((edge[0].parameter.as_str(), edge[0].end), ("L", "highest"));
+        assert_eq!(
+            edge_warning(&edge),
+            "on the edge L = 8 m (highest) of the grid: extend the axis"
+        );
     }
 
     #[test]

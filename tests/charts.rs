@@ -412,7 +412,13 @@ fn reproduce_regenerates_the_shipped_results() {
     for file in [
         "fig14-L-d/results.csv",
         "fig14-L-d/optimum.json",
+        "fig14-L-d-consistent/results.csv",
+        "fig14-L-d-consistent/optimum.json",
+        "design-L-d/results.csv",
+        "design-L-d/optimum.json",
+        "fig14-conventions/comparison.json",
         "fig13-d/results.csv",
+        "fig13-d-consistent/results.csv",
         "table1/results.csv",
         "table1-history/history-elastic.csv",
         "table1-history/history-rigid.csv",
@@ -430,6 +436,9 @@ fn reproduce_regenerates_the_shipped_results() {
     for chart in [
         "fig14-L-d/max_pitch_rate-contour",
         "fig13-d/max_pitch_rate-vs-d",
+        "fig14-L-d-consistent/max_pitch_rate-contour",
+        "design-L-d/max_pitch_rate-contour",
+        "fig14-conventions/max_pitch_rate-difference",
         "table1-history/time-history",
     ] {
         check_chart(&out.join(chart));

@@ -39,7 +39,7 @@ fn fails_with(args: &[&str], needle: &str) {
 
 #[test]
 fn json_summary_has_every_field_in_si_units() {
-    let v = json(&[]);
+    let v = json(&["--conventions", "paper"]);
     // Every metric of a single run (not the rigid comparisons of a sweep).
     for field in tipoff::response::METRICS
         .iter()
@@ -69,12 +69,17 @@ fn set_overrides_spec_file_and_defaults() {
 
 #[test]
 fn rigid_consistent_and_speed_flags_change_the_run() {
-    let rigid = json(&["--rigid"]);
+    let rigid = json(&["--rigid", "--conventions", "paper"]);
     let expected =
         1600.0 * 9.81 * 0.5f64.cos() * 2.5 / (4700.0 + 1600.0 * 6.25) * (0.6876 - 0.5136);
     assert!((rigid["max_pitch_rate"].as_f64().unwrap() / expected - 1.0).abs() < 2e-3);
-    let consistent = json(&["--conventions", "consistent"]);
-    assert!(consistent["t_rear_off"].as_f64() > json(&[])["t_rear_off"].as_f64());
+    let paper = json(&["--conventions", "paper"]);
+    assert!(json(&[])["t_rear_off"].as_f64() > paper["t_rear_off"].as_f64());
+    assert_eq!(
+        json(&[])["t_rear_off"],
+        json(&["--conventions", "consistent"])["t_rear_off"],
+        "consistent is the default"
+    );
     let speed = json(&["--speed", "20"]);
     assert!((speed["exit_speed"].as_f64().unwrap() - 20.0).abs() < 1e-12);
 }

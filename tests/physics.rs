@@ -11,9 +11,16 @@ fn rigid() -> Options {
     }
 }
 
+fn paper() -> Options {
+    Options {
+        conventions: Conventions::Paper,
+        ..Options::default()
+    }
+}
+
 #[test]
 fn table_1_exit_times_match_the_paper() {
-    let s = simulate(&Params::default(), Options::default()).unwrap();
+    let s = simulate(&Params::default(), paper()).unwrap();
     assert!(
         (s.t_front_off - 0.5136).abs() <= 1e-4,
         "t_F = {}",
@@ -209,7 +216,7 @@ fn negligible_mass_at_constant_speed_is_frybas_moving_force() {
 
 #[test]
 fn converges_in_modes_and_at_second_order_in_time() {
-    let run = |p: Params| simulate(&p, Options::default()).unwrap().max_pitch_rate;
+    let run = |p: Params| simulate(&p, paper()).unwrap().max_pitch_rate;
     let base = Params::default();
     let (n10, n20) = (run(base), run(Params { n: 20, ..base }));
     assert!(
@@ -227,6 +234,11 @@ fn converges_in_modes_and_at_second_order_in_time() {
         ((b - c) / c).abs() < 2e-4,
         "dt = 1e-4 is within 2e-4 of dt/2"
     );
+    // The consistent convention, the design default: as close at dt = 1e-4 (its observed order
+    // is lower, about 1, but at the 1e-6 level).
+    let run = |p: Params| simulate(&p, Options::default()).unwrap().max_pitch_rate;
+    let (b, c) = (run(base), run(Params { dt: 5e-5, ..base }));
+    assert!(((b - c) / c).abs() < 2e-5, "consistent: {b} vs {c}");
 }
 
 /// The AVX2 copy of the solver (where this CPU has it) and the portable copy compute the same

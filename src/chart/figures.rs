@@ -251,3 +251,55 @@ fn value(c: Cell) -> Option<f64> {
         None
     }
 }
+
+/// Draws a comparison of two sweeps over one two-axis grid as a contour of other / base − 1 in
+/// percent, into `out` (`<metric>-difference`); returns the files written.
+pub fn draw_comparison(
+    base: &ResultsTable,
+    cmp: &crate::sweep::compare::Comparison,
+    out: &std::path::Path,
+) -> Result<Vec<PathBuf>, ChartError> {
+    let varying: Vec<&crate::sweep::Axis> = base
+        .plan
+        .grid
+        .axes
+        .iter()
+        .filter(|a| a.values.len() >= 2)
+        .collect();
+    let [ax, ay] = varying[..] else {
+        return Err(ChartError {
+            path: out.to_path_buf(),
+            message: "a difference chart needs a grid over exactly two axes".into(),
+        });
+    };
+    let cells = cmp
+        .gaps
+        .iter()
+        .map(|g| g.map_or(Cell::Failed, |g| Cell::Value(100.0 * g.relative)))
+        .collect();
+    let fig = ContourFigure {
+        title: format!(
+            "{}: {} against {}",
+            crate::response::metric(&cmp.metric).map_or(cmp.metric.as_str(), |m| m.title),
+            cmp.other,
+            cmp.base
+        ),
+        subtitle: format!(
+            "other / base - 1: median |difference| {:.1} %, largest {:+.1} %",
+            100.0 * cmp.median_abs_relative,
+            100.0 * cmp.largest.map_or(f64::NAN, |g| g.relative),
+        ),
+        metric: "difference (%)".into(),
+        panels: vec![ContourPanel {
+            title: String::new(),
+            grid: Grid {
+                x: (ax.name.clone(), ax.values.clone()),
+                y: (ay.name.clone(), ay.values.clone()),
+                cells,
+            },
+        }],
+        columns: 1,
+        mark_minimum: false,
+    };
+    Ok(save(&fig, &out.join(format!("{}-difference", cmp.metric)))?.to_vec())
+}

@@ -2,6 +2,7 @@
 //! pipeline from parsed flags to library calls; anyhow lives here and nowhere else.
 
 mod cluster;
+mod compare;
 mod optimum;
 mod params;
 mod plot;
@@ -34,6 +35,8 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Rank a sweep's designs, best d for each L, and refine between grid points.
     Optimum(optimum::OptimumArgs),
+    /// Compare a metric of two sweeps over the same grid, point by point (e.g. the two conventions).
+    Compare(compare::CompareArgs),
     /// List every parameter (unit, Table 1 default, valid range) and every metric.
     Params(params::ParamsArgs),
     /// Join the shards of a sweep (DIR/shard-K-of-N/) into DIR/results.csv.
@@ -53,6 +56,7 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Plot(args) => plot::run(args),
         Command::Optimum(args) => optimum::run(args),
         Command::Params(args) => params::run(args),
+        Command::Compare(args) => compare::run(args),
         Command::Merge(args) => cluster::run_merge(args),
         Command::Slurm(args) => cluster::run_slurm(args),
     }

@@ -1,7 +1,7 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::{LineFigure, Series, save};
-use crate::optimum::{Constraint, PlanObjective, constraint_names, rank, refine};
+use crate::optimum::{Constraint, PlanObjective, constraint_names, edge_warning, rank, refine};
 use crate::sweep::table::{ResultsTable, short};
 use std::path::PathBuf;
 
@@ -54,10 +54,13 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
                 "{}: least {} over d, for each L",
                 table.plan.name, args.metric
             ),
-            subtitle: format!(
-                "the best d at each L is in optimum.json; fixed: {}",
-                table.fixed_description()
-            ),
+            subtitle: match edge_warning(&opt.best.on_edge) {
+                w if w.is_empty() => format!(
+                    "the best d at each L is in optimum.json; fixed: {}",
+                    table.fixed_description()
+                ),
+                w => format!("best {w}; fixed: {}", table.fixed_description()),
+            },
             x: crate::optimum::TRADE_OFF.0.into(),
             y: args.metric.clone(),
             series: vec![Series {
@@ -118,6 +121,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             d.value
         );
     }
+    let warning = edge_warning(&opt.best.on_edge);
+    if !warning.is_empty() {
+        println!("  warning: the best point is {warning}");
+    }
     if !opt.best_d_per_l.is_empty() {
         println!("best d for each L:");
         for t in &opt.best_d_per_l {
@@ -143,6 +150,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             params.join(", "),
             opt.best.value
         );
+        let warning = edge_warning(&r.on_edge);
+        if !warning.is_empty() {
+            println!("  warning: the refined design is {warning}");
+        }
     }
     Ok(0)
 }

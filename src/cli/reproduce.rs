@@ -1,8 +1,10 @@
-//! `tipoff reproduce`: the main job. Regenerates everything shipped in results/: the Figure 14
-//! and Figure 13 sweeps with their charts, the Table 1 point on both guideways, the Figure 14
-//! optimum, and the Table 1 time histories.
+//! `tipoff reproduce`: the main job. Regenerates everything shipped in results/: the paper's
+//! Figure 14 and Figure 13 sweeps (paper convention) and their consistent-physics twins, the
+//! difference between the two conventions over Figure 14's grid, the wide design sweep whose
+//! optimum lies inside its grid, the Table 1 point on both guideways, the optima, and the Table 1
+//! time histories.
 
-use super::{optimum, simulate, sweep};
+use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -17,7 +19,14 @@ pub struct ReproduceArgs {
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
     let mut code = 0;
-    for name in ["fig14-L-d", "fig13-d", "table1"] {
+    for name in [
+        "fig14-L-d",
+        "fig14-L-d-consistent",
+        "design-L-d",
+        "fig13-d",
+        "fig13-d-consistent",
+        "table1",
+    ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(
             spec.exists(),
@@ -35,14 +44,24 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             shard: None,
         })?);
     }
-    eprintln!("== optimum of {}", args.results.join("fig14-L-d").display());
-    optimum::run(optimum::OptimumArgs {
-        dir: args.results.join("fig14-L-d"),
-        metric: "max_pitch_rate".into(),
-        constraints: Vec::new(),
-        top: 5,
-        refine: true,
-        json: false,
+    for name in ["fig14-L-d", "fig14-L-d-consistent", "design-L-d"] {
+        eprintln!("== optimum of {}", args.results.join(name).display());
+        optimum::run(optimum::OptimumArgs {
+            dir: args.results.join(name),
+            metric: crate::response::OBJECTIVE.name.into(),
+            constraints: Vec::new(),
+            top: 5,
+            refine: true,
+            json: false,
+        })?;
+    }
+    let conventions = args.results.join("fig14-conventions");
+    eprintln!("== the two conventions over Figure 14's grid, into {}", conventions.display());
+    compare::run(compare::CompareArgs {
+        base: args.results.join("fig14-L-d"),
+        other: args.results.join("fig14-L-d-consistent"),
+        metric: crate::response::OBJECTIVE.name.into(),
+        out: Some(conventions),
     })?;
     let history: PathBuf = args.results.join("table1-history");
     eprintln!("== Table 1 time histories in {}", history.display());
@@ -50,7 +69,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         spec: None,
         set: Vec::new(),
         rigid: false,
-        conventions: Default::default(),
+        // The paper's Table 1 histories, as printed.
+        conventions: crate::model::Conventions::Paper,
         speed: None,
         json: false,
         out: None,

@@ -19,8 +19,9 @@ pub struct Args {
     /// Rigid guideway (Y ≡ 0), the Yao & Zhang comparison model.
     #[arg(long)]
     pub(super) rigid: bool,
-    /// Which reading of the paper to follow.
-    #[arg(long, default_value = "paper", value_name = "paper|consistent")]
+    /// Which reading of the paper to follow: `consistent` (physics an independent finite-element
+    /// model agrees with) or `paper` (the paper's equations as printed).
+    #[arg(long, default_value = "consistent", value_name = "consistent|paper")]
     pub(super) conventions: Conventions,
     /// Constant speed V (m/s) from t = 0 instead of the thrust curve.
     #[arg(long, value_name = "V")]

@@ -26,17 +26,19 @@ pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
 
 use serde::{Deserialize, Serialize};
 
-/// Which reading of the paper a run follows (MODEL.md, "two conventions").
+/// Which reading of the paper a run follows (docs/model.md, "two conventions"). Design work
+/// defaults to `Consistent`, the one an independent finite-element model agrees with
+/// (tests/fe_reference.rs); `Paper` reproduces the paper's printed numbers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Conventions {
     /// The paper's eqs. (1)–(39) as printed: no hold-down, shoes leave at x = L − zeta_R,
     /// partial-derivative rates, tip-off pitch from eqs. (36)–(37). Reproduces t_F, t_R.
-    #[default]
     Paper,
     /// The physically consistent variant: hold-down until thrust exceeds weight, shoes leave at
     /// x = L, the ζ̈·u′ term in the shoe accelerations, total-derivative rates, and the tip-off
     /// pitch integrated from θ̈*.
+    #[default]
     Consistent,
 }
 

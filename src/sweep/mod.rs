@@ -3,6 +3,7 @@
 //! knows nothing of the physics beyond calling the engine through
 //! [`crate::evaluate::Evaluator`]; [`results`] alone knows the layout of a results directory.
 
+pub mod compare;
 pub mod exec;
 pub mod merge;
 pub mod plan;

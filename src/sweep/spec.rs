@@ -20,7 +20,7 @@ pub struct SpecFile {
     /// Swept parameters, the first written varying slowest.
     #[serde(default)]
     pub axes: Entries<AxisSpec>,
-    /// `paper` (default) or `consistent`.
+    /// `consistent` (default) or `paper`.
     #[serde(default)]
     pub conventions: crate::model::Conventions,
     /// `elastic` (default), `rigid` or `both`.

@@ -1,0 +1,65 @@
+//! `tipoff compare`: two sweeps over one grid, point by point.
+
+use crate::sweep::compare::compare;
+use crate::sweep::table::ResultsTable;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct CompareArgs {
+    /// The sweep compared against (e.g. the paper convention's).
+    pub(super) base: PathBuf,
+    /// The other sweep, over the same grid (e.g. the consistent convention's).
+    pub(super) other: PathBuf,
+    /// The metric to compare.
+    #[arg(long, default_value = crate::response::OBJECTIVE.name, value_name = "M")]
+    pub(super) metric: String,
+    /// Where to write comparison.json and the difference chart (nothing is written without it).
+    #[arg(long, value_name = "DIR")]
+    pub(super) out: Option<PathBuf>,
+}
+
+pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
+    let base = ResultsTable::read(&args.base)?;
+    let other = ResultsTable::read(&args.other)?;
+    let cmp = compare(&base, &other, &args.metric)?;
+    let at = |index: u64| {
+        base.plan
+            .factors()
+            .zip(base.plan.coordinates(index))
+            .map(|(n, x)| format!("{n} = {x}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    println!(
+        "{} against {}: {} points ok in both",
+        cmp.other, cmp.base, cmp.points
+    );
+    println!(
+        "  median |difference| of {}: {:.2} %",
+        cmp.metric,
+        100.0 * cmp.median_abs_relative
+    );
+    if let Some(g) = cmp.largest {
+        println!(
+            "  largest: {:+.2} % at {} ({:.6} against {:.6})",
+            100.0 * g.relative,
+            at(g.index),
+            g.other,
+            g.base
+        );
+    }
+    for (name, best) in [(&cmp.base, cmp.base_best), (&cmp.other, cmp.other_best)] {
+        if let Some((i, v)) = best {
+            println!("  least in {name}: {v:.6} at {}", at(i));
+        }
+    }
+    if let Some(dir) = &args.out {
+        std::fs::create_dir_all(dir)?;
+        let text = serde_json::to_string_pretty(&cmp)? + "\n";
+        std::fs::write(dir.join("comparison.json"), text)?;
+        for f in crate::chart::figures::draw_comparison(&base, &cmp, dir)? {
+            eprintln!("chart: {}", f.display());
+        }
+    }
+    Ok(0)
+}
