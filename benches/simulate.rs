@@ -1,5 +1,6 @@
-//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps): elastic on the copy of the
-//! solver this CPU runs (AVX2 where it has it) and on the portable copy, N = 20, and rigid.
+//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps), in the default (consistent)
+//! convention unless named: elastic on the copy of the solver this CPU runs (AVX2 where it has
+//! it) and on the portable copy, the paper convention, a misaligned thrust, N = 20, and rigid.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -19,6 +20,13 @@ fn bench(c: &mut Criterion) {
             simulate_on(Isa::Portable, &launch, &mut summary).unwrap();
             summary.finish(launch.t_front_off, 0)
         })
+    });
+    let paper = Options {
+        conventions: tipoff::model::Conventions::Paper,
+        ..Options::default()
+    };
+    c.bench_function("simulate/table1-elastic-paper", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p), paper).unwrap())
     });
     let rigid = Options {
         guideway: Guideway::Rigid,

@@ -312,10 +312,27 @@ fn optimum_is_the_true_minimum_of_results_under_constraints() {
             assert_eq!(t["value"].as_f64().unwrap(), m);
         }
     }
-    let written: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("optimum.json")).unwrap()).unwrap();
-    assert!(written["best"].is_object());
+    // Each query keeps its own answer: the constrained one never rewrote the plain one.
+    let read = |name: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(name)).unwrap()).unwrap()
+    };
+    let (plain, constrained) = (
+        read("optimum.json"),
+        read("optimum-max_pitch_rate-where-L-ge-8-where-d-lt-3.5.json"),
+    );
+    assert_eq!(plain["query"]["constraints"], serde_json::json!([]));
+    assert_eq!(
+        constrained["query"]["constraints"],
+        serde_json::json!(["L>=8", "d<3.5"])
+    );
+    assert!(
+        constrained["query"]["command"]
+            .as_str()
+            .unwrap()
+            .contains("--where 'L>=8' --where 'd<3.5'")
+    );
     check_chart(&dir.join("max_pitch_rate-best-d-per-L"));
+    check_chart(&dir.join("optimum-max_pitch_rate-where-L-ge-8-where-d-lt-3.5-best-d-per-L"));
 }
 
 #[test]
@@ -412,10 +429,12 @@ fn reproduce_regenerates_the_shipped_results() {
     for file in [
         "fig14-L-d/results.csv",
         "fig14-L-d/optimum.json",
+        "fig14-L-d/optimum-max_pitch_rate-refined.json",
         "fig14-L-d-consistent/results.csv",
         "fig14-L-d-consistent/optimum.json",
         "design-L-d/results.csv",
         "design-L-d/optimum.json",
+        "design-L-d/optimum-max_pitch_rate-refined.json",
         "fig14-conventions/comparison.json",
         "fig13-d/results.csv",
         "fig13-d-consistent/results.csv",

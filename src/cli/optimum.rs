@@ -46,8 +46,22 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         top.iter_mut()
             .for_each(|d| drop(d.as_object_mut().map(|o| o.remove("metric"))));
     }
+    // Each query has its own file, so that asking another question never rewrites the answer to
+    // the plain one (optimum.json) or to any other; the file says what was asked.
+    let name = query_name(&args);
+    if let Some(o) = json.as_object_mut() {
+        o.insert(
+            "query".into(),
+            serde_json::json!({
+                "metric": args.metric,
+                "constraints": args.constraints,
+                "refine": args.refine,
+                "command": command(&args),
+            }),
+        );
+    }
     let text = serde_json::to_string_pretty(&json)? + "\n";
-    std::fs::write(table.dir.join("optimum.json"), &text)?;
+    std::fs::write(table.dir.join(format!("{name}.json")), &text)?;
     if !opt.best_d_per_l.is_empty() {
         let fig = LineFigure {
             title: format!(
@@ -56,7 +70,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             ),
             subtitle: match edge_warning(&opt.best.on_edge) {
                 w if w.is_empty() => format!(
-                    "the best d at each L is in optimum.json; fixed: {}",
+                    "the best d at each L is in {name}.json; fixed: {}",
                     table.fixed_description()
                 ),
                 w => format!("best {w}; fixed: {}", table.fixed_description()),
@@ -75,7 +89,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         };
         save(
             &fig,
-            &table.dir.join(format!("{}-best-d-per-L", args.metric)),
+            &table.dir.join(match name.as_str() {
+                "optimum" => format!("{}-best-d-per-L", args.metric),
+                other => format!("{other}-best-d-per-L"),
+            }),
         )?;
     }
     if args.json {
@@ -156,4 +173,53 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         }
     }
     Ok(0)
+}
+
+/// The file name (without extension) of a query's answer: `optimum` for the plain question (the
+/// default metric, no constraints, no refinement), else one that names the question, e.g.
+/// `optimum-max_pitch_rate-where-L-le-10-refined`.
+pub fn query_name(args: &OptimumArgs) -> String {
+    if args.metric == crate::response::OBJECTIVE.name && args.constraints.is_empty() && !args.refine
+    {
+        return "optimum".into();
+    }
+    let mut name = format!("optimum-{}", args.metric);
+    for c in &args.constraints {
+        let c = c
+            .replace("<=", "-le-")
+            .replace(">=", "-ge-")
+            .replace("==", "-eq-")
+            .replace('<', "-lt-")
+            .replace('>', "-gt-")
+            .replace('=', "-eq-");
+        let safe: String = c
+            .chars()
+            .filter(|ch| !ch.is_whitespace())
+            .map(|ch| {
+                if ch.is_ascii_alphanumeric() || "-_.".contains(ch) {
+                    ch
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        name += &format!("-where-{}", safe.trim_matches('-'));
+    }
+    if args.refine {
+        name += "-refined";
+    }
+    name
+}
+
+/// The command that asks this query again, DIR standing for the results directory (so the file
+/// reads the same wherever the directory is).
+fn command(args: &OptimumArgs) -> String {
+    let mut c = format!("tipoff optimum DIR --metric {}", args.metric);
+    for w in &args.constraints {
+        c += &format!(" --where '{w}'");
+    }
+    if args.refine {
+        c += " --refine";
+    }
+    c
 }

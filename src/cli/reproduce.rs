@@ -45,18 +45,23 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         })?);
     }
     for name in ["fig14-L-d", "fig14-L-d-consistent", "design-L-d"] {
-        eprintln!("== optimum of {}", args.results.join(name).display());
-        optimum::run(optimum::OptimumArgs {
-            dir: args.results.join(name),
-            metric: crate::response::OBJECTIVE.name.into(),
-            constraints: Vec::new(),
-            top: 5,
-            refine: true,
-            json: false,
-        })?;
+        for refine in [false, true] {
+            eprintln!("== optimum of {}", args.results.join(name).display());
+            optimum::run(optimum::OptimumArgs {
+                dir: args.results.join(name),
+                metric: crate::response::OBJECTIVE.name.into(),
+                constraints: Vec::new(),
+                top: 5,
+                refine,
+                json: false,
+            })?;
+        }
     }
     let conventions = args.results.join("fig14-conventions");
-    eprintln!("== the two conventions over Figure 14's grid, into {}", conventions.display());
+    eprintln!(
+        "== the two conventions over Figure 14's grid, into {}",
+        conventions.display()
+    );
     compare::run(compare::CompareArgs {
         base: args.results.join("fig14-L-d"),
         other: args.results.join("fig14-L-d-consistent"),

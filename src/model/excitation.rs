@@ -5,7 +5,7 @@
 //! change to [`Launch::excitation`] and its physics alone. A launch without any ([`Launch::steady`])
 //! skips them: its steps cost and compute what they did before the record existed.
 //!
-//! Signs (MODEL.md): transverse forces and offsets are positive towards the rail (the direction
+//! Signs (docs/model.md): transverse forces and offsets are positive towards the rail (the direction
 //! of gravity's normal component), moments positive nose-down.
 
 use super::{Drive, Launch, Phase};
@@ -67,7 +67,7 @@ impl Launch {
     }
 
     /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
-    /// They are the weight's per-phase constants plus what the excitation adds (MODEL.md,
+    /// They are the weight's per-phase constants plus what the excitation adds (docs/model.md,
     /// "Launch imperfections"), in that order, so a zero excitation leaves their bits alone.
     #[inline]
     pub fn loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {

@@ -1,4 +1,4 @@
-//! The inputs of one simulation, named as in MODEL.md's table so that the CLI, spec files and
+//! The inputs of one simulation, named as in docs/model.md's symbol table so that the CLI, spec files and
 //! results all speak the same names. `Default` is the paper's Table 1; [`PARAMS`] is the one
 //! table every reader of a parameter goes through (names, units, ranges, accessors), so that
 //! adding a parameter is one entry there plus its physics.

@@ -171,7 +171,7 @@ impl Tracker {
     ///
     /// The shoes ride on the running surface, y = u + r, so the excitation's offsets add to the
     /// rail's deflection, rates and accelerations; its force adds to ḡ and its moment enters
-    /// eqs. (6)–(7) and (35) as MODEL.md derives. A zero excitation adds zeros: the same bits.
+    /// eqs. (6)–(7) and (35) as docs/model.md derives. A zero excitation adds zeros: the same bits.
     #[inline(always)]
     pub fn sample(&mut self, phase: Phase, t: f64, s: &ShoeMotion, x: &Excitation) -> Sample {
         let dv = &self.dv;

@@ -70,7 +70,7 @@ fn assemble(
     (m, c, kk, q)
 }
 
-/// Q_i for mode shapes (s_R, s_F) = (`sr`, `sf`) under excitation `x`, straight from MODEL.md's
+/// Q_i for mode shapes (s_R, s_F) = (`sr`, `sf`) under excitation `x`, straight from docs/model.md's
 /// formulas (eqs. 13 and 23 with the misalignment force and moment, and the rail's r̈ moved to
 /// the right-hand side), not from [`Launch::loads`].
 fn dense_load(launch: &Launch, phase: Phase, x: &Excitation, sr: f64, sf: f64) -> f64 {

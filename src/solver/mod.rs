@@ -4,7 +4,7 @@
 //!
 //! Why generalized-α: a stiff guideway (EI = 1.2e15) has ω₁·dt ≈ 40, so the scheme must be
 //! unconditionally stable *and* damp the modes it cannot resolve; ρ∞ = 0.8 does both while
-//! staying second-order accurate on the resolved ones (MODEL.md).
+//! staying second-order accurate on the resolved ones (docs/model.md).
 
 mod batch;
 #[cfg(test)]
