@@ -18,7 +18,7 @@ fn bench(c: &mut Criterion) {
             let launch = Launch::new(black_box(&p), Options::default()).unwrap();
             let mut summary = SummaryObserver::default();
             simulate_on(Isa::Portable, &launch, &mut summary).unwrap();
-            summary.finish(launch.t_front_off, 0)
+            summary.finish(launch.t_front_off, 0, p.dt, p.n)
         })
     });
     let paper = Options {

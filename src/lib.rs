@@ -43,7 +43,16 @@ pub fn simulate(params: &Params, options: Options) -> Result<Summary, SimError> 
     let launch = Launch::new(params, options)?;
     let mut obs = SummaryObserver::default();
     let end = solver::simulate(&launch, &mut obs)?;
-    Ok(obs.finish(launch.t_front_off, end.steps))
+    Ok(finish(&obs, &launch, end))
+}
+
+/// The summary of a finished run, with the step and the modes it used.
+fn finish(obs: &SummaryObserver, launch: &Launch, end: solver::RunEnd) -> Summary {
+    let modes = match launch.options.guideway {
+        model::Guideway::Elastic => launch.params.n,
+        model::Guideway::Rigid => 0,
+    };
+    obs.finish(launch.t_front_off, end.steps, end.max_step, modes)
 }
 
 /// Runs one launch and returns its summary and its full time history.
@@ -54,5 +63,5 @@ pub fn simulate_with_history(
     let launch = Launch::new(params, options)?;
     let mut obs = (SummaryObserver::default(), History::default());
     let end = solver::simulate(&launch, &mut obs)?;
-    Ok((obs.0.finish(launch.t_front_off, end.steps), obs.1))
+    Ok((finish(&obs.0, &launch, end), obs.1))
 }

@@ -29,6 +29,10 @@ pub struct Summary {
     pub min_front_force: f64,
     /// Time steps taken.
     pub steps: usize,
+    /// The longest time step actually taken, s.
+    pub dt_used: f64,
+    /// Guideway modes the run used (0 on the rigid guideway).
+    pub modes_used: usize,
 }
 
 /// What evaluating one design measured: the engine's summary (elastic, or rigid when only the
@@ -183,6 +187,24 @@ pub const METRICS: &[MetricDef] = &[
         get: |m| Some(m.summary.steps as f64),
     },
     MetricDef {
+        name: "dt_used",
+        unit: "s",
+        title: "Time step used",
+        description: "the longest time step the integrator actually took (dt, or less where a phase is shorter)",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.dt_used),
+    },
+    MetricDef {
+        name: "modes_used",
+        unit: "1",
+        title: "Modes used",
+        description: "guideway modes the run used (0 on the rigid guideway)",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        get: |m| Some(m.summary.modes_used as f64),
+    },
+    MetricDef {
         name: "rigid_max_pitch_rate",
         unit: "rad/s",
         title: "Rigid-guideway maximum pitch rate",
@@ -262,8 +284,15 @@ impl Observer for SummaryObserver {
 }
 
 impl SummaryObserver {
-    /// The summary of a finished run.
-    pub fn finish(&self, t_front_off: f64, steps: usize) -> Summary {
+    /// The summary of a finished run that took `steps` steps of at most `dt_used` on
+    /// `modes_used` modes.
+    pub fn finish(
+        &self,
+        t_front_off: f64,
+        steps: usize,
+        dt_used: f64,
+        modes_used: usize,
+    ) -> Summary {
         let last = self.last.expect("a run observes at least its first sample");
         debug_assert_eq!(last.phase, Phase::TipOff);
         Summary {
@@ -277,6 +306,8 @@ impl SummaryObserver {
             min_rear_force: self.min_rear,
             min_front_force: self.min_front,
             steps,
+            dt_used,
+            modes_used,
         }
     }
 }

@@ -139,10 +139,7 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         &["simulate", "--set", "P_max=1000"],
         "cannot move up the guideway",
     );
-    fails_with(
-        &["simulate", "--set", "dt=0.6"],
-        "longer than the two-shoe phase",
-    );
+    fails_with(&["simulate", "--set", "dt=0"], "dt = 0: a finite number > 0");
     fails_with(&["simulate", "--set", "dt=1e-12"], "use a larger dt");
     fails_with(&["simulate", "--set", "L"], "expected NAME=VALUE");
     fails_with(
@@ -195,4 +192,39 @@ fn params_lists_every_parameter_and_metric() {
         text.contains("theta_E") && text.contains("0 <= theta_E < pi/2 rad"),
         "{text}"
     );
+}
+
+/// A phase shorter than one step is taken in one shorter step: a near-massless vehicle with a
+/// millimetre between its shoes at 20 m/s (Frýba's moving force) runs at the default dt, and the
+/// output records the step and the modes actually used.
+#[test]
+fn a_phase_shorter_than_dt_runs_and_the_step_used_is_recorded() {
+    let v = json(&[
+        "--speed",
+        "20",
+        "--set",
+        "d=0.001",
+        "--set",
+        "d1=0.0005",
+        "--set",
+        "zeta_R=0",
+        "--set",
+        "m=1",
+        "--set",
+        "J=1e-4",
+        "--set",
+        "theta_E=0",
+    ]);
+    let tip_off = v["t_rear_off"].as_f64().unwrap() - v["t_front_off"].as_f64().unwrap();
+    assert!(
+        tip_off < 1e-4,
+        "the tip-off phase ({tip_off} s) is shorter than dt"
+    );
+    let used = v["dt_used"].as_f64().unwrap();
+    assert!(used <= 1e-4 && used > 0.99e-4, "{used}");
+    assert_eq!(v["modes_used"].as_f64(), Some(10.0));
+    let rigid = json(&["--rigid"]);
+    assert_eq!(rigid["modes_used"].as_f64(), Some(0.0));
+    let fine = json(&["--set", "dt=3e-5"]);
+    assert!(fine["dt_used"].as_f64().unwrap() <= 3e-5);
 }

@@ -176,18 +176,8 @@ impl Launch {
                 limit: MAX_STEPS,
             });
         }
-        for (phase, length) in [
-            ("two-shoe phase", t_front_off),
-            ("tip-off phase", t_rear_off - t_front_off),
-        ] {
-            if p.dt > length {
-                return Err(ParamError::StepTooLong {
-                    dt: p.dt,
-                    phase,
-                    length,
-                });
-            }
-        }
+        // A phase shorter than dt is taken in one shorter step (the solver lands every phase's
+        // last step on its end), so a tiny shoe spacing at speed runs at the default dt.
         Ok(Launch {
             params: *p,
             options,

@@ -45,7 +45,7 @@ pub struct Params {
     pub p_max: f64,
     /// Gravitational acceleration, m/s² (> 0; default 9.81).
     pub g: f64,
-    /// Time step, s (> 0, at most one phase long; default 1e-4).
+    /// Time step, s (> 0; default 1e-4; a phase shorter than it is taken in one shorter step).
     pub dt: f64,
     /// Number of guideway modes (1 ≤ N ≤ 2000; default 10).
     #[serde(rename = "N")]
@@ -318,10 +318,10 @@ pub const PARAMS: &[ParamDef] = &[
         unit: "s",
         kind: Kind::Real,
         title: "Time step",
-        description: "time step of the integrator",
+        description: "time step of the integrator (a phase shorter than dt is taken in one shorter step)",
         min: POS,
         max: FREE,
-        relation: "dt <= each phase's length",
+        relation: "",
         note: "",
         get: |p| p.dt,
         set: |p, v| p.dt = v,
@@ -500,16 +500,6 @@ pub enum ParamError {
         p_max: f64,
         /// m g sin(theta_E).
         weight: f64,
-    },
-    /// The time step is longer than a phase.
-    #[error("dt = {dt} s is longer than the {phase} ({length} s); use dt < {length}")]
-    StepTooLong {
-        /// dt.
-        dt: f64,
-        /// Which phase.
-        phase: &'static str,
-        /// Its length, s.
-        length: f64,
     },
     /// The run would take absurdly many steps.
     #[error(

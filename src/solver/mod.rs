@@ -89,12 +89,14 @@ pub enum Termination {
 }
 
 /// The end of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunEnd {
     /// Why it ended.
     pub reason: Termination,
     /// Time steps taken.
     pub steps: usize,
+    /// The longest step taken, s (each phase is cut into equal steps of at most dt).
+    pub max_step: f64,
 }
 
 /// Number of equal steps of at most `dt` that cover `length`, landing exactly on its end.
@@ -194,7 +196,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
     if elastic {
         st.start(launch);
     }
-    let mut steps = 0;
+    let (mut steps, mut max_step) = (0, 0.0f64);
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
@@ -246,9 +248,11 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         let x = launch.excitation(t1);
         emit((&mut tracker, obs), &st, phase, t1, &shoes(&st, t1), &x)?;
         steps += n;
+        max_step = max_step.max(h);
     }
     Ok(RunEnd {
         reason: Termination::RearShoeOff,
         steps,
+        max_step,
     })
 }

@@ -1,0 +1,74 @@
+//! The default step is accurate without thinking about dt: over the design box ξ ∈ [0.005, 0.1],
+//! θ_E ∈ [0.1, 1.2] rad, L ∈ [5, 15] m, d ∈ [1.5, 5] m (Table 1 otherwise), the default run puts
+//! max_pitch_rate within 0.1 % of its dt → 0 limit (taken at dt = 5e-6) — at every corner and
+//! edge midpoint of the box and at 150 points drawn from it.
+
+use rayon::prelude::*;
+use tipoff::model::{Options, Params};
+
+/// Points of the box: a 4 × 3 × 3 × 3 lattice over its corners and edges, then 150 random points
+/// from a fixed-seed generator.
+fn points() -> Vec<(f64, f64, f64, f64)> {
+    let mut out = Vec::new();
+    for l in [5.0, 6.5, 10.0, 15.0] {
+        for d in [1.5, 3.2, 5.0] {
+            for xi in [0.005, 0.01, 0.1] {
+                for theta in [0.1, 0.8, 1.2] {
+                    out.push((l, d, xi, theta));
+                }
+            }
+        }
+    }
+    let mut seed: u64 = 12345;
+    let mut uniform = || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..150 {
+        out.push((
+            5.0 + 10.0 * uniform(),
+            1.5 + 3.5 * uniform(),
+            0.005 + 0.095 * uniform(),
+            0.1 + 1.1 * uniform(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
+    let errors: Vec<(f64, (f64, f64, f64, f64))> = points()
+        .into_par_iter()
+        .filter_map(|pt @ (l, d, xi, theta_e)| {
+            let p = Params {
+                l,
+                d,
+                xi,
+                theta_e,
+                d1: Params::default().d1.min(d),
+                ..Params::default()
+            };
+            let run = |dt: f64| {
+                tipoff::simulate(&Params { dt, ..p }, Options::default())
+                    .ok()
+                    .map(|s| s.max_pitch_rate)
+            };
+            // Points the model refuses (the front shoe off the rail at t = 0) are not designs.
+            let (default, converged) = (run(p.dt)?, run(5e-6)?);
+            Some(((default / converged - 1.0).abs(), pt))
+        })
+        .collect();
+    assert!(errors.len() > 240, "{} valid points", errors.len());
+    let (worst, at) = errors
+        .iter()
+        .copied()
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    eprintln!(
+        "worst error of the default over {} points: {worst:.2e} at L, d, xi, theta_E = {at:?}",
+        errors.len()
+    );
+    assert!(worst < 1e-3, "{worst:e} at {at:?}");
+}
