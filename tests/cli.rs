@@ -139,7 +139,10 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         &["simulate", "--set", "P_max=1000"],
         "cannot move up the guideway",
     );
-    fails_with(&["simulate", "--set", "dt=0"], "dt = 0: a finite number > 0");
+    fails_with(
+        &["simulate", "--set", "dt=0"],
+        "dt = 0: a finite number > 0",
+    );
     fails_with(&["simulate", "--set", "dt=1e-12"], "use a larger dt");
     fails_with(&["simulate", "--set", "L"], "expected NAME=VALUE");
     fails_with(

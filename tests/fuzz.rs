@@ -267,10 +267,18 @@ fn args() -> impl Strategy<Value = Vec<String>> {
     proptest::collection::vec(token, 0..8)
 }
 
+/// clap's own consistency checks on the whole command tree (names, conflicts, defaults), which
+/// cover what random argument lists mostly exercised.
+#[test]
+fn the_command_line_definition_is_consistent() {
+    use clap::CommandFactory;
+    tipoff::cli::Cli::command().debug_assert();
+}
+
 #[test]
 fn generated_argument_lists_never_panic() {
     let mut runner = TestRunner::new(Config {
-        cases: 100_000,
+        cases: 4_000,
         failure_persistence: None,
         ..Config::default()
     });

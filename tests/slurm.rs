@@ -1,6 +1,7 @@
 //! A sweep on a real Slurm cluster: a 4-task job array through the generated script, the merge
-//! job after it, and a task killed with scancel and resubmitted. `.ci/run` starts a single-node
-//! cluster (`.ci/slurm-up`) and this test must run there; elsewhere it runs only when asked.
+//! job after it, and a task killed with scancel and resubmitted. It needs a cluster, so it is
+//! ignored by a plain `cargo test` (which says so); `.ci/run` starts a single-node cluster
+//! (`.ci/slurm-up`) and then runs it explicitly with `--ignored`.
 
 use assert_cmd::cargo::cargo_bin;
 use std::path::Path;
@@ -46,15 +47,8 @@ fn queued(job: &str) -> bool {
 }
 
 #[test]
+#[ignore = "needs a Slurm cluster: see .ci/run (bash .ci/slurm-up, then cargo test --release --test slurm -- --ignored)"]
 fn array_sweep_merges_to_the_local_bytes_and_a_cancelled_task_resumes() {
-    let enabled = std::env::var("CI").as_deref() == Ok("true")
-        || std::env::var_os("TIPOFF_SLURM_TEST").is_some();
-    if !enabled {
-        eprintln!(
-            "skipping the Slurm test: start a cluster with `bash .ci/slurm-up` and set TIPOFF_SLURM_TEST=1 (CI runs it)"
-        );
-        return;
-    }
     let up = Command::new("sinfo").args(["-h", "-o", "%T"]).output();
     assert!(
         up.as_ref()

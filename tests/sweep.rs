@@ -629,3 +629,44 @@ fn a_failed_merge_leaves_every_shard_as_it_was() {
     std::fs::write(&shard1, &good).unwrap();
     assert!(merge().status.success());
 }
+
+#[test]
+fn a_base_invalid_for_every_point_is_refused_before_anything_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "bad.json",
+        r#"{"name": "bad", "base": {"EI": -1}, "axes": {"d": {"values": [3, 3.5]}}}"#,
+    );
+    let out = tmp.path().join("out");
+    let res = sweep(&spec, &out, &[]);
+    assert_eq!(res.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(
+        err.contains("bad.json: $.base.EI: EI = -1: expected a finite number > 0"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing was created");
+}
+
+#[test]
+fn a_sweep_with_no_valid_point_fails_and_plan_says_why() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = r#"{"name": "none", "axes": {"L": {"values": [3, 3.5]}}}"#;
+    let spec = write_spec(tmp.path(), "none.json", text);
+    let res = sweep(&spec, &tmp.path().join("out"), &[]);
+    assert_eq!(res.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&res.stderr).contains("no point of the grid is valid"));
+    let plan = tipoff()
+        .args(["plan", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan.stdout);
+    assert!(text.contains("2 of 2 points are invalid"), "{text}");
+    assert!(
+        text.contains("the front shoe would start off the guideway"),
+        "{text}"
+    );
+    assert!(text.contains("base in force: EI=12000000"), "{text}");
+    assert!(text.contains("assuming an idle machine"), "{text}");
+}

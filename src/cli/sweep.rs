@@ -117,7 +117,17 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         }
         print_charts();
     }
-    Ok(if outcome.tally.failed > 0 { 1 } else { 0 })
+    let t = &outcome.tally;
+    if t.ok == 0 && t.invalid > 0 {
+        eprintln!(
+            "error: no point of the grid is valid ({} invalid); see the reasons in {}, or `tipoff plan {}`",
+            t.invalid,
+            outcome.results.display(),
+            args.spec.display()
+        );
+        return Ok(1);
+    }
+    Ok(if t.failed > 0 { 1 } else { 0 })
 }
 
 pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
@@ -146,21 +156,36 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
         plan.points,
         if plan.points == 1 { "" } else { "s" }
     );
-    // Time a few sample points (first, middle, last) of this grid on this machine.
-    let mut samples = vec![0, plan.points / 2, plan.points - 1];
-    samples.dedup();
-    let start = std::time::Instant::now();
-    for &i in &samples {
-        plan.evaluate(i, &Engine);
+    let base: Vec<String> = crate::model::PARAMS
+        .iter()
+        .filter(|d| !plan.factors().any(|f| f == d.name) && !plan.derived().contains(&d.name))
+        .map(|d| format!("{}={}", d.name, (d.get)(&plan.base)))
+        .collect();
+    println!("base in force: {}", base.join(" "));
+    // Every point validated without simulating: how many are invalid, and why.
+    let invalid = plan.invalid_points();
+    if invalid.count > 0 {
+        println!(
+            "{} of {} points are invalid and will be recorded as such, not run:",
+            invalid.count, plan.points
+        );
+        for (reason, (n, first)) in &invalid.reasons {
+            println!("  {n} like point {first}: {reason}");
+        }
     }
-    let per_point = start.elapsed().as_secs_f64() / samples.len() as f64;
-    let estimate = per_point * plan.points as f64 / threads as f64;
+    // Time points spread over the grid until enough have run for a stable figure.
+    let per_point = crate::sweep::estimate::time_points(&plan, &Engine);
+    let estimate = per_point.median * plan.points as f64 / threads as f64;
     println!(
-        "estimated run time: {} on {threads} threads ({:.3} ms per point, timed on {} sample points)",
+        "estimated run time: {} on {threads} threads, assuming an idle machine ({:.3} ms per point, \
+         {:.3}-{:.3} ms over {} points timed)",
         human_time(estimate),
-        per_point * 1e3,
-        samples.len()
+        per_point.median * 1e3,
+        per_point.min * 1e3,
+        per_point.max * 1e3,
+        per_point.timed
     );
+    let per_point = per_point.median;
     if let Some(target) = &args.target_time {
         let secs = crate::sweep::slurm::parse_duration(target)
             .map_err(|e| anyhow::anyhow!("--target-time {e}"))?;

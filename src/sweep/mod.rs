@@ -4,6 +4,7 @@
 //! [`crate::evaluate::Evaluator`]; [`results`] alone knows the layout of a results directory.
 
 pub mod compare;
+pub mod estimate;
 pub mod exec;
 pub mod merge;
 pub mod plan;

@@ -167,6 +167,18 @@ impl Plan {
         for (name, value) in &spec.base.0 {
             base.set(name, *value)
                 .map_err(|e| err(format!("$.base.{name}"), e.to_string()))?;
+            // A base value out of its parameter's range makes every point invalid: refuse it now.
+            if let Some(def) = param(name)
+                && !def.admits(*value)
+            {
+                return Err(err(
+                    format!("$.base.{name}"),
+                    format!(
+                        "{name} = {value}: expected {}; every point would be invalid",
+                        def.range_text()
+                    ),
+                ));
+            }
         }
         let mut axes = Vec::new();
         for (name, a) in &spec.axes.0 {
