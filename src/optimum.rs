@@ -25,16 +25,50 @@ pub enum OptimumError {
         message: String,
     },
     /// An unknown metric.
-    #[error("no metric `{metric}` in the results; valid: {valid}")]
+    #[error("no metric `{metric}` in the results{hint}; valid: {valid}")]
     Metric {
         /// The name given.
         metric: String,
+        /// ", did you mean `X`?" or empty.
+        hint: String,
         /// The valid names.
         valid: String,
     },
     /// Nothing satisfies the constraints.
     #[error("no ok point satisfies the constraints")]
     Empty,
+}
+
+/// ", did you mean `X`?" for a name close to one of `names`, else empty.
+fn hint(name: &str, names: &[String]) -> String {
+    // One- and two-letter names are near every other short name: no guess is better than a wrong one.
+    if name.chars().count() < 3 {
+        return String::new();
+    }
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    crate::model::suggest(name, &refs)
+        .map(|s| format!(", did you mean `{s}`?"))
+        .unwrap_or_default()
+}
+
+/// Whether the best design has the least or the greatest value of the metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Goal {
+    /// Lowest first (rates, displacements).
+    #[default]
+    Minimize,
+    /// Highest first (contact-force margins).
+    Maximize,
+}
+
+impl Goal {
+    /// The value a minimisation sees: v, or −v when maximising (its own inverse).
+    pub fn key(self, v: f64) -> f64 {
+        match self {
+            Goal::Minimize => v,
+            Goal::Maximize => -v,
+        }
+    }
 }
 
 /// Comparison operators of a constraint.
@@ -70,6 +104,13 @@ impl Constraint {
             text: text.to_string(),
             message,
         };
+        for (wrong, right) in [("=>", ">="), ("=<", "<=")] {
+            if text.contains(wrong) {
+                return Err(bad(format!(
+                    "`{wrong}` is not an operator; did you mean `{right}`?"
+                )));
+            }
+        }
         let ops = [
             ("<=", Op::Le),
             (">=", Op::Ge),
@@ -89,7 +130,8 @@ impl Constraint {
         let rhs = text[at + sym.len()..].trim();
         if !names.iter().any(|n| n == name) {
             return Err(bad(format!(
-                "unknown name `{name}`; valid: {}",
+                "unknown name `{name}`{}; valid: {}",
+                hint(name, names),
                 names.join(", ")
             )));
         }
@@ -242,6 +284,12 @@ pub fn constraint_names(table: &ResultsTable) -> Vec<String> {
         .collect()
 }
 
+/// The value of a parameter or column at grid point `index`, if the table holds that row.
+pub fn value_at(table: &ResultsTable, index: u64, name: &str) -> Option<f64> {
+    let k = table.rows.binary_search_by_key(&index, |r| r.index).ok()?;
+    lookup(table, &table.rows[k], name)
+}
+
 /// The value of a parameter or column at a row.
 fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
     if let Some(k) = table.plan.grid.axes.iter().position(|a| a.name == name) {
@@ -278,12 +326,14 @@ fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> De
 pub fn rank(
     table: &ResultsTable,
     metric: &str,
+    goal: Goal,
     constraints: &[Constraint],
     top: usize,
 ) -> Result<Optimum, OptimumError> {
     if !table.columns.iter().any(|c| c == metric) {
         return Err(OptimumError::Metric {
             metric: metric.into(),
+            hint: hint(metric, &table.columns),
             valid: table.columns.join(", "),
         });
     }
@@ -299,7 +349,11 @@ pub fn rank(
         .filter_map(|r| Some((r, r.values.get(metric).copied().filter(|v| v.is_finite())?)))
         .collect();
     // Ties go to the lower grid index, so the ranking is deterministic.
-    ok.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.index.cmp(&b.0.index)));
+    ok.sort_by(|a, b| {
+        goal.key(a.1)
+            .total_cmp(&goal.key(b.1))
+            .then(a.0.index.cmp(&b.0.index))
+    });
     let (best_row, best_value) = *ok.first().ok_or(OptimumError::Empty)?;
     let mut best_d_per_l = Vec::new();
     if let (Some(kl), Some(kd)) = (
@@ -312,7 +366,7 @@ pub fn rank(
             per_l
                 .entry(l.to_bits())
                 .and_modify(|e| {
-                    if v < e.2 {
+                    if goal.key(v) < goal.key(e.2) {
                         *e = (l, d, v)
                     }
                 })
@@ -350,27 +404,31 @@ pub struct PlanObjective<'a, E> {
     plan: &'a Plan,
     eval: &'a E,
     metric: &'static MetricDef,
+    goal: Goal,
     constraints: Vec<Constraint>,
 }
 
 impl<'a, E: Evaluator> PlanObjective<'a, E> {
-    /// An objective for `metric` of `plan`'s designs under `constraints`.
+    /// An objective for `metric` of `plan`'s designs under `constraints`, towards `goal`: its
+    /// values are [`Goal::key`]s, so a refinement always minimises.
     pub fn new(
         plan: &'a Plan,
         eval: &'a E,
         metric: &str,
+        goal: Goal,
         constraints: &[Constraint],
     ) -> Result<Self, OptimumError> {
+        let names: Vec<String> = crate::response::metric_names().map(String::from).collect();
         let metric = crate::response::metric(metric).ok_or_else(|| OptimumError::Metric {
             metric: metric.into(),
-            valid: crate::response::metric_names()
-                .collect::<Vec<_>>()
-                .join(", "),
+            hint: hint(metric, &names),
+            valid: names.join(", "),
         })?;
         Ok(PlanObjective {
             plan,
             eval,
             metric,
+            goal,
             constraints: constraints.to_vec(),
         })
     }
@@ -391,7 +449,10 @@ impl<E: Evaluator> Objective for PlanObjective<'_, E> {
             .constraints
             .iter()
             .all(|c| value_of(&c.name).is_some_and(|x| c.holds(x)));
-        holds.then(|| evaluation.value(self.metric.name)).flatten()
+        holds
+            .then(|| evaluation.value(self.metric.name))
+            .flatten()
+            .map(|v| self.goal.key(v))
     }
 }
 
@@ -402,10 +463,11 @@ pub fn refine(
     plan: &Plan,
     starts: &[Design],
     objective: &impl Objective,
+    goal: Goal,
     evaluations_per_axis: usize,
 ) -> Option<Design> {
     let best = starts.first()?;
-    let mut winner = (best.clone(), best.value);
+    let mut winner = (best.clone(), goal.key(best.value));
     for start in starts {
         let mut x: Vec<f64> = plan
             .grid
@@ -413,7 +475,7 @@ pub fn refine(
             .iter()
             .map(|a| start.params[&a.name])
             .collect();
-        let mut fx = start.value;
+        let mut fx = goal.key(start.value);
         for _round in 0..2 {
             for (k, axis) in plan.grid.axes.iter().enumerate() {
                 let whole = param(&axis.name).is_some_and(|d| d.kind == Kind::Integer);
@@ -459,7 +521,7 @@ pub fn refine(
                     on_edge: edges(plan, &params),
                     params,
                     metric: best.metric.clone(),
-                    value: fx,
+                    value: goal.key(fx),
                     index: None,
                 },
                 fx,
@@ -515,6 +577,12 @@ mod tests {
             Constraint::parse("max_pitch_rate<0.3", &names).unwrap().op,
             Op::Lt
         );
+        let msg = Constraint::parse("d=>3", &names).unwrap_err().to_string();
+        assert!(msg.contains("did you mean `>=`?"), "{msg}");
+        let msg = Constraint::parse("max_pitch_rat<1", &names)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("did you mean `max_pitch_rate`?"), "{msg}");
         for bad in ["L", "L<=", "L<=x", "Q<3", "L!=3", "<3", "L<=inf"] {
             assert!(Constraint::parse(bad, &names).is_err(), "{bad}");
         }
@@ -556,7 +624,8 @@ mod tests {
             100,
         )
         .unwrap();
-        let objective = PlanObjective::new(&plan, &Bowl, "elastic_rigid_ratio", &[]).unwrap();
+        let objective =
+            PlanObjective::new(&plan, &Bowl, "elastic_rigid_ratio", Goal::Minimize, &[]).unwrap();
         let v = objective.value(&[7.0, 3.0]).unwrap();
         assert!((v - 0.55).abs() < 1e-12, "{v}");
         let start = Design {
@@ -566,11 +635,44 @@ mod tests {
             index: Some(4),
             on_edge: Vec::new(),
         };
-        let refined = refine(&plan, &[start], &objective, 40).unwrap();
+        let refined = refine(
+            &plan,
+            std::slice::from_ref(&start),
+            &objective,
+            Goal::Minimize,
+            40,
+        )
+        .unwrap();
         assert!((refined.params["L"] - 7.3).abs() < 1e-4, "{refined:?}");
         assert!((refined.params["d"] - 3.1).abs() < 1e-4, "{refined:?}");
         assert!((refined.value - 0.5).abs() < 1e-8);
-        assert!(PlanObjective::new(&plan, &Bowl, "max_rate", &[]).is_err());
+        let e = PlanObjective::new(&plan, &Bowl, "max_pitch_rat", Goal::Minimize, &[]);
+        assert!(
+            e.err()
+                .unwrap()
+                .to_string()
+                .contains("did you mean `max_pitch_rate`?")
+        );
+        // Maximising the negated bowl finds the same point, with the metric's own sign.
+        struct Cap;
+        impl Evaluator for Cap {
+            fn evaluate(&self, p: &Params, o: Options) -> Result<Summary, SimError> {
+                let mut s = Bowl.evaluate(p, o)?;
+                s.max_pitch_rate = -s.max_pitch_rate;
+                Ok(s)
+            }
+        }
+        let up = PlanObjective::new(&plan, &Cap, "max_pitch_rate", Goal::Maximize, &[]).unwrap();
+        let start = Design {
+            value: -1.09,
+            metric: "max_pitch_rate".into(),
+            ..start
+        };
+        let top = refine(&plan, &[start], &up, Goal::Maximize, 40).unwrap();
+        assert!(
+            (top.params["L"] - 7.3).abs() < 1e-4 && (top.value + 1.0).abs() < 1e-8,
+            "{top:?}"
+        );
         assert!(refined.on_edge.is_empty());
         // A bowl centred past the grid's end: the refinement stops on the edge and says so.
         let edge = edges(

@@ -104,10 +104,31 @@ fn every_sweep_shape_gets_its_charts() {
             .unwrap()
             .contains("d=3")
     );
-    // `plot` redraws from the results, for any metric column.
-    std::fs::remove_file(two.join("max_pitch_rate-contour.png")).unwrap();
-    tipoff()
+    // `plot` redraws from the results, for any metric column, but never over a chart the sweep
+    // drew unless told to (--force), and anywhere with --out.
+    let svg = two.join("max_pitch_rate-contour.svg");
+    std::fs::write(&svg, "kept").unwrap();
+    let refused = tipoff()
         .args(["plot", two.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("give --force to redraw them"));
+    assert_eq!(std::fs::read(&svg).unwrap(), b"kept");
+    let elsewhere = tmp.path().join("elsewhere");
+    tipoff()
+        .args([
+            "plot",
+            two.to_str().unwrap(),
+            "--out",
+            elsewhere.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    check_chart(&elsewhere.join("max_pitch_rate-contour"));
+    assert_eq!(std::fs::read(&svg).unwrap(), b"kept");
+    tipoff()
+        .args(["plot", two.to_str().unwrap(), "--force"])
         .assert()
         .success();
     check_chart(&two.join("max_pitch_rate-contour"));

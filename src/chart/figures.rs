@@ -62,6 +62,15 @@ fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
 
 /// Draws every chart for the table into its directory; returns the files written.
 pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, ChartError> {
+    draw_sweep_into(table, metric, &table.dir)
+}
+
+/// Draws every chart for the table into `out`; returns the files written.
+pub fn draw_sweep_into(
+    table: &ResultsTable,
+    metric: &str,
+    out: &std::path::Path,
+) -> Result<Vec<PathBuf>, ChartError> {
     check_metric(table, metric)?;
     let cells = cells_by_index(table, metric);
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
@@ -133,10 +142,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                 series,
                 mark_minimum: true,
             };
-            files.extend(save(
-                &fig,
-                &table.dir.join(format!("{metric}-vs-{}", a.name)),
-            )?);
+            files.extend(save(&fig, &out.join(format!("{metric}-vs-{}", a.name)))?);
         }
         2 => {
             let (ax, ay) = (&axes[0], &axes[1]);
@@ -160,7 +166,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                     columns: 1,
                     mark_minimum: true,
                 };
-                files.extend(save(&fig, &table.dir.join(format!("{metric}-contour")))?);
+                files.extend(save(&fig, &out.join(format!("{metric}-contour")))?);
             }
             // One line per value of the axis with few values (the shorter, if both are).
             let few = [0usize, 1]
@@ -188,7 +194,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                     series,
                     mark_minimum: false,
                 };
-                files.extend(save(&fig, &table.dir.join(format!("{metric}-lines")))?);
+                files.extend(save(&fig, &out.join(format!("{metric}-lines")))?);
             }
         }
         _ => {
@@ -238,7 +244,7 @@ pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, Ch
                 columns,
                 mark_minimum: true,
             };
-            files.extend(save(&fig, &table.dir.join(format!("{metric}-panels")))?);
+            files.extend(save(&fig, &out.join(format!("{metric}-panels")))?);
         }
     }
     Ok(files)

@@ -1,7 +1,9 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::{LineFigure, Series, save};
-use crate::optimum::{Constraint, PlanObjective, constraint_names, edge_warning, rank, refine};
+use crate::optimum::{
+    Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
+};
 use crate::sweep::table::{ResultsTable, short};
 use std::path::PathBuf;
 
@@ -9,9 +11,12 @@ use std::path::PathBuf;
 pub struct OptimumArgs {
     /// A sweep results directory.
     pub(super) dir: PathBuf,
-    /// The metric to minimize.
+    /// The metric to minimize (or maximize).
     #[arg(long, default_value = "max_pitch_rate", value_name = "M")]
     pub(super) metric: String,
+    /// Rank the greatest value first (e.g. a contact-force margin) instead of the least.
+    #[arg(long)]
+    pub(super) maximize: bool,
     /// A constraint NAME OP NUMBER on a parameter or metric, e.g. L<=10 (repeatable).
     #[arg(long = "where", value_name = "EXPR")]
     pub(super) constraints: Vec<String>,
@@ -34,12 +39,17 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         .iter()
         .map(|c| Constraint::parse(c, &names))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut opt = rank(&table, &args.metric, &constraints, args.top.max(1))?;
+    let goal = if args.maximize {
+        Goal::Maximize
+    } else {
+        Goal::Minimize
+    };
+    let mut opt = rank(&table, &args.metric, goal, &constraints, args.top.max(1))?;
     if args.refine {
         let engine = crate::evaluate::Engine;
-        let objective = PlanObjective::new(&table.plan, &engine, &args.metric, &constraints)?;
+        let objective = PlanObjective::new(&table.plan, &engine, &args.metric, goal, &constraints)?;
         let starts: Vec<_> = opt.top.iter().take(3).cloned().collect();
-        opt.refined = refine(&table.plan, &starts, &objective, 14);
+        opt.refined = refine(&table.plan, &starts, &objective, goal, 14);
     }
     let mut json = serde_json::to_value(&opt)?;
     if let Some(top) = json.get_mut("top").and_then(|t| t.as_array_mut()) {
@@ -54,6 +64,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             "query".into(),
             serde_json::json!({
                 "metric": args.metric,
+                "goal": if args.maximize { "maximize" } else { "minimize" },
                 "constraints": args.constraints,
                 "refine": args.refine,
                 "command": command(&args),
@@ -107,7 +118,8 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         .map(|a| a.name.as_str())
         .collect();
     println!(
-        "lowest {} among ok points{}:",
+        "{} {} among ok points{}:",
+        if args.maximize { "highest" } else { "lowest" },
         args.metric,
         if constraints.is_empty() {
             String::new()
@@ -115,28 +127,39 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             format!(" with {}", args.constraints.join(", "))
         }
     );
+    // The design (swept and derived parameters), then what the constraints name, then the metric.
+    let design: Vec<&str> = axes
+        .iter()
+        .copied()
+        .chain(table.plan.derived().iter().copied())
+        .collect();
+    let mut constrained: Vec<&str> = Vec::new();
+    for c in &constraints {
+        let name = c.name.as_str();
+        if !design.contains(&name) && name != args.metric && !constrained.contains(&name) {
+            constrained.push(name);
+        }
+    }
     println!(
         "  {:>4}  {:>8}  {}  {:>10}",
         "rank",
         "index",
-        axes.iter()
-            .chain(table.plan.derived())
+        design
+            .iter()
+            .chain(&constrained)
             .map(|a| format!("{a:>9}"))
             .collect::<String>(),
         args.metric
     );
     for (k, d) in opt.top.iter().enumerate() {
-        let cols: String = axes
+        let index = d.index.unwrap_or(0);
+        let cols: String = design
             .iter()
-            .chain(table.plan.derived())
-            .map(|a| format!("{:>9}", d.params.get(*a).map_or("-".into(), |v| short(*v))))
+            .map(|a| d.params.get(*a).copied())
+            .chain(constrained.iter().map(|c| value_at(&table, index, c)))
+            .map(|v| format!("{:>9}", v.map_or("-".into(), short)))
             .collect();
-        println!(
-            "  {:>4}  {:>8}  {cols}  {:>10.6}",
-            k + 1,
-            d.index.unwrap_or(0),
-            d.value
-        );
+        println!("  {:>4}  {:>8}  {cols}  {:>10.6}", k + 1, index, d.value);
     }
     let warning = edge_warning(&opt.best.on_edge);
     if !warning.is_empty() {
@@ -179,11 +202,18 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
 /// default metric, no constraints, no refinement), else one that names the question, e.g.
 /// `optimum-max_pitch_rate-where-L-le-10-refined`.
 pub fn query_name(args: &OptimumArgs) -> String {
-    if args.metric == crate::response::OBJECTIVE.name && args.constraints.is_empty() && !args.refine
+    if args.metric == crate::response::OBJECTIVE.name
+        && args.constraints.is_empty()
+        && !args.refine
+        && !args.maximize
     {
         return "optimum".into();
     }
-    let mut name = format!("optimum-{}", args.metric);
+    let mut name = format!(
+        "optimum-{}{}",
+        if args.maximize { "max-" } else { "" },
+        args.metric
+    );
     for c in &args.constraints {
         let c = c
             .replace("<=", "-le-")
@@ -215,6 +245,9 @@ pub fn query_name(args: &OptimumArgs) -> String {
 /// reads the same wherever the directory is).
 fn command(args: &OptimumArgs) -> String {
     let mut c = format!("tipoff optimum DIR --metric {}", args.metric);
+    if args.maximize {
+        c += " --maximize";
+    }
     for w in &args.constraints {
         c += &format!(" --where '{w}'");
     }

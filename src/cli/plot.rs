@@ -1,6 +1,7 @@
-//! `tipoff plot`: redraw a sweep's charts from its results, without simulating.
+//! `tipoff plot`: redraw a sweep's charts from its results, without simulating. It never
+//! rewrites a chart that is already there unless asked (`--force`), and `--out` draws elsewhere.
 
-use crate::chart::figures::draw_sweep;
+use crate::chart::figures::draw_sweep_into;
 use crate::sweep::table::ResultsTable;
 use std::path::PathBuf;
 
@@ -11,12 +12,63 @@ pub struct PlotArgs {
     /// The metric to chart.
     #[arg(long, default_value = "max_pitch_rate", value_name = "M")]
     metric: String,
+    /// Draw the charts into this directory instead of DIR.
+    #[arg(long, value_name = "OUT")]
+    out: Option<PathBuf>,
+    /// Redraw over charts already in DIR (by default they are kept and the command refuses).
+    #[arg(long)]
+    force: bool,
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
     let table = ResultsTable::read(&args.dir)?;
-    for f in draw_sweep(&table, &args.metric)? {
-        println!("{}", f.display());
+    if let Some(out) = &args.out {
+        std::fs::create_dir_all(out)?;
+        for f in draw_sweep_into(&table, &args.metric, out)? {
+            println!("{}", f.display());
+        }
+        return Ok(0);
     }
-    Ok(0)
+    // Draw aside, then move into DIR only what would not replace an existing chart (or all of
+    // it with --force): a refusal leaves DIR exactly as it was.
+    let aside = tempfile_dir(&args.dir)?;
+    let drawn = draw_sweep_into(&table, &args.metric, &aside);
+    let result = drawn.map_err(anyhow::Error::from).and_then(|files| {
+        let targets: Vec<(PathBuf, PathBuf)> = files
+            .iter()
+            .map(|f| {
+                (
+                    f.clone(),
+                    args.dir.join(f.file_name().expect("a file name")),
+                )
+            })
+            .collect();
+        let existing: Vec<String> = targets
+            .iter()
+            .filter(|(_, t)| t.exists())
+            .map(|(_, t)| t.display().to_string())
+            .collect();
+        if !args.force && !existing.is_empty() {
+            anyhow::bail!(
+                "{} already exist{} and would be redrawn; they are kept: give --force to redraw \
+                 them, or --out DIR to draw elsewhere",
+                existing.join(", "),
+                if existing.len() == 1 { "s" } else { "" }
+            );
+        }
+        for (from, to) in &targets {
+            std::fs::rename(from, to)?;
+            println!("{}", to.display());
+        }
+        Ok(())
+    });
+    let _ = std::fs::remove_dir_all(&aside);
+    result.map(|()| 0)
+}
+
+/// A fresh hidden directory inside `dir` for drawing aside (same filesystem, so renames work).
+fn tempfile_dir(dir: &std::path::Path) -> anyhow::Result<PathBuf> {
+    let path = dir.join(format!(".plot-{}", std::process::id()));
+    std::fs::create_dir_all(&path)?;
+    Ok(path)
 }

@@ -50,6 +50,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             optimum::run(optimum::OptimumArgs {
                 dir: args.results.join(name),
                 metric: crate::response::OBJECTIVE.name.into(),
+                maximize: false,
                 constraints: Vec::new(),
                 top: 5,
                 refine,
