@@ -513,3 +513,33 @@ fn a_stiffening_fe_guideway_tends_to_the_rigid_pivot() {
         last = err;
     }
 }
+
+#[test]
+#[ignore = "a measurement, printed: cargo test --release --test fe_reference forces -- --ignored --nocapture"]
+fn forces_against_the_fe_model() {
+    for p in [
+        Params::default(),
+        Params {
+            l: 10.0,
+            d: 3.0,
+            xi: 0.05,
+            theta_e: 0.3,
+            ..Params::default()
+        },
+    ] {
+        let fe = run(&p, 24);
+        for n in [10, 20, 40] {
+            let s = tipoff::simulate(&Params { n, ..p }, Options::default()).unwrap();
+            eprintln!(
+                "L={} N={n}: rear {:.1} vs FE {:.1} ({:+.2} %), front {:.1} vs FE {:.1} ({:+.2} %)",
+                p.l,
+                s.min_rear_force,
+                fe.min_rear_force,
+                100.0 * (s.min_rear_force / fe.min_rear_force - 1.0),
+                s.min_front_force,
+                fe.min_front_force,
+                100.0 * (s.min_front_force / fe.min_front_force - 1.0)
+            );
+        }
+    }
+}

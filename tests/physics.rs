@@ -377,3 +377,49 @@ fn zero_misalignment_changes_no_bit() {
         }
     }
 }
+
+/// A sinusoidal rail on the rigid guideway: in the two-shoe phase the vehicle follows the running
+/// surface exactly, θ̄ = (r(ζ + d) − r(ζ))/d and θ̄̇ = ζ̇ (r′(ζ + d) − r′(ζ))/d, in both
+/// conventions; and a zero amplitude changes no bit.
+#[test]
+fn a_sinusoidal_rail_on_the_rigid_guideway_has_its_closed_form() {
+    for conventions in [Conventions::Paper, Conventions::Consistent] {
+        let p = Params {
+            rail_amplitude: 0.002,
+            rail_wavelength: 2.3,
+            rail_phase: 0.4,
+            ..Params::default()
+        };
+        let o = Options {
+            conventions,
+            ..rigid()
+        };
+        let (_, h) = simulate_with_history(&p, o).unwrap();
+        let k = 2.0 * std::f64::consts::PI / p.rail_wavelength;
+        let r = |x: f64| p.rail_amplitude * (k * x + p.rail_phase).sin();
+        let r1 = |x: f64| p.rail_amplitude * k * (k * x + p.rail_phase).cos();
+        let mut checked = 0;
+        for s in h.samples.iter().filter(|s| s.phase == Phase::TwoShoe) {
+            let pitch = (r(s.zeta + p.d) - r(s.zeta)) / p.d;
+            let rate = s.zeta_rate * (r1(s.zeta + p.d) - r1(s.zeta)) / p.d;
+            assert!((s.pitch - pitch).abs() < 1e-15, "{conventions:?} t={}", s.t);
+            assert!(
+                (s.pitch_rate - rate).abs() < 1e-13,
+                "{conventions:?} t={}",
+                s.t
+            );
+            checked += 1;
+        }
+        assert!(checked > 5000);
+        let flat = Params {
+            rail_wavelength: 2.3,
+            rail_phase: 0.4,
+            ..Params::default()
+        };
+        let plain = simulate_with_history(&Params::default(), o).unwrap().1;
+        assert_eq!(
+            simulate_with_history(&flat, o).unwrap().1.samples,
+            plain.samples
+        );
+    }
+}

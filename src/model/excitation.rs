@@ -38,7 +38,18 @@ impl Launch {
     /// then every [`Excitation`] is zero and the loads are the per-phase constants.
     #[inline(always)]
     pub fn steady(&self) -> bool {
-        self.params.thrust_angle == 0.0 && self.params.thrust_arm == 0.0
+        let p = &self.params;
+        p.thrust_angle == 0.0 && p.thrust_arm == 0.0 && p.rail_amplitude == 0.0
+    }
+
+    /// The running surface at x: r, r′, r″ (a sinusoid of `rail_amplitude`).
+    #[inline]
+    pub fn rail(&self, x: f64) -> (f64, f64, f64) {
+        let p = &self.params;
+        let k = 2.0 * std::f64::consts::PI / p.rail_wavelength;
+        let (s, c) = (k * x + p.rail_phase).sin_cos();
+        let a = p.rail_amplitude;
+        (a * s, a * k * c, -a * k * k * s)
     }
 
     /// The thrust P(t), N: the paper's ramp to P_max over t_b (0 at constant speed).
@@ -59,10 +70,24 @@ impl Launch {
         }
         let p = &self.params;
         let thrust = self.thrust(t);
+        let st = self.kinematics.at(t);
+        // The shoes ride the running surface: its exact total derivatives along them.
+        let under = |x: f64| {
+            let (r, r1, r2) = self.rail(x);
+            RailOffset {
+                r,
+                rd: st.zd * r1,
+                rdd: st.zdd * r1 + st.zd * st.zd * r2,
+            }
+        };
         Excitation {
             force: thrust * self.derived.thrust_sin,
             moment: thrust * p.thrust_arm,
-            rail: [RailOffset::default(); 2],
+            rail: if p.rail_amplitude == 0.0 {
+                [RailOffset::default(); 2]
+            } else {
+                [under(st.z), under(st.z + p.d)]
+            },
         }
     }
 

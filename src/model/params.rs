@@ -56,6 +56,13 @@ pub struct Params {
     /// Thrust misalignment: perpendicular distance of the thrust line from the CG, m, positive
     /// when the thrust's moment about the CG is nose-down (default 0).
     pub thrust_arm: f64,
+    /// Rail irregularity: amplitude of a sinusoidal running surface r(x) = A sin(2πx/λ + φ), m,
+    /// positive towards the rail (default 0, a straight rail).
+    pub rail_amplitude: f64,
+    /// Rail irregularity: its wavelength λ, m (> 0; default 1).
+    pub rail_wavelength: f64,
+    /// Rail irregularity: its phase φ at x = 0, rad (default 0).
+    pub rail_phase: f64,
 }
 
 impl Default for Params {
@@ -78,6 +85,9 @@ impl Default for Params {
             n: 10,
             thrust_angle: 0.0,
             thrust_arm: 0.0,
+            rail_amplitude: 0.0,
+            rail_wavelength: 1.0,
+            rail_phase: 0.0,
         }
     }
 }
@@ -364,6 +374,45 @@ pub const PARAMS: &[ParamDef] = &[
         note: "",
         get: |p| p.thrust_arm,
         set: |p, v| p.thrust_arm = v,
+    },
+    ParamDef {
+        name: "rail_amplitude",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Rail irregularity amplitude",
+        description: "amplitude A of a sinusoidal running surface r(x) = A sin(2 pi x / rail_wavelength + rail_phase), positive towards the rail",
+        min: FREE,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.rail_amplitude,
+        set: |p, v| p.rail_amplitude = v,
+    },
+    ParamDef {
+        name: "rail_wavelength",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Rail irregularity wavelength",
+        description: "wavelength of the sinusoidal running surface",
+        min: POS,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.rail_wavelength,
+        set: |p, v| p.rail_wavelength = v,
+    },
+    ParamDef {
+        name: "rail_phase",
+        unit: "rad",
+        kind: Kind::Real,
+        title: "Rail irregularity phase",
+        description: "phase of the sinusoidal running surface at x = 0",
+        min: FREE,
+        max: FREE,
+        relation: "",
+        note: "",
+        get: |p| p.rail_phase,
+        set: |p, v| p.rail_phase = v,
     },
 ];
 

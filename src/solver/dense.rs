@@ -147,19 +147,24 @@ fn rel_err(fast: &[f64], dense: &DVector<f64>) -> f64 {
 fn structured_step_matches_dense_lu() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
         // The last two carry a misaligned thrust: the excitation reaches the fast path's loads.
-        for (ei, n, delta, e) in [
-            (1.2e7, 10, 0.0, 0.0),
-            (1.2e7, 25, 0.0, 0.0),
-            (1.2e15, 10, 0.0, 0.0),
-            (1.2e7, 1, 0.0, 0.0),
-            (1.2e7, 10, 0.02, 0.0),
-            (1.2e7, 25, -0.01, 0.03),
+        // The last three carry a misaligned thrust and a rail irregularity: the excitation
+        // reaches the fast path's loads.
+        for (ei, n, delta, e, rail) in [
+            (1.2e7, 10, 0.0, 0.0, 0.0),
+            (1.2e7, 25, 0.0, 0.0, 0.0),
+            (1.2e15, 10, 0.0, 0.0, 0.0),
+            (1.2e7, 1, 0.0, 0.0, 0.0),
+            (1.2e7, 10, 0.02, 0.0, 0.0),
+            (1.2e7, 25, -0.01, 0.03, 0.0),
+            (1.2e7, 10, 0.01, 0.02, 0.003),
         ] {
             let p = Params {
                 ei,
                 n,
                 thrust_angle: delta,
                 thrust_arm: e,
+                rail_amplitude: rail,
+                rail_wavelength: 1.7,
                 ..Params::default()
             };
             let launch = Launch::new(
