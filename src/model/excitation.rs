@@ -63,7 +63,6 @@ impl Launch {
     }
 
     /// The excitation at time t.
-    #[inline(always)]
     pub fn excitation(&self, t: f64) -> Excitation {
         if self.steady() {
             return Excitation::default();
