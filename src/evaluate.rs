@@ -154,3 +154,18 @@ impl Setup {
         }
     }
 }
+
+/// A real summary of a tiny run (one mode, a coarse step) for mocks to dress up: fast tests of
+/// what is built around the engine, not of the engine.
+#[cfg(test)]
+pub(crate) fn tiny_summary() -> Summary {
+    simulate(
+        &Params {
+            n: 1,
+            dt: 1e-3,
+            ..Params::default()
+        },
+        Options::default(),
+    )
+    .expect("a one-mode Table 1 run")
+}

@@ -603,14 +603,7 @@ mod tests {
         struct Bowl;
         impl Evaluator for Bowl {
             fn evaluate(&self, p: &Params, o: Options) -> Result<Summary, SimError> {
-                let mut s = crate::simulate(
-                    &Params {
-                        n: 1,
-                        dt: 1e-3,
-                        ..Params::default()
-                    },
-                    Options::default(),
-                )?;
+                let mut s = crate::evaluate::tiny_summary();
                 s.max_pitch_rate = match o.guideway {
                     Guideway::Elastic => 1.0 + (p.l - 7.3).powi(2) + (p.d - 3.1).powi(2),
                     Guideway::Rigid => 2.0,

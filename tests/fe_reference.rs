@@ -8,8 +8,11 @@
 //! from the engine. It is the test that would catch a missing physical term, which a dense
 //! reference of the same equations cannot.
 
-use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
-use tipoff::model::{Conventions, Launch, Options, Params};
+mod common;
+
+use common::{Motion, NewtonEuler, rk4};
+use nalgebra::{DMatrix, DVector};
+use tipoff::model::{Conventions, Excitation, Launch, Options, Params};
 
 /// A simply supported beam of `ne` Hermite elements: mass, damping and stiffness over the free
 /// DOFs (w and w′ at every node, w fixed at both ends).
@@ -165,43 +168,6 @@ struct Reference {
     min_front_force: f64,
 }
 
-/// Newton–Euler for the vehicle as affine maps from the shoes' accelerations to the contact
-/// forces: two shoes, G [R, F] = [m ḡ, 0] − H [a_R, a_F] (m ȳ̈ = m ḡ − R − F, J θ̄̈ = d (r1 R −
-/// r2 F)); pivoting, (R*, θ̈*) from m (a_R + d1 θ̈*) = m ḡ − R*, J θ̈* = d1 R*.
-struct Vehicle {
-    two_f0: Vector2<f64>,
-    two_fa: Matrix2<f64>,
-    pivot: Matrix2<f64>,
-    m: f64,
-    gbar: f64,
-}
-
-impl Vehicle {
-    fn new(p: &Params) -> Vehicle {
-        let (r1, gbar) = (p.d1 / p.d, p.g * p.theta_e.cos());
-        let r2 = 1.0 - r1;
-        let g = Matrix2::new(1.0, 1.0, p.d * r1, -p.d * r2)
-            .try_inverse()
-            .unwrap();
-        let h = Matrix2::new(p.m * r2, p.m * r1, p.j / p.d, -p.j / p.d);
-        Vehicle {
-            two_f0: g * Vector2::new(p.m * gbar, 0.0),
-            two_fa: -(g * h),
-            pivot: Matrix2::new(1.0, p.m * p.d1, -p.d1, p.j)
-                .try_inverse()
-                .unwrap(),
-            m: p.m,
-            gbar,
-        }
-    }
-
-    /// (R*, θ̈*) for a rear-shoe acceleration a_R.
-    fn pivot(&self, a_r: f64) -> (f64, f64) {
-        let s = self.pivot * Vector2::new(self.m * (self.gbar - a_r), 0.0);
-        (s[0], s[1])
-    }
-}
-
 /// Runs the launch of `p` (consistent convention: its motion and exit times) on `ne` elements.
 fn run(p: &Params, ne: usize) -> Reference {
     let launch = Launch::new(
@@ -213,7 +179,8 @@ fn run(p: &Params, ne: usize) -> Reference {
     )
     .unwrap();
     let beam = Beam::new(p, ne);
-    let veh = Vehicle::new(p);
+    let veh = NewtonEuler::new(p);
+    let none = Excitation::default();
     let n = beam.dofs();
     // The shoes' accelerations are a_c = N_c·q̈ + b_c; the contact forces are affine in them;
     // the beam is M q̈ + C q̇ + K q = Σ N_cᵀ λ_c. Solved for q̈ by the push-through identity
@@ -236,23 +203,12 @@ fn run(p: &Params, ne: usize) -> Reference {
                     .sum()
             })
             .collect();
-        let (f0, fa): (Vec<f64>, Vec<Vec<f64>>) = if two {
-            (
-                vec![veh.two_f0[0], veh.two_f0[1]],
-                vec![
-                    vec![veh.two_fa[(0, 0)], veh.two_fa[(0, 1)]],
-                    vec![veh.two_fa[(1, 0)], veh.two_fa[(1, 1)]],
-                ],
-            )
-        } else {
-            let r0 = veh.pivot(0.0).0;
-            (vec![r0], vec![vec![veh.pivot(1.0).0 - r0]])
-        };
         let ns = xs.len();
+        let (f0, fa) = veh.affine(ns);
         // The load with the inertia's known part: λ_c = f0_c + Σ_d fa_cd (b_d + N_d q̈).
         let mut rhs = -(&beam.c * v) - &beam.k * q;
         for c in 0..ns {
-            let known = f0[c] + (0..ns).map(|d| fa[c][d] * b[d]).sum::<f64>();
+            let known = f0[c] + (0..ns).map(|d| fa[(c, d)] * b[d]).sum::<f64>();
             for &(i, nv, _, _) in &shapes[c] {
                 rhs[i] += nv * known;
             }
@@ -279,9 +235,9 @@ fn run(p: &Params, ne: usize) -> Reference {
         for c in 0..ns {
             for d in 0..ns {
                 for e in 0..ns {
-                    a[(c, e)] -= fa[c][d] * dot(&shapes[d], &y[e]);
+                    a[(c, e)] -= fa[(c, d)] * dot(&shapes[d], &y[e]);
                 }
-                r[c] += fa[c][d] * nx[d];
+                r[c] += fa[(c, d)] * nx[d];
             }
         }
         let z = a.lu().solve(&r).unwrap();
@@ -291,9 +247,13 @@ fn run(p: &Params, ne: usize) -> Reference {
         }
         let shoe_acc: Vec<f64> = (0..ns).map(|c| dot(&shapes[c], &acc) + b[c]).collect();
         let forces: Vec<f64> = (0..ns)
-            .map(|c| f0[c] + (0..ns).map(|d| fa[c][d] * shoe_acc[d]).sum::<f64>())
+            .map(|c| f0[c] + (0..ns).map(|d| fa[(c, d)] * shoe_acc[d]).sum::<f64>())
             .collect();
-        let pitch_acc = if two { 0.0 } else { veh.pivot(shoe_acc[0]).1 };
+        let pitch_acc = if two {
+            0.0
+        } else {
+            veh.pivot(shoe_acc[0], &none).0
+        };
         // The shoes' rates ẏ_c = N q̇ + ẋ N′ q, for the pitch rate.
         let rates: Vec<f64> = shapes
             .iter()
@@ -306,24 +266,28 @@ fn run(p: &Params, ne: usize) -> Reference {
         (acc, forces, pitch_acc, rates)
     };
     // The static deflection under the vehicle's weight at t = 0: K q = Σ N_cᵀ λ_c at rest.
-    let mut q = {
+    let q = {
         let mut f = DVector::zeros(n);
         let x0 = launch.kinematics.at(0.0).z;
-        for (x, load) in [(x0, veh.two_f0[0]), (x0 + p.d, veh.two_f0[1])] {
+        let rest = veh.two_shoe([0.0, 0.0], &none);
+        for (x, load) in [(x0, rest[0]), (x0 + p.d, rest[1])] {
             for (i, nv, _, _) in beam.shape(x) {
                 f[i] += nv * load;
             }
         }
         beam.k.clone().lu().solve(&f).unwrap()
     };
-    let mut v = DVector::zeros(n);
+    let mut state = Motion {
+        q,
+        v: DVector::zeros(n),
+        pitch_rate: 0.0,
+    };
     let mut out = Reference {
         max_pitch_rate: 0.0,
         pitch_rate_at_tipoff: 0.0,
         min_rear_force: f64::INFINITY,
         min_front_force: f64::INFINITY,
     };
-    let mut theta_rate = 0.0;
     // RK4 is stable for ω h < 2.8: stay well inside it for the FE model's stiffest mode.
     let h_max = (1e-5f64).min(1.0 / beam.omega_max);
     for (two, t0, t1) in [
@@ -332,46 +296,29 @@ fn run(p: &Params, ne: usize) -> Reference {
     ] {
         let steps = ((t1 - t0) / h_max).ceil() as usize;
         let h = (t1 - t0) / steps as f64;
-        let mut observe = |t: f64, q: &DVector<f64>, v: &DVector<f64>, th: f64| {
-            let (_, forces, _, rates) = solve(t, q, v, two);
+        let mut observe = |t: f64, s: &Motion| {
+            let (_, forces, _, rates) = solve(t, &s.q, &s.v, two);
             out.min_rear_force = out.min_rear_force.min(forces[0]);
             let rate = if two {
                 out.min_front_force = out.min_front_force.min(forces[1]);
                 (rates[1] - rates[0]) / p.d
             } else {
-                th
+                s.pitch_rate
             };
             out.max_pitch_rate = out.max_pitch_rate.max(rate.abs());
             rate
         };
-        theta_rate = observe(t0, &q, &v, theta_rate);
+        state.pitch_rate = observe(t0, &state);
         for i in 0..steps {
             let t = t0 + i as f64 * h;
-            let f = |t: f64, q: &DVector<f64>, v: &DVector<f64>| {
+            state = rk4(t, h, &state, |t, q, v| {
                 let (a, _, pa, _) = solve(t, q, v, two);
-                (v.clone(), a, pa)
-            };
-            let (k1q, k1v, k1t) = f(t, &q, &v);
-            let (k2q, k2v, k2t) = f(
-                t + h / 2.0,
-                &(&q + &k1q * (h / 2.0)),
-                &(&v + &k1v * (h / 2.0)),
-            );
-            let (k3q, k3v, k3t) = f(
-                t + h / 2.0,
-                &(&q + &k2q * (h / 2.0)),
-                &(&v + &k2v * (h / 2.0)),
-            );
-            let (k4q, k4v, k4t) = f(t + h, &(&q + &k3q * h), &(&v + &k3v * h));
-            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-            v += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
-            if !two {
-                theta_rate += (k1t + 2.0 * k2t + 2.0 * k3t + k4t) * (h / 6.0);
-            }
-            theta_rate = observe(t + h, &q, &v, theta_rate);
+                (a, pa)
+            });
+            state.pitch_rate = observe(t + h, &state);
         }
     }
-    out.pitch_rate_at_tipoff = theta_rate;
+    out.pitch_rate_at_tipoff = state.pitch_rate;
     out
 }
 
@@ -514,9 +461,10 @@ fn a_stiffening_fe_guideway_tends_to_the_rigid_pivot() {
     }
 }
 
+/// The contact forces converge with N towards the FE model's (slowly: a point load's curvature
+/// converges like 1/N in a sine series); at N = 40 they are within 0.5 %.
 #[test]
-#[ignore = "a measurement, printed: cargo test --release --test fe_reference forces -- --ignored --nocapture"]
-fn forces_against_the_fe_model() {
+fn forces_converge_with_modes_towards_the_fe_model() {
     for p in [
         Params::default(),
         Params {
@@ -528,18 +476,29 @@ fn forces_against_the_fe_model() {
         },
     ] {
         let fe = run(&p, 24);
-        for n in [10, 20, 40] {
+        let err = |n: usize| {
             let s = tipoff::simulate(&Params { n, ..p }, Options::default()).unwrap();
+            let e = [
+                rel(s.min_rear_force, fe.min_rear_force),
+                rel(s.min_front_force, fe.min_front_force),
+            ];
             eprintln!(
-                "L={} N={n}: rear {:.1} vs FE {:.1} ({:+.2} %), front {:.1} vs FE {:.1} ({:+.2} %)",
+                "L = {}, N = {n}: rear {:.1} vs FE {:.1}, front {:.1} vs FE {:.1} ({:.2} %, {:.2} %)",
                 p.l,
                 s.min_rear_force,
                 fe.min_rear_force,
-                100.0 * (s.min_rear_force / fe.min_rear_force - 1.0),
                 s.min_front_force,
                 fe.min_front_force,
-                100.0 * (s.min_front_force / fe.min_front_force - 1.0)
+                100.0 * e[0],
+                100.0 * e[1]
             );
-        }
+            e[0].max(e[1])
+        };
+        let (e10, e40) = (err(10), err(40));
+        assert!(
+            e40 < 5e-3 && e40 < e10,
+            "L = {}: {e10:e} at N = 10, {e40:e} at N = 40",
+            p.l
+        );
     }
 }

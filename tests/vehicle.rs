@@ -7,7 +7,10 @@
 
 #![allow(clippy::needless_range_loop)] // per-shoe, per-quantity tables read best indexed
 
-use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
+mod common;
+
+use common::{Motion, NewtonEuler, rk4};
+use nalgebra::{DMatrix, DVector};
 use tipoff::model::{
     Conventions, Derived, Drive, Excitation, Launch, ModalState, Options, Params, Phase, Sample,
     ShoeMotion, State, Tracker,
@@ -122,31 +125,6 @@ fn shoe_motion_is_the_total_derivative_of_the_deflection_under_the_shoe() {
     }
 }
 
-/// Newton–Euler for the rigid vehicle on two shoes riding the rail: with the shoes' transverse
-/// accelerations a_R, a_F, the CG's is r2 a_R + r1 a_F and the pitch's (a_F − a_R)/d, and
-///     m ȳ̈ = m ḡ + f_T − R − F,    J θ̄̈ = d (r1 R − r2 F) + M_T.
-fn two_shoe_forces(p: &Params, a: [f64; 2], x: &Excitation) -> [f64; 2] {
-    let (r1, gbar) = (p.d1 / p.d, p.g * p.theta_e.cos());
-    let r2 = 1.0 - r1;
-    let g = Matrix2::new(1.0, 1.0, p.d * r1, -p.d * r2);
-    let rhs = Vector2::new(
-        p.m * gbar + x.force - p.m * (r2 * a[0] + r1 * a[1]),
-        p.j * (a[1] - a[0]) / p.d - x.moment,
-    );
-    let f = g.lu().solve(&rhs).unwrap();
-    [f[0], f[1]]
-}
-
-/// Newton–Euler for the vehicle pivoting on its rear shoe: the CG's acceleration is
-/// a_R + d1 θ̈*, so m (a_R + d1 θ̈*) = m ḡ + f_T − R*, J θ̈* = d1 R* + M_T. Returns (θ̈*, R*).
-fn pivot(p: &Params, a_r: f64, x: &Excitation) -> (f64, f64) {
-    let gbar = p.g * p.theta_e.cos();
-    let g = Matrix2::new(p.m * p.d1, 1.0, p.j, -p.d1);
-    let rhs = Vector2::new(p.m * (gbar - a_r) + x.force, x.moment);
-    let s = g.lu().solve(&rhs).unwrap();
-    (s[0], s[1])
-}
-
 /// The largest relative gap between a sample's forces (and tip-off pitch acceleration) and
 /// Newton–Euler, for the rail motion `s`.
 fn newton_euler_error(
@@ -157,13 +135,14 @@ fn newton_euler_error(
     got: &Sample,
 ) -> f64 {
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
+    let ne = NewtonEuler::new(p);
     match phase {
         Phase::TwoShoe => {
-            let [r, f] = two_shoe_forces(p, s.acc, x);
+            let [r, f] = ne.two_shoe(s.acc, x);
             rel(got.rear_force, r).max(rel(got.front_force.unwrap(), f))
         }
         Phase::TipOff => {
-            let (acc, r) = pivot(p, s.acc[0], x);
+            let (acc, r) = ne.pivot(s.acc[0], x);
             rel(got.rear_force, r).max(rel(got.pitch_acc.unwrap(), acc))
         }
     }
@@ -251,10 +230,9 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
         .collect();
     let omega: Vec<f64> = k.iter().map(|k| k * k * (p.ei / p.rho_a).sqrt()).collect();
     let c = 2.0 / (p.rho_a * p.l);
-    let gbar = p.g * p.theta_e.cos();
-    let (r1, r2) = (p.d1 / p.d, 1.0 - p.d1 / p.d);
-    // The accelerations Ÿ at state (Y, V) with the rear shoe at z; also R and F (F = None in
-    // tip-off) and the pivot's θ̈*.
+    let ne = NewtonEuler::new(p);
+    // The accelerations Ÿ at state (Y, V) with the rear shoe at z, the contact forces (R and F,
+    // or R* pivoting) and the pivot's θ̈*.
     let solve = |z: f64, y: &DVector<f64>, vel: &DVector<f64>, front: bool| {
         let shoes: Vec<f64> = if front { vec![z, z + p.d] } else { vec![z] };
         // a_c = s_c·Ÿ + b_c: inertia, Coriolis and centripetal parts of d²u/dt² along the shoe.
@@ -274,23 +252,7 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
             })
             .collect();
         // Contact forces as affine functions of a: forces = f0 + F a.
-        let (f0, fa): (Vec<f64>, Vec<Vec<f64>>) = if front {
-            let g = Matrix2::new(1.0, 1.0, p.d * r1, -p.d * r2)
-                .try_inverse()
-                .unwrap();
-            let h = Matrix2::new(p.m * r2, p.m * r1, p.j / p.d, -p.j / p.d);
-            let f0 = g * Vector2::new(p.m * gbar, 0.0);
-            let fa = -(g * h);
-            (
-                vec![f0[0], f0[1]],
-                vec![vec![fa[(0, 0)], fa[(0, 1)]], vec![fa[(1, 0)], fa[(1, 1)]]],
-            )
-        } else {
-            // R* from the pivot: affine in a_R too.
-            let r0 = pivot(p, 0.0, &Excitation::default()).1;
-            let r1_ = pivot(p, 1.0, &Excitation::default()).1 - r0;
-            (vec![r0], vec![vec![r1_]])
-        };
+        let (f0, fa) = ne.affine(shoes.len());
         // (I − c Σ_c s_c Σ_d F_cd s_dᵀ) Ÿ = −2ξωV − ω²Y + c Σ_c s_c (f0_c + Σ_d F_cd b_d).
         let mut m = DMatrix::<f64>::identity(n, n);
         let mut rhs = DVector::from_iterator(
@@ -300,20 +262,20 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
         for ci in 0..shoes.len() {
             let mut force0 = f0[ci];
             for di in 0..shoes.len() {
-                m -= &s[ci] * s[di].transpose() * (c * fa[ci][di]);
-                force0 += fa[ci][di] * b[di];
+                m -= &s[ci] * s[di].transpose() * (c * fa[(ci, di)]);
+                force0 += fa[(ci, di)] * b[di];
             }
             rhs += &s[ci] * (c * force0);
         }
         let acc = m.lu().solve(&rhs).unwrap();
         let a: Vec<f64> = (0..shoes.len()).map(|ci| s[ci].dot(&acc) + b[ci]).collect();
         let forces: Vec<f64> = (0..shoes.len())
-            .map(|ci| f0[ci] + (0..shoes.len()).map(|di| fa[ci][di] * a[di]).sum::<f64>())
+            .map(|ci| f0[ci] + (0..shoes.len()).map(|di| fa[(ci, di)] * a[di]).sum::<f64>())
             .collect();
         let pitch_acc = if front {
             0.0
         } else {
-            pivot(p, a[0], &Excitation::default()).0
+            ne.pivot(a[0], &Excitation::default()).0
         };
         (acc, forces, pitch_acc)
     };
@@ -324,69 +286,46 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
             .sum()
     };
     // Static start under the weight alone.
-    let mut y = DVector::from_iterator(
-        n,
-        (0..n).map(|i| {
-            c * p.m * gbar * (r2 * (k[i] * p.zeta_r).sin() + r1 * (k[i] * (p.zeta_r + p.d)).sin())
-                / (omega[i] * omega[i])
-        }),
-    );
-    let mut vel = DVector::zeros(n);
-    let (mut max_rate, mut min_rear, mut min_front) = (0.0f64, f64::INFINITY, f64::INFINITY);
-    let mut theta_rate = 0.0;
-    let mut observe = |z: f64, y: &DVector<f64>, vel: &DVector<f64>, front: bool, th: f64| {
-        let (_, f, _) = solve(z, y, vel, front);
-        min_rear = min_rear.min(f[0]);
-        if front {
-            min_front = min_front.min(f[1]);
-            let rate = (rate_at(z + p.d, y, vel) - rate_at(z, y, vel)) / p.d;
-            max_rate = max_rate.max(rate.abs());
-            rate
-        } else {
-            max_rate = max_rate.max(th.abs());
-            th
-        }
+    let f0 = ne.affine(2).0;
+    let mut state = Motion {
+        q: DVector::from_iterator(
+            n,
+            (0..n).map(|i| {
+                c * (f0[0] * (k[i] * p.zeta_r).sin() + f0[1] * (k[i] * (p.zeta_r + p.d)).sin())
+                    / (omega[i] * omega[i])
+            }),
+        ),
+        v: DVector::zeros(n),
+        pitch_rate: 0.0,
     };
-    // Two-shoe phase, then tip-off; the pitch rate is an extra state in tip-off.
+    let (mut max_rate, mut min_rear, mut min_front) = (0.0f64, f64::INFINITY, f64::INFINITY);
+    let mut observe = |z: f64, s: &Motion, front: bool| {
+        let (_, f, _) = solve(z, &s.q, &s.v, front);
+        min_rear = min_rear.min(f[0]);
+        let rate = if front {
+            min_front = min_front.min(f[1]);
+            (rate_at(z + p.d, &s.q, &s.v) - rate_at(z, &s.q, &s.v)) / p.d
+        } else {
+            s.pitch_rate
+        };
+        max_rate = max_rate.max(rate.abs());
+        rate
+    };
+    // Two-shoe phase, then tip-off, where the pitch rate is integrated from θ̈*.
     for (front, t0, t1) in [(true, 0.0, t_f), (false, t_f, t_r)] {
         let steps = steps_for(t1 - t0, 2.5e-6);
         let h = (t1 - t0) / steps as f64;
-        let rhs = |t: f64, y: &DVector<f64>, vel: &DVector<f64>| {
-            let (acc, _, pa) = solve(p.zeta_r + v * t, y, vel, front);
-            (vel.clone(), acc, pa)
-        };
-        let z0 = p.zeta_r + v * t0;
-        let start = observe(z0, &y, &vel, front, theta_rate);
-        if front {
-            theta_rate = start;
-        }
+        state.pitch_rate = observe(p.zeta_r + v * t0, &state, front);
         for i in 0..steps {
             let t = t0 + i as f64 * h;
-            let (k1y, k1v, k1t) = rhs(t, &y, &vel);
-            let (k2y, k2v, k2t) = rhs(
-                t + h / 2.0,
-                &(&y + &k1y * (h / 2.0)),
-                &(&vel + &k1v * (h / 2.0)),
-            );
-            let (k3y, k3v, k3t) = rhs(
-                t + h / 2.0,
-                &(&y + &k2y * (h / 2.0)),
-                &(&vel + &k2v * (h / 2.0)),
-            );
-            let (k4y, k4v, k4t) = rhs(t + h, &(&y + &k3y * h), &(&vel + &k3v * h));
-            y += (k1y + k2y * 2.0 + k3y * 2.0 + k4y) * (h / 6.0);
-            vel += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
-            if !front {
-                theta_rate += (k1t + 2.0 * k2t + 2.0 * k3t + k4t) * (h / 6.0);
-            }
-            let z = p.zeta_r + v * (t + h);
-            let r = observe(z, &y, &vel, front, theta_rate);
-            if front {
-                theta_rate = r;
-            }
+            state = rk4(t, h, &state, |t, y, vel| {
+                let (acc, _, pa) = solve(p.zeta_r + v * t, y, vel, front);
+                (acc, pa)
+            });
+            state.pitch_rate = observe(p.zeta_r + v * (t + h), &state, front);
         }
     }
-    [max_rate, theta_rate, min_rear, min_front]
+    [max_rate, state.pitch_rate, min_rear, min_front]
 }
 
 #[test]

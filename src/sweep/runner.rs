@@ -81,14 +81,7 @@ mod tests {
                 }));
             }
             assert!(p.l != 7.0, "mock panic");
-            let mut s = crate::simulate(
-                &Params {
-                    n: 1,
-                    dt: 1e-3,
-                    ..Params::default()
-                },
-                Options::default(),
-            )?;
+            let mut s = crate::evaluate::tiny_summary();
             s.max_pitch_rate = p.l * p.d;
             Ok(s)
         }
