@@ -276,11 +276,11 @@ pub struct Optimum {
     pub refined: Option<Design>,
 }
 
-/// Every name a constraint may use for a table: parameters and metric columns.
-pub fn constraint_names(table: &ResultsTable) -> Vec<String> {
+/// Every name a constraint may use: the parameters and a results file's numeric `columns`.
+pub fn constraint_names(columns: &[String]) -> Vec<String> {
     param_names()
         .map(String::from)
-        .chain(table.columns.iter().cloned())
+        .chain(columns.iter().cloned())
         .collect()
 }
 
@@ -295,10 +295,7 @@ fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
     if let Some(k) = table.plan.grid.axes.iter().position(|a| a.name == name) {
         return Some(row.coords[k]);
     }
-    row.values
-        .get(name)
-        .copied()
-        .or_else(|| table.plan.base.get(name))
+    table.value(row, name).or_else(|| table.plan.base.get(name))
 }
 
 fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> Design {
@@ -311,7 +308,7 @@ fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> De
         .map(|(a, &x)| (a.name.clone(), x))
         .collect();
     for name in table.plan.derived() {
-        params.extend(row.values.get(*name).map(|v| (name.to_string(), *v)));
+        params.extend(table.value(row, name).map(|v| (name.to_string(), v)));
     }
     Design {
         on_edge: edges(&table.plan, &params),
@@ -346,7 +343,7 @@ pub fn rank(
                 .iter()
                 .all(|c| lookup(table, r, &c.name).is_some_and(|x| c.holds(x)))
         })
-        .filter_map(|r| Some((r, r.values.get(metric).copied().filter(|v| v.is_finite())?)))
+        .filter_map(|r| Some((r, table.value(r, metric).filter(|v| v.is_finite())?)))
         .collect();
     // Ties go to the lower grid index, so the ranking is deterministic.
     ok.sort_by(|a, b| {

@@ -12,6 +12,15 @@ use std::path::PathBuf;
 /// At most this many values on an axis for it to get one line per value.
 pub const MAX_LINES: usize = 6;
 
+/// The columns the charts of `metric` read: the metric, and the rigid guideway's rate that
+/// Figure 13's chart draws beside the elastic one.
+pub fn chart_columns(metric: &str) -> [&str; 2] {
+    [metric, RIGID_RATE]
+}
+
+/// The rigid-guideway comparison a one-axis chart of the objective draws beside it.
+const RIGID_RATE: &str = "rigid_max_pitch_rate";
+
 /// The metric columns a chart can show for this table.
 pub fn metric_columns(table: &ResultsTable) -> Vec<String> {
     table
@@ -126,7 +135,7 @@ pub fn draw_sweep_into(
             if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both
                 && metric == "max_pitch_rate"
             {
-                let rigid = cells_by_index(table, "rigid_max_pitch_rate");
+                let rigid = cells_by_index(table, RIGID_RATE);
                 series.push(Series {
                     label: "rigid".into(),
                     points: (0..a.values.len())

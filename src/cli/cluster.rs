@@ -15,7 +15,8 @@ pub struct MergeArgs {
 
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     let merged = merge(&args.dir)?;
-    let table = crate::sweep::table::ResultsTable::read(&args.dir)?;
+    let columns = crate::chart::figures::chart_columns(crate::response::OBJECTIVE.name);
+    let table = crate::sweep::table::ResultsTable::read_columns(&args.dir, Some(&columns))?;
     let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
     let t = &merged.tally;
     println!(

@@ -19,8 +19,9 @@ pub struct CompareArgs {
 }
 
 pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
-    let base = ResultsTable::read(&args.base)?;
-    let other = ResultsTable::read(&args.other)?;
+    let columns = [args.metric.as_str()];
+    let base = ResultsTable::read_columns(&args.base, Some(&columns))?;
+    let other = ResultsTable::read_columns(&args.other, Some(&columns))?;
     let cmp = compare(&base, &other, &args.metric)?;
     let at = |index: u64| {
         base.plan

@@ -32,13 +32,20 @@ pub struct OptimumArgs {
 }
 
 pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
-    let table = ResultsTable::read(&args.dir)?;
-    let names = constraint_names(&table);
+    // The names first (from the header alone), then only the columns this query reads.
+    let names = constraint_names(&ResultsTable::column_names(&args.dir)?);
     let constraints = args
         .constraints
         .iter()
         .map(|c| Constraint::parse(c, &names))
         .collect::<Result<Vec<_>, _>>()?;
+    let plan = crate::sweep::results::SweepMeta::read(&args.dir)?
+        .map(|m| m.spec)
+        .ok_or_else(|| anyhow::anyhow!("{}: no sweep.json", args.dir.display()))?;
+    let mut wanted: Vec<&str> = vec![args.metric.as_str()];
+    wanted.extend(constraints.iter().map(|c| c.name.as_str()));
+    wanted.extend(plan.derived().iter().copied());
+    let table = ResultsTable::read_columns(&args.dir, Some(&wanted))?;
     let goal = if args.maximize {
         Goal::Maximize
     } else {
@@ -147,7 +154,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         design
             .iter()
             .chain(&constrained)
-            .map(|a| format!("{a:>9}"))
+            .map(|a| format!(" {a:>w$}", w = a.len().max(9)))
             .collect::<String>(),
         args.metric
     );
@@ -155,9 +162,9 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         let index = d.index.unwrap_or(0);
         let cols: String = design
             .iter()
-            .map(|a| d.params.get(*a).copied())
-            .chain(constrained.iter().map(|c| value_at(&table, index, c)))
-            .map(|v| format!("{:>9}", v.map_or("-".into(), short)))
+            .map(|a| (a, d.params.get(*a).copied()))
+            .chain(constrained.iter().map(|c| (c, value_at(&table, index, c))))
+            .map(|(a, v)| format!(" {:>w$}", v.map_or("-".into(), short), w = a.len().max(9)))
             .collect();
         println!("  {:>4}  {:>8}  {cols}  {:>10.6}", k + 1, index, d.value);
     }

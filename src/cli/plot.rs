@@ -21,7 +21,8 @@ pub struct PlotArgs {
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
-    let table = ResultsTable::read(&args.dir)?;
+    let columns = crate::chart::figures::chart_columns(&args.metric);
+    let table = ResultsTable::read_columns(&args.dir, Some(&columns))?;
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out)?;
         for f in draw_sweep_into(&table, &args.metric, out)? {

@@ -78,7 +78,8 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     let outcome = execute(&plan, &cfg, &Engine)?;
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.
     let charts = if cfg.shard.is_none() {
-        let table = crate::sweep::table::ResultsTable::read(&cfg.dir)?;
+        let columns = crate::chart::figures::chart_columns(OBJECTIVE.name);
+        let table = crate::sweep::table::ResultsTable::read_columns(&cfg.dir, Some(&columns))?;
         crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?
     } else {
         Vec::new()

@@ -33,6 +33,21 @@ pub struct Excitation {
     pub rail: [RailOffset; 2],
 }
 
+impl Excitation {
+    /// No excitation: the paper's aligned thrust on a straight rail. Steady runs read this one
+    /// constant rather than building zeros every step (a zero built on the stack each step and
+    /// read back in pieces stalls the step loop on store forwarding).
+    pub const NONE: Excitation = Excitation {
+        force: 0.0,
+        moment: 0.0,
+        rail: [RailOffset {
+            r: 0.0,
+            rd: 0.0,
+            rdd: 0.0,
+        }; 2],
+    };
+}
+
 impl Launch {
     /// Whether the launch has no excitation beyond the paper's (aligned thrust, straight rail):
     /// then every [`Excitation`] is zero and the loads are the per-phase constants.
@@ -62,11 +77,21 @@ impl Launch {
         }
     }
 
-    /// The excitation at time t.
+    /// The excitation at time t: zero for a steady launch, checked inline so that the paper's
+    /// model pays nothing for it.
+    #[inline(always)]
     pub fn excitation(&self, t: f64) -> Excitation {
         if self.steady() {
-            return Excitation::default();
+            Excitation::default()
+        } else {
+            self.excitation_at(t)
         }
+    }
+
+    /// The excitation at time t of a launch that has one (kept out of line: it is big, and the
+    /// step loop it is called from must stay small).
+    #[inline(never)]
+    fn excitation_at(&self, t: f64) -> Excitation {
         let p = &self.params;
         let thrust = self.thrust(t);
         let st = self.kinematics.at(t);

@@ -16,8 +16,6 @@ pub struct StepMotion {
     pub(super) sc_start: (f64, f64),
     pub(super) sc_mid: (f64, f64),
     pub(super) load: [f64; 2],
-    /// The excitation at the step's start.
-    pub excitation: Excitation,
 }
 
 impl StepMotion {
@@ -31,7 +29,6 @@ impl StepMotion {
             sc_start: launch.modes.sin_cos(start.z),
             sc_mid: launch.modes.sin_cos(mid.z),
             load: launch.loads(phase, &launch.excitation(t + lead)),
-            excitation: launch.excitation(t),
         }
     }
 }
@@ -82,9 +79,9 @@ impl Batch {
     pub(super) fn motion(&self, i: usize) -> StepMotion {
         let j = i - self.first;
         let ((start, sc_start), (mid, sc_mid)) = (self.start.get(j), self.mid.get(j));
-        let (load, excitation) = match self.steady {
-            Some(load) => (load, Excitation::default()),
-            None => (self.load[j], self.excitation[j]),
+        let load = match self.steady {
+            Some(load) => load,
+            None => self.load[j],
         };
         StepMotion {
             start,
@@ -92,7 +89,15 @@ impl Batch {
             sc_start,
             sc_mid,
             load,
-            excitation,
+        }
+    }
+
+    /// The excitation at the start of step i (of the phase), for the vehicle's response there.
+    #[inline(always)]
+    pub(super) fn excitation(&self, i: usize) -> &Excitation {
+        match self.steady {
+            Some(_) => &Excitation::NONE,
+            None => &self.excitation[i - self.first],
         }
     }
 
@@ -178,11 +183,8 @@ mod tests {
                     batch.motion(i),
                     StepMotion::new(&launch, Phase::TwoShoe, time(i), lead),
                 );
-                assert_eq!(
-                    (got.load, got.excitation),
-                    (want.load, want.excitation),
-                    "{i}"
-                );
+                assert_eq!(got.load, want.load, "{i}");
+                assert_eq!(*batch.excitation(i), launch.excitation(time(i)), "{i}");
                 assert_eq!((got.start, got.mid), (want.start, want.mid), "{i}");
                 for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {
                     assert!(

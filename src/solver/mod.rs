@@ -184,6 +184,7 @@ fn emit<O: Observer>(
 fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     let p = &launch.params;
     let elastic = launch.options.guideway == Guideway::Elastic;
+    let steady = launch.steady();
     let mut tracker = Tracker::new(p, launch.options.conventions, launch.t_front_off);
     let mut st = Stepper::new(launch, Alpha::new(RHO_INF));
     let shoes = |st: &Stepper, t: f64| {
@@ -222,25 +223,25 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
             }
             for i in first..last {
                 if elastic {
-                    let step = batch.motion(i);
-                    let motion = st.step_with::<V>(launch, &step);
-                    emit(
-                        (&mut tracker, obs),
-                        &st,
-                        phase,
-                        time(i),
-                        &motion,
-                        &step.excitation,
-                    )?;
+                    let motion = st.step_with::<V>(launch, &batch.motion(i));
+                    let x = batch.excitation(i);
+                    emit((&mut tracker, obs), &st, phase, time(i), &motion, x)?;
                 } else {
-                    let (t, x) = (time(i), launch.excitation(time(i)));
+                    let t = time(i);
+                    let live;
+                    let x = if steady {
+                        &Excitation::NONE
+                    } else {
+                        live = launch.excitation(t);
+                        &live
+                    };
                     emit(
                         (&mut tracker, obs),
                         &st,
                         phase,
                         t,
                         &launch.rigid_shoe_motion(t),
-                        &x,
+                        x,
                     )?;
                 }
             }

@@ -5,7 +5,6 @@ use super::results::{RESULTS_CSV, SWEEP_JSON, SweepMeta};
 use crate::evaluate::Status;
 use crate::model::{PARAMS, param};
 use crate::response::metric;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -34,8 +33,8 @@ pub struct ResultRow {
     pub status: Status,
     /// Reason when not ok.
     pub reason: String,
-    /// Every other numeric column, by name (metrics, parameter columns).
-    pub values: BTreeMap<String, f64>,
+    /// The loaded numeric columns ([`ResultsTable::loaded`]), in that order; NaN where empty.
+    pub values: Vec<f64>,
 }
 
 /// A sweep directory read back.
@@ -45,16 +44,56 @@ pub struct ResultsTable {
     pub dir: PathBuf,
     /// The resolved spec the results were written from.
     pub plan: super::Plan,
-    /// The names of the numeric columns (metrics, parameter columns), in file order.
+    /// The names of every numeric column in the file (metrics, parameter columns), in file order.
     pub columns: Vec<String>,
+    /// The numeric columns held in memory, in the order of each row's `values`.
+    pub loaded: Vec<String>,
     /// The rows, in grid order.
     pub rows: Vec<ResultRow>,
 }
 
 impl ResultsTable {
-    /// Reads DIR/sweep.json and DIR/results.csv. Columns are found by name: the plan's factors,
-    /// `index`, `status` and `reason` must be there; every other column is read as numbers.
+    /// The numeric column names of DIR/results.csv (everything but index, the factors, status
+    /// and reason), from its header alone.
+    pub fn column_names(dir: &Path) -> Result<Vec<String>, TableError> {
+        let meta_path = dir.join(SWEEP_JSON);
+        let plan = SweepMeta::read(dir)
+            .map_err(|e| TableError::Read {
+                path: meta_path.clone(),
+                message: e.to_string(),
+            })?
+            .ok_or_else(|| TableError::Read {
+                path: meta_path,
+                message: "not found (is this a tipoff results directory?)".into(),
+            })?
+            .spec;
+        let csv_path = dir.join(RESULTS_CSV);
+        let mut reader = csv::Reader::from_path(&csv_path).map_err(|e| TableError::Read {
+            path: csv_path.clone(),
+            message: e.to_string(),
+        })?;
+        let header = reader.headers().map_err(|e| TableError::Read {
+            path: csv_path,
+            message: e.to_string(),
+        })?;
+        let fixed = ["index", "status", "reason"];
+        Ok(header
+            .iter()
+            .filter(|h| !fixed.contains(h) && !plan.factors().any(|f| f == *h))
+            .map(String::from)
+            .collect())
+    }
+
+    /// Reads DIR/sweep.json and DIR/results.csv, every numeric column.
     pub fn read(dir: &Path) -> Result<Self, TableError> {
+        Self::read_columns(dir, None)
+    }
+
+    /// Reads DIR/sweep.json and DIR/results.csv, keeping in memory only the numeric columns
+    /// named in `wanted` (all with None), as numbers: a chart of one metric over 10⁵ points holds
+    /// 10⁵ numbers, not every field of every row. Columns are found by name: the plan's factors,
+    /// `index`, `status` and `reason` must be there.
+    pub fn read_columns(dir: &Path, wanted: Option<&[&str]>) -> Result<Self, TableError> {
         let meta_path = dir.join(SWEEP_JSON);
         let err = |path: &Path, message: String| TableError::Read {
             path: path.to_path_buf(),
@@ -95,6 +134,12 @@ impl ResultsTable {
             })
             .collect();
         let columns: Vec<String> = value_cols.iter().map(|&k| header[k].clone()).collect();
+        let kept: Vec<usize> = value_cols
+            .iter()
+            .copied()
+            .filter(|&k| wanted.is_none_or(|w| w.contains(&header[k].as_str())))
+            .collect();
+        let loaded: Vec<String> = kept.iter().map(|&k| header[k].clone()).collect();
         let mut rows = Vec::new();
         for rec in reader.records() {
             // A torn last line of a killed sweep is not a row.
@@ -116,23 +161,25 @@ impl ResultsTable {
                     .collect(),
                 status,
                 reason: rec[reason_col].to_string(),
-                values: value_cols
+                values: kept
                     .iter()
-                    .filter_map(|&k| Some((header[k].clone(), num(&rec[k])?)))
+                    .map(|&k| num(&rec[k]).unwrap_or(f64::NAN))
                     .collect(),
             });
         }
         Ok(ResultsTable {
             dir: dir.to_path_buf(),
             columns,
+            loaded,
             rows,
             plan,
         })
     }
 
-    /// The value of `column` at a row, if the row has one.
+    /// The value of `column` at a row, if the row has one (and the column was loaded).
     pub fn value(&self, row: &ResultRow, column: &str) -> Option<f64> {
-        row.values.get(column).copied()
+        let k = self.loaded.iter().position(|c| c == column)?;
+        Some(row.values[k]).filter(|v| !v.is_nan())
     }
 
     /// A compact description of everything held fixed: the parameters no factor sets.
