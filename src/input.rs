@@ -51,7 +51,7 @@ pub enum InputError {
     },
     /// `--set` text that is not NAME=VALUE.
     #[error(
-        "--set {text}: expected NAME=VALUE with a number, e.g. --set L=10; names: {}",
+        "--set {text}: expected NAME=VALUE with a number (an angle may take deg: theta_E=30deg), e.g. --set L=10; names: {}",
         param_list()
     )]
     Assignment {
@@ -66,8 +66,13 @@ pub fn parse_assignment(text: &str) -> Result<(String, f64), InputError> {
         text: text.to_string(),
     };
     let (name, value) = text.split_once('=').ok_or_else(bad)?;
-    let value: f64 = value.trim().parse().map_err(|_| bad())?;
-    Ok((name.trim().to_string(), value))
+    let name = name.trim();
+    // Angles may carry a unit (theta_E=30deg); an unknown name is the setter's to report.
+    let value = match crate::model::param(name) {
+        Some(def) => def.parse_value(value).map_err(|_| bad())?,
+        None => value.trim().parse().map_err(|_| bad())?,
+    };
+    Ok((name.to_string(), value))
 }
 
 /// Applies a JSON object of parameter values (`{"L": 10, ...}`) to `params`.
@@ -104,7 +109,14 @@ pub fn apply_value(
     })?;
     for (name, v) in obj {
         let here = format!("{path}.{name}");
-        let x = v.as_f64().ok_or_else(|| {
+        // An angle may be written with its unit ("30 deg").
+        let text_angle = match (v.as_str(), crate::model::param(name)) {
+            (Some(t), Some(def)) if def.unit == "rad" => {
+                Some(def.parse_value(t).map_err(|m| field(here.clone(), m))?)
+            }
+            _ => None,
+        };
+        let x = v.as_f64().or(text_angle).ok_or_else(|| {
             field(
                 here.clone(),
                 format!("expected a number, found {}", kind(v)),

@@ -231,3 +231,41 @@ fn a_phase_shorter_than_dt_runs_and_the_step_used_is_recorded() {
     let fine = json(&["--set", "dt=3e-5"]);
     assert!(fine["dt_used"].as_f64().unwrap() <= 3e-5);
 }
+
+/// Angles take degrees: `--set theta_E=30deg` is `--set theta_E=0.5235987755982988` to the bit,
+/// in specs too ("30 deg"); other parameters refuse a unit.
+#[test]
+fn angles_may_be_given_in_degrees() {
+    let rad = json(&["--set", "theta_E=0.5235987755982988"]);
+    assert_eq!(json(&["--set", "theta_E=30deg"]), rad);
+    assert_eq!(json(&["--set", "theta_E=30 deg"]), rad);
+    assert_eq!(
+        json(&["--set", "thrust_angle=0.1°"]),
+        json(&["--set", "thrust_angle=0.0017453292519943296"])
+    );
+    fails_with(
+        &["simulate", "--set", "L=8m"],
+        "expected NAME=VALUE with a number",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let spec = dir.path().join("deg.json");
+    std::fs::write(
+        &spec,
+        r#"{"name": "deg", "base": {"theta_E": "30 deg"}, "axes": {"d": {"values": [3]}}}"#,
+    )
+    .unwrap();
+    let out = tipoff()
+        .args(["plan", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("theta_E=0.5235987755982988"));
+    std::fs::write(&spec, r#"{"name": "deg", "base": {"L": "8 m"}}"#).unwrap();
+    let out = tipoff()
+        .args(["plan", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains(
+        "$.base.L: invalid type: string \"8 m\", expected a number (only angles take a unit"
+    ));
+}

@@ -497,6 +497,42 @@ impl ParamDef {
         }
     }
 
+    /// Reads a value written for this parameter: a number in its unit, or — for an angle —
+    /// a number with `deg`, `°` or `rad` after it (`30deg`, `"30 deg"`, `0.5 rad`), stored in
+    /// radians.
+    pub fn parse_value(&self, text: &str) -> Result<f64, String> {
+        let text = text.trim();
+        if let Ok(v) = text.parse::<f64>() {
+            return Ok(v);
+        }
+        let units: &[(&str, f64)] = &[
+            ("deg", std::f64::consts::PI / 180.0),
+            ("°", std::f64::consts::PI / 180.0),
+            ("rad", 1.0),
+        ];
+        for (unit, scale) in units {
+            if let Some(number) = text.strip_suffix(unit)
+                && let Ok(v) = number.trim().parse::<f64>()
+            {
+                if self.unit != "rad" {
+                    return Err(format!(
+                        "`{text}`: only angles take a unit; give {} as a number in {}",
+                        self.name, self.unit
+                    ));
+                }
+                return Ok(v * scale);
+            }
+        }
+        Err(if self.unit == "rad" {
+            format!("`{text}` is not an angle: give a number in radians, or with deg (e.g. 30deg)")
+        } else {
+            format!(
+                "`{text}` is not a number ({} is in {})",
+                self.name, self.unit
+            )
+        })
+    }
+
     /// `title (unit)`, e.g. "Guideway length L (m)", for chart axes.
     pub fn axis_title(&self) -> String {
         match self.unit {

@@ -164,12 +164,30 @@ impl Plan {
         };
         check_name(&spec.name).map_err(|m| err("$.name".into(), m))?;
         let mut base = Params::default();
-        for (name, value) in &spec.base.0 {
-            base.set(name, *value)
+        for (name, quantity) in &spec.base.0 {
+            let value = match quantity {
+                super::spec::Quantity::Number(v) => *v,
+                // Only angles take a unit ("30 deg"); any other string is not a value.
+                super::spec::Quantity::Text(t) => match param(name) {
+                    Some(def) if def.unit == "rad" => def
+                        .parse_value(t)
+                        .map_err(|m| err(format!("$.base.{name}"), m))?,
+                    Some(_) => {
+                        return Err(err(
+                            format!("$.base.{name}"),
+                            format!(
+                                "invalid type: string {t:?}, expected a number (only angles take a unit, e.g. \"30 deg\")"
+                            ),
+                        ));
+                    }
+                    None => f64::NAN,
+                },
+            };
+            base.set(name, value)
                 .map_err(|e| err(format!("$.base.{name}"), e.to_string()))?;
             // A base value out of its parameter's range makes every point invalid: refuse it now.
             if let Some(def) = param(name)
-                && !def.admits(*value)
+                && !def.admits(value)
             {
                 return Err(err(
                     format!("$.base.{name}"),

@@ -16,7 +16,7 @@ pub struct SpecFile {
     pub description: String,
     /// Parameter values overriding Table 1 (same names as `tipoff simulate --set`).
     #[serde(default)]
-    pub base: Entries<f64>,
+    pub base: Entries<Quantity>,
     /// Swept parameters, the first written varying slowest.
     #[serde(default)]
     pub axes: Entries<AxisSpec>,
@@ -29,6 +29,16 @@ pub struct SpecFile {
     /// When given, d1 = cg_fraction · d at every point.
     #[serde(default)]
     pub cg_fraction: Option<f64>,
+}
+
+/// A parameter value as written: a number, or a string with a unit for an angle ("30 deg").
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(untagged)]
+pub enum Quantity {
+    /// A number in the parameter's unit.
+    Number(f64),
+    /// A number with its unit, e.g. "30 deg".
+    Text(String),
 }
 
 /// One axis as written: exactly one of `values`, `from`/`to`/`count`, `from`/`to`/`step`.
