@@ -107,7 +107,9 @@ where
     Ok(body)
 }
 
-/// Draws a red cross at a data point with a label beside it on a white box (the optimum).
+/// Draws a red cross at a data point with a label beside it on a white box (the optimum). The
+/// label goes up and to the right of the point, or flips left and below where that would leave
+/// the plotting area, so that a minimum on the right or top edge keeps its label in view.
 pub fn draw_marker<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     at: (f64, f64),
@@ -117,14 +119,54 @@ pub fn draw_marker<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let width = (label.chars().count() as u32 * size * 55 / 100) as i32;
-    let h = size as i32 + 6;
+    let font = (FONT, size).into_font().color(&RED);
+    let area = chart.plotting_area();
+    let (tw, th) = area
+        .estimate_text_size(&label, &font)
+        .unwrap_or((label.chars().count() as u32 * size * 55 / 100, size));
+    let (xr, yr) = area.get_pixel_range();
+    let point = chart.backend_coord(&at);
+    let (dx, dy) = label_offset(
+        point,
+        (tw as i32, th as i32),
+        (xr.start, xr.end),
+        (yr.start, yr.end),
+    );
+    let (w, h) = (tw as i32, th as i32);
     let element = EmptyElement::at(at)
         + Cross::new((0, 0), 8, RED.stroke_width(3))
-        + Rectangle::new([(10, -h - 4), (14 + width, -4)], WHITE.mix(0.85).filled())
-        + Text::new(label, (12, -h), (FONT, size).into_font().color(&RED));
+        + Rectangle::new(
+            [(dx - 2, dy - 2), (dx + w + 2, dy + h + 2)],
+            WHITE.mix(0.85).filled(),
+        )
+        + Text::new(label, (dx, dy), font);
     chart.draw_series(std::iter::once(element))?;
     Ok(())
+}
+
+/// Where a label of `size` (w, h) pixels goes relative to a marker at pixel `point`, within the
+/// pixel ranges `x` and `y` of the plotting area: up-right by default, flipped left when it
+/// would pass the right edge, flipped below when it would pass the top, and pushed back inside
+/// when the area is narrower than the label on that side.
+pub fn label_offset(
+    point: (i32, i32),
+    (w, h): (i32, i32),
+    x: (i32, i32),
+    y: (i32, i32),
+) -> (i32, i32) {
+    const GAP: i32 = 12;
+    let mut dx = GAP;
+    if point.0 + dx + w > x.1 {
+        dx = -GAP - w;
+    }
+    // Keep the box inside the area however narrow the room.
+    dx = dx.clamp(x.0 - point.0, (x.1 - w - point.0).max(x.0 - point.0));
+    let mut dy = -GAP - h;
+    if point.1 + dy < y.0 {
+        dy = GAP;
+    }
+    dy = dy.clamp(y.0 - point.1, (y.1 - h - point.1).max(y.0 - point.1));
+    (dx, dy)
 }
 
 /// A perceptual colour for t in [0, 1] (viridis).
@@ -165,4 +207,36 @@ pub fn nice_levels(lo: f64, hi: f64, n: usize) -> Vec<f64> {
     (0..=((last - first) as usize))
         .map(|i| (first + i as f64) * step)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::label_offset;
+
+    /// The label's box stays inside the plotting area wherever the marker is: corners, edges,
+    /// the middle, and an area barely wider than the label.
+    #[test]
+    fn a_marker_label_never_leaves_the_plotting_area() {
+        let (x, y) = ((60, 860), (80, 700));
+        let size = (300, 16);
+        for px in [60, 61, 300, 600, 859, 860] {
+            for py in [80, 81, 400, 699, 700] {
+                let (dx, dy) = label_offset((px, py), size, x, y);
+                let (x0, y0, x1, y1) = (px + dx, py + dy, px + dx + size.0, py + dy + size.1);
+                assert!(
+                    x0 >= x.0 && x1 <= x.1,
+                    "x: marker at ({px}, {py}), box {x0}..{x1}"
+                );
+                assert!(
+                    y0 >= y.0 && y1 <= y.1,
+                    "y: marker at ({px}, {py}), box {y0}..{y1}"
+                );
+            }
+        }
+        // Up and to the right when there is room.
+        assert_eq!(label_offset((300, 400), size, x, y), (12, -28));
+        // Flipped left at the right edge, below at the top.
+        assert!(label_offset((860, 400), size, x, y).0 < 0);
+        assert!(label_offset((300, 80), size, x, y).1 > 0);
+    }
 }

@@ -182,22 +182,28 @@ impl ResultsTable {
         Some(row.values[k]).filter(|v| !v.is_nan())
     }
 
-    /// A compact description of everything held fixed: the parameters no factor sets.
+    /// A compact description of everything held fixed: the parameters no factor sets that
+    /// differ from Table 1 (the rest are Table 1's, and saying so keeps a subtitle short).
     pub fn fixed_description(&self) -> String {
         let p = &self.plan;
         let swept: Vec<&str> = p.factors().collect();
         let derived = p.derived();
+        let table1 = crate::model::Params::default();
         let mut parts: Vec<String> = PARAMS
             .iter()
             .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
+            .filter(|d| (d.get)(&p.base) != (d.get)(&table1))
             .map(|d| format!("{}={}", d.name, short((d.get)(&p.base))))
             .collect();
         if let Some(f) = p.cg_fraction {
             parts.push(format!("d1={f}·d"));
         }
+        let params = match parts.is_empty() {
+            true => "Table 1".to_string(),
+            false => format!("Table 1 but {}", parts.join(" ")),
+        };
         format!(
-            "{}; {} conventions, {} guideway",
-            parts.join(" "),
+            "{params}; {} conventions, {} guideway",
             p.conventions,
             format!("{:?}", p.guideway).to_lowercase()
         )
