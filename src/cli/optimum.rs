@@ -33,15 +33,13 @@ pub struct OptimumArgs {
 
 pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     // The names first (from the header alone), then only the columns this query reads.
-    let names = constraint_names(&ResultsTable::column_names(&args.dir)?);
+    let (plan, columns) = ResultsTable::header(&args.dir)?;
+    let names = constraint_names(&columns);
     let constraints = args
         .constraints
         .iter()
         .map(|c| Constraint::parse(c, &names))
         .collect::<Result<Vec<_>, _>>()?;
-    let plan = crate::sweep::results::SweepMeta::read(&args.dir)?
-        .map(|m| m.spec)
-        .ok_or_else(|| anyhow::anyhow!("{}: no sweep.json", args.dir.display()))?;
     let mut wanted: Vec<&str> = vec![args.metric.as_str()];
     wanted.extend(constraints.iter().map(|c| c.name.as_str()));
     wanted.extend(plan.derived().iter().copied());

@@ -21,10 +21,10 @@ impl Plan {
     /// Validates every point as the sweep would (parameters and motion), simulating none.
     pub fn invalid_points(&self) -> Invalid {
         let mut out = Invalid::default();
+        let options = self.setup().options(crate::model::Guideway::Elastic);
         for i in 0..self.points {
             let (_, p) = self.point(i);
-            let setup = self.setup();
-            if let Err(e) = Launch::new(&p, setup.options(crate::model::Guideway::Elastic)) {
+            if let Err(e) = Launch::new(&p, options) {
                 out.count += 1;
                 // The reason without the point's own numbers, so that like points group together.
                 let key = e.to_string();
@@ -63,10 +63,7 @@ pub fn time_points<E: Evaluator>(plan: &Plan, eval: &E) -> PerPoint {
     let budget = Duration::from_millis(250);
     let start = Instant::now();
     let mut times = Vec::new();
-    for k in 0..most {
-        // Spread: the k-th of `most` evenly spaced indices, visited in a bit-reversed order so
-        // that any prefix covers the plan.
-        let j = reverse(k, most);
+    for j in spread(most) {
         let i = j * plan.points / most;
         let t = Instant::now();
         plan.evaluate(i, eval);
@@ -84,20 +81,14 @@ pub fn time_points<E: Evaluator>(plan: &Plan, eval: &E) -> PerPoint {
     }
 }
 
-/// k's position in a bit-reversed visit of 0..n (each index once, any prefix spread out).
-fn reverse(k: u64, n: u64) -> u64 {
+/// Every index of 0..n once, in bit-reversed order, so that any prefix is spread over the
+/// range.
+fn spread(n: u64) -> Vec<u64> {
     let bits = 64 - (n.max(2) - 1).leading_zeros();
-    let mut seen = 0;
-    for x in 0..(1u64 << bits) {
-        let r = x.reverse_bits() >> (64 - bits);
-        if r < n {
-            if seen == k {
-                return r;
-            }
-            seen += 1;
-        }
-    }
-    k
+    (0..1u64 << bits)
+        .map(|x| x.reverse_bits() >> (64 - bits))
+        .filter(|&r| r < n)
+        .collect()
 }
 
 #[cfg(test)]
@@ -107,7 +98,7 @@ mod tests {
     #[test]
     fn a_bit_reversed_visit_covers_every_index_once() {
         for n in [1, 2, 7, 64, 200] {
-            let mut v: Vec<u64> = (0..n).map(|k| reverse(k, n)).collect();
+            let mut v = spread(n);
             assert_eq!(v[0], 0);
             if n > 2 {
                 assert!(v[1] >= n / 2 - 1, "the second visit is far from the first");

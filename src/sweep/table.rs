@@ -53,35 +53,47 @@ pub struct ResultsTable {
 }
 
 impl ResultsTable {
-    /// The numeric column names of DIR/results.csv (everything but index, the factors, status
-    /// and reason), from its header alone.
-    pub fn column_names(dir: &Path) -> Result<Vec<String>, TableError> {
+    /// DIR's plan (from sweep.json) and a reader of DIR/results.csv past its header, with the
+    /// header's names.
+    fn open(
+        dir: &Path,
+    ) -> Result<(super::Plan, csv::Reader<std::fs::File>, Vec<String>), TableError> {
+        let err = |path: &Path, message: String| TableError::Read {
+            path: path.to_path_buf(),
+            message,
+        };
         let meta_path = dir.join(SWEEP_JSON);
         let plan = SweepMeta::read(dir)
-            .map_err(|e| TableError::Read {
-                path: meta_path.clone(),
-                message: e.to_string(),
-            })?
-            .ok_or_else(|| TableError::Read {
-                path: meta_path,
-                message: "not found (is this a tipoff results directory?)".into(),
+            .map_err(|e| err(&meta_path, e.to_string()))?
+            .ok_or_else(|| {
+                err(
+                    &meta_path,
+                    "not found (is this a tipoff results directory?)".into(),
+                )
             })?
             .spec;
         let csv_path = dir.join(RESULTS_CSV);
-        let mut reader = csv::Reader::from_path(&csv_path).map_err(|e| TableError::Read {
-            path: csv_path.clone(),
-            message: e.to_string(),
-        })?;
-        let header = reader.headers().map_err(|e| TableError::Read {
-            path: csv_path,
-            message: e.to_string(),
-        })?;
-        let fixed = ["index", "status", "reason"];
-        Ok(header
+        let mut reader =
+            csv::Reader::from_path(&csv_path).map_err(|e| err(&csv_path, e.to_string()))?;
+        let header: Vec<String> = reader
+            .headers()
+            .map_err(|e| err(&csv_path, e.to_string()))?
             .iter()
-            .filter(|h| !fixed.contains(h) && !plan.factors().any(|f| f == *h))
             .map(String::from)
-            .collect())
+            .collect();
+        Ok((plan, reader, header))
+    }
+
+    /// DIR's plan and the numeric column names of DIR/results.csv (everything but index, the
+    /// factors, status and reason), from sweep.json and the CSV header alone.
+    pub fn header(dir: &Path) -> Result<(super::Plan, Vec<String>), TableError> {
+        let (plan, _, header) = Self::open(dir)?;
+        let fixed = ["index", "status", "reason"];
+        let columns = header
+            .into_iter()
+            .filter(|h| !fixed.contains(&h.as_str()) && !plan.factors().any(|f| f == h))
+            .collect();
+        Ok((plan, columns))
     }
 
     /// Reads DIR/sweep.json and DIR/results.csv, every numeric column.
@@ -94,29 +106,12 @@ impl ResultsTable {
     /// 10⁵ numbers, not every field of every row. Columns are found by name: the plan's factors,
     /// `index`, `status` and `reason` must be there.
     pub fn read_columns(dir: &Path, wanted: Option<&[&str]>) -> Result<Self, TableError> {
-        let meta_path = dir.join(SWEEP_JSON);
+        let (plan, mut reader, header) = Self::open(dir)?;
+        let csv_path = dir.join(RESULTS_CSV);
         let err = |path: &Path, message: String| TableError::Read {
             path: path.to_path_buf(),
             message,
         };
-        let meta = SweepMeta::read(dir)
-            .map_err(|e| err(&meta_path, e.to_string()))?
-            .ok_or_else(|| {
-                err(
-                    &meta_path,
-                    "not found (is this a tipoff results directory?)".into(),
-                )
-            })?;
-        let plan = meta.spec;
-        let csv_path = dir.join(RESULTS_CSV);
-        let mut reader =
-            csv::Reader::from_path(&csv_path).map_err(|e| err(&csv_path, e.to_string()))?;
-        let header: Vec<String> = reader
-            .headers()
-            .map_err(|e| err(&csv_path, e.to_string()))?
-            .iter()
-            .map(String::from)
-            .collect();
         let find = |name: &str| {
             header.iter().position(|h| h == name).ok_or_else(|| {
                 err(
