@@ -670,3 +670,27 @@ fn a_sweep_with_no_valid_point_fails_and_plan_says_why() {
     assert!(text.contains("base in force: EI=12000000"), "{text}");
     assert!(text.contains("assuming an idle machine"), "{text}");
 }
+
+/// Design work defaults to the consistent convention, and sweep.json records the one in force.
+#[test]
+fn a_spec_without_conventions_runs_and_records_the_consistent_one() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    assert_eq!(
+        meta_without_timing(&out)["spec"]["conventions"],
+        "consistent"
+    );
+    let paper = write_spec(
+        tmp.path(),
+        "paper.json",
+        &GRID.replace(
+            "\"name\": \"grid\"",
+            "\"name\": \"grid\", \"conventions\": \"paper\"",
+        ),
+    );
+    let out = tmp.path().join("paper");
+    assert!(sweep(&paper, &out, &[]).status.success());
+    assert_eq!(meta_without_timing(&out)["spec"]["conventions"], "paper");
+}
