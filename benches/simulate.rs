@@ -1,6 +1,7 @@
-//! One Table 1 simulation (N = 10, dt = 1e-4, about 6 900 steps), in the default (consistent)
-//! convention unless named: elastic on the copy of the solver this CPU runs (AVX2 where it has
-//! it) and on the portable copy, the paper convention, a misaligned thrust, N = 20, and rigid.
+//! One Table 1 simulation (default N = 24, dt = 1e-4, about 6 900 steps), in the default
+//! (consistent) convention unless named: elastic on the copy of the solver this CPU runs (AVX2
+//! where it has it) and on the portable copy, with the paper's ten modes, the paper convention
+//! (at its ten modes), a misaligned thrust, and rigid.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -25,8 +26,9 @@ fn bench(c: &mut Criterion) {
         conventions: tipoff::model::Conventions::Paper,
         ..Options::default()
     };
+    let p10 = Params { n: 10, ..p };
     c.bench_function("simulate/table1-elastic-paper", |b| {
-        b.iter(|| tipoff::simulate(black_box(&p), paper).unwrap())
+        b.iter(|| tipoff::simulate(black_box(&p10), paper).unwrap())
     });
     let rigid = Options {
         guideway: Guideway::Rigid,
@@ -44,9 +46,8 @@ fn bench(c: &mut Criterion) {
     c.bench_function("simulate/table1-misaligned", |b| {
         b.iter(|| tipoff::simulate(black_box(&tilted), Options::default()).unwrap())
     });
-    let p20 = Params { n: 20, ..p };
-    c.bench_function("simulate/table1-N20", |b| {
-        b.iter(|| tipoff::simulate(black_box(&p20), Options::default()).unwrap())
+    c.bench_function("simulate/table1-N10", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p10), Options::default()).unwrap())
     });
 }
 

@@ -225,7 +225,10 @@ fn a_phase_shorter_than_dt_runs_and_the_step_used_is_recorded() {
     );
     let used = v["dt_used"].as_f64().unwrap();
     assert!(used <= 1e-4 && used > 0.99e-4, "{used}");
-    assert_eq!(v["modes_used"].as_f64(), Some(10.0));
+    assert_eq!(
+        v["modes_used"].as_f64(),
+        Some(tipoff::model::Params::default().n as f64)
+    );
     let rigid = json(&["--rigid"]);
     assert_eq!(rigid["modes_used"].as_f64(), Some(0.0));
     let fine = json(&["--set", "dt=3e-5"]);

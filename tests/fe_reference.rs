@@ -461,10 +461,13 @@ fn a_stiffening_fe_guideway_tends_to_the_rigid_pivot() {
     }
 }
 
-/// The contact forces converge with N towards the FE model's (slowly: a point load's curvature
-/// converges like 1/N in a sine series); at N = 40 they are within 0.5 %.
+/// The contact forces: with the truncated modes' quasi-static share recovered (mode
+/// acceleration), the default N puts both least forces within 0.5 % of a converged FE model
+/// (36 elements; 48 move them by < 0.05 %), where the paper's N = 10 is up to 3.7 % off; and a
+/// shoe the FE model sees pulling off the rail is not hidden by truncation.
 #[test]
-fn forces_converge_with_modes_towards_the_fe_model() {
+fn default_forces_are_within_half_a_percent_of_the_fe_model() {
+    let default_n = Params::default().n;
     for p in [
         Params::default(),
         Params {
@@ -475,7 +478,7 @@ fn forces_converge_with_modes_towards_the_fe_model() {
             ..Params::default()
         },
     ] {
-        let fe = run(&p, 24);
+        let fe = run(&p, 36);
         let err = |n: usize| {
             let s = tipoff::simulate(&Params { n, ..p }, Options::default()).unwrap();
             let e = [
@@ -494,11 +497,28 @@ fn forces_converge_with_modes_towards_the_fe_model() {
             );
             e[0].max(e[1])
         };
-        let (e10, e40) = (err(10), err(40));
+        let (e10, default, e48) = (err(10), err(default_n), err(48));
         assert!(
-            e40 < 5e-3 && e40 < e10,
-            "L = {}: {e10:e} at N = 10, {e40:e} at N = 40",
+            default < 5e-3,
+            "L = {}: {default:e} at N = {default_n}",
             p.l
         );
+        assert!(e48 < 5e-3 && e10 > e48, "L = {}: {e10:e}, {e48:e}", p.l);
     }
+    // The front shoe pulls off the rail near the end (FE: F < 0); ten modes say it does not.
+    let p = Params {
+        l: 12.0,
+        d: 3.0,
+        theta_e: 1.2,
+        ..Params::default()
+    };
+    let fe = run(&p, 36).min_front_force;
+    let at = |n: usize| {
+        tipoff::simulate(&Params { n, ..p }, Options::default())
+            .unwrap()
+            .min_front_force
+    };
+    let (n10, default) = (at(10), at(default_n));
+    eprintln!("pull-off: FE {fe:.1} N, N = 10 {n10:.1} N, N = {default_n} {default:.1} N");
+    assert!(fe < 0.0 && default < 0.0 && n10 > 0.0);
 }

@@ -217,7 +217,11 @@ fn negligible_mass_at_constant_speed_is_frybas_moving_force() {
 #[test]
 fn converges_in_modes_and_at_second_order_in_time() {
     let run = |p: Params| simulate(&p, paper()).unwrap().max_pitch_rate;
-    let base = Params::default();
+    // The paper's ten modes against twenty, as its section 5 compares them.
+    let base = Params {
+        n: 10,
+        ..Params::default()
+    };
     let (n10, n20) = (run(base), run(Params { n: 20, ..base }));
     assert!(
         (n10 / n20 - 1.0).abs() < 1e-3,

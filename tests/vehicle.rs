@@ -136,13 +136,21 @@ fn newton_euler_error(
 ) -> f64 {
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs().max(1.0);
     let ne = NewtonEuler::new(p);
+    // The truncated modes' share: the shoes accelerate by flex·(R, F) more, with the forces
+    // the tracker returned (a fixed point of Newton–Euler).
+    let [hrr, hrf, hff] = s.flex;
     match phase {
         Phase::TwoShoe => {
-            let [r, f] = ne.two_shoe(s.acc, x);
+            let (gr, gf) = (got.rear_force, got.front_force.unwrap());
+            let acc = [
+                s.acc[0] + hrr * gr + hrf * gf,
+                s.acc[1] + hrf * gr + hff * gf,
+            ];
+            let [r, f] = ne.two_shoe(acc, x);
             rel(got.rear_force, r).max(rel(got.front_force.unwrap(), f))
         }
         Phase::TipOff => {
-            let (acc, r) = ne.pivot(s.acc[0], x);
+            let (acc, r) = ne.pivot(s.acc[0] + hrr * got.rear_force, x);
             rel(got.rear_force, r).max(rel(got.pitch_acc.unwrap(), acc))
         }
     }
@@ -150,20 +158,26 @@ fn newton_euler_error(
 
 const FORCE_TOLERANCE: f64 = 1e-10;
 
-/// Rail motions with sizeable accelerations under both shoes, and excitations with and without
-/// a misaligned thrust.
+/// Rail motions with sizeable accelerations under both shoes, with and without the truncated
+/// modes' share, and excitations with and without a misaligned thrust.
 fn cases() -> Vec<(ShoeMotion, Excitation)> {
     let st = State {
         z: 1.0,
         zd: 12.0,
         zdd: 30.0,
     };
-    let motions = [[0.8, -1.7], [-2.5, 0.4], [3.0, 3.0]].map(|acc| ShoeMotion {
-        state: st,
-        u: [0.004, -0.002],
-        du: [0.03, 0.05],
-        acc,
-    });
+    let motions = [[0.8, -1.7], [-2.5, 0.4], [3.0, 3.0]]
+        .into_iter()
+        .flat_map(|acc| {
+            [[0.0; 3], [2e-5, -7e-6, 3e-5]].map(|flex| ShoeMotion {
+                state: st,
+                u: [0.004, -0.002],
+                du: [0.03, 0.05],
+                acc,
+                flex,
+            })
+        })
+        .collect::<Vec<_>>();
     let excitations = [
         Excitation::default(),
         Excitation {
@@ -268,10 +282,29 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
             rhs += &s[ci] * (c * force0);
         }
         let acc = m.lu().solve(&rhs).unwrap();
-        let a: Vec<f64> = (0..shoes.len()).map(|ci| s[ci].dot(&acc) + b[ci]).collect();
-        let forces: Vec<f64> = (0..shoes.len())
-            .map(|ci| f0[ci] + (0..shoes.len()).map(|di| fa[(ci, di)] * a[di]).sum::<f64>())
-            .collect();
+        let mut a: Vec<f64> = (0..shoes.len()).map(|ci| s[ci].dot(&acc) + b[ci]).collect();
+        let forces = DVector::from_iterator(
+            shoes.len(),
+            (0..shoes.len())
+                .map(|ci| f0[ci] + (0..shoes.len()).map(|di| fa[(ci, di)] * a[di]).sum::<f64>()),
+        );
+        // The modes above N follow the loads statically; riding over them at v, the shoe at
+        // x_c feels H_cd F_d more, H_cd = 4 v² Σ_{i > N} cos(k_i (x_c + x_d))/(EI L k_i²), from
+        // the Fourier series Σ_{i ≥ 1} cos(iπ s/L)/(iπ/L)² = L²/6 − L s/2 + s²/4 (0 ≤ s ≤ 2L).
+        // The forces solve F = f0 + F_a (a + H F); the beam keeps the N-mode forces.
+        let h = DMatrix::from_fn(shoes.len(), shoes.len(), |ci, di| {
+            let sum = shoes[ci] + shoes[di];
+            let full = p.l * p.l / 6.0 - p.l * sum / 2.0 + sum * sum / 4.0;
+            let kept: f64 = k.iter().map(|k| (k * sum).cos() / (k * k)).sum();
+            4.0 * v * v * (full - kept) / (p.ei * p.l)
+        });
+        let lhs = DMatrix::<f64>::identity(shoes.len(), shoes.len()) - &fa * &h;
+        let forces = lhs.lu().solve(&forces).unwrap();
+        let extra = &h * &forces;
+        for (a, e) in a.iter_mut().zip(extra.iter()) {
+            *a += e;
+        }
+        let forces: Vec<f64> = forces.iter().copied().collect();
         let pitch_acc = if front {
             0.0
         } else {

@@ -73,9 +73,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {
         spec: None,
-        set: Vec::new(),
+        // The paper's Table 1 histories, as printed: its equations and its ten modes.
+        set: vec!["N=10".into()],
         rigid: false,
-        // The paper's Table 1 histories, as printed.
         conventions: crate::model::Conventions::Paper,
         speed: None,
         json: false,

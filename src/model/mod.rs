@@ -16,7 +16,9 @@ mod vehicle;
 pub use excitation::{Excitation, RailOffset};
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::Avx;
-pub use modes::{LANES, Lanes, ModeGroup, Modes, ShapeGroup, ShoeShapes, Vector, Walk, near, turn};
+pub use modes::{
+    LANES, Lanes, ModeGroup, Modes, Residual, ShapeGroup, ShoeShapes, Vector, Walk, near, turn,
+};
 pub use motion::{Drive, Kinematics, State};
 pub use params::{
     Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, param, param_list,
@@ -339,9 +341,27 @@ impl<V: Vector> RailWeights<V> {
     }
 }
 
-/// Per shoe (0 rear, 1 front), lane by lane: deflection φ·Y, its rate φ·Ẏ (+ ζ̇ φ′·Y), and the
-/// transverse acceleration φ·Ÿ + 2ζ̇ φ′·Ẏ + ζ̇² φ″·Y (+ ζ̈ φ′·Y).
-pub type RailSums<V> = [[V; 3]; 2];
+/// Lane by lane sums of a projection onto the shoes.
+#[derive(Debug, Clone, Copy)]
+pub struct RailSums<V> {
+    /// Per shoe (0 rear, 1 front): deflection φ·Y, its rate φ·Ẏ (+ ζ̇ φ′·Y), and the transverse
+    /// acceleration φ·Ÿ + 2ζ̇ φ′·Ẏ + ζ̇² φ″·Y (+ ζ̈ φ′·Y).
+    pub shoe: [[V; 3]; 2],
+    /// Σ φ_i(x_a) φ_i(x_b)/k_i² for the pairs (rear, rear), (rear, front), (front, front), which
+    /// give [`Residual`] its retained sums; formed in the consistent convention only.
+    pub residual: [V; 3],
+}
+
+impl<V: Vector> RailSums<V> {
+    /// All sums zero.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        RailSums {
+            shoe: [[V::zero(); 3]; 2],
+            residual: [V::zero(); 3],
+        }
+    }
+}
 
 /// Adds one group of modes (Y, Ẏ, Ÿ as `y`, `v`, `a`) to [`RailSums`], given sin and cos of
 /// k_i x under each shoe. `FRONT`: the front shoe is on the rail (else only the rear shoe's
@@ -363,7 +383,24 @@ pub fn project_group<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
         k * (w.coriolis * v)
     };
     let carried = w.speed * k * y;
-    for (acc, (s, c)) in acc.iter_mut().zip(shoes).take(if FRONT { 2 } else { 1 }) {
+    if CONSISTENT {
+        // cos(k(x_a + x_b)) = cos(k(x_b − x_a)) − 2 s_a s_b, and x_b − x_a is 0 or d: only
+        // Σ s_a s_b/k² varies (see Residual::flex).
+        let [(sr, _), (sf, _)] = shoes;
+        let r = &mut acc.residual;
+        let wr = V::load(&g.ik2) * sr;
+        r[0] = wr.mul_add(sr, r[0]);
+        if FRONT {
+            r[1] = wr.mul_add(sf, r[1]);
+            r[2] = (V::load(&g.ik2) * sf).mul_add(sf, r[2]);
+        }
+    }
+    for (acc, (s, c)) in acc
+        .shoe
+        .iter_mut()
+        .zip(shoes)
+        .take(if FRONT { 2 } else { 1 })
+    {
         acc[0] += s * y;
         acc[1] += if CONSISTENT {
             s * v + c * carried
@@ -374,17 +411,35 @@ pub fn project_group<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
     }
 }
 
-/// The rail's motion under the shoes from finished [`RailSums`].
+/// The rail's motion under the shoes from finished [`RailSums`]; in the consistent convention,
+/// with the truncated modes' quasi-static share of the accelerations (see [`Residual`]).
 #[inline(always)]
-pub fn finish_rail<V: Vector>(acc: &RailSums<V>, w: &RailWeights<V>) -> ShoeMotion {
-    let [[u0, du0, a0], [u1, du1, a1]] = *acc;
+pub fn finish_rail<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
+    acc: &RailSums<V>,
+    w: &RailWeights<V>,
+    residual: &Residual,
+) -> ShoeMotion {
+    let [[u0, du0, a0], [u1, du1, a1]] = acc.shoe;
     let [u0, du0, a0, u1] = V::sum4([u0, du0, a0, u1]);
-    let [du1, a1, ..] = V::sum4([du1, a1, V::zero(), V::zero()]);
+    let [r0, r1, r2] = acc.residual;
+    let [du1, a1, r0, r1] = V::sum4([du1, a1, r0, r1]);
+    let flex = if !CONSISTENT {
+        [0.0; 3]
+    } else if FRONT {
+        residual.flex(w.state.z, w.state.zd, [r0, r1, r2.sum()])
+    } else {
+        [
+            residual.flex(w.state.z, w.state.zd, [r0, 0.0, 0.0])[0],
+            0.0,
+            0.0,
+        ]
+    };
     ShoeMotion {
         state: w.state,
         u: [u0, u1],
         du: [du0, du1],
         acc: [a0, a1],
+        flex,
     }
 }
 
@@ -401,13 +456,13 @@ impl Launch {
         let st = self.kinematics.at(t);
         let w = RailWeights::new(st);
         let mut walk = Walk::<Lanes>::new(self.modes.sin_cos(st.z));
-        let mut acc = RailSums::default();
+        let mut acc = RailSums::zero();
         for (m, g) in state.groups.iter().zip(&self.modes.groups) {
             let rear = walk.advance();
             let shoes = [rear, g.ahead(rear)];
             project_group::<_, true, CONSISTENT>(&mut acc, [m.y, m.v, m.a], g, shoes, &w);
         }
-        finish_rail(&acc, &w)
+        finish_rail::<_, true, CONSISTENT>(&acc, &w, &self.modes.residual)
     }
 
     /// The rail under the shoes of a rigid guideway: it never moves.

@@ -17,6 +17,8 @@ pub struct ModeGroup {
     pub cd: Lanes,
     /// sin(k_i d).
     pub sd: Lanes,
+    /// 1/k_i², m² (0 for padding): the truncated modes' share of a point load's curvature.
+    pub ik2: Lanes,
 }
 
 impl ModeGroup {
@@ -25,6 +27,45 @@ impl ModeGroup {
     pub fn ahead<V: Vector>(&self, (s, c): (V, V)) -> (V, V) {
         let (cd, sd) = (V::load(&self.cd), V::load(&self.sd));
         (s.mul_add(cd, c * sd), s.neg_mul_add(sd, c * cd))
+    }
+}
+
+/// The quasi-static response of the modes above N to the shoe loads, which is what makes a
+/// point load's curvature converge like 1/N in a sine series: a mode i > N is far stiffer than
+/// the load's passage excites (ω_i ≫ k_i ζ̇), so it follows the loads statically, q_i =
+/// 2 F φ_i(x_b)/(EI L k_i⁴), and the shoe at x_a, riding over it at ζ̇, feels
+/// 4 ζ̇² F cos(k_i σ)/(EI L k_i²) with σ = x_a + x_b (docs/model.md, "Contact forces").
+/// Summed over every i it has a closed form; the residual is that minus the retained sum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Residual {
+    /// 4/(EI L), 1/(N m²).
+    pub scale: f64,
+    /// Span L and shoe spacing d, m.
+    pub l: f64,
+    pub d: f64,
+    /// Σ_{i ≤ N} 1/k_i² and Σ_{i ≤ N} cos(k_i d)/k_i², m².
+    pub kept_same: f64,
+    pub kept_apart: f64,
+}
+
+impl Residual {
+    /// Σ_{i ≥ 1} cos(k_i σ)/k_i² = L²/6 − L σ/2 + σ²/4 for 0 ≤ σ ≤ 2L (k_i = iπ/L), m².
+    #[inline(always)]
+    pub fn full_sum(&self, sigma: f64) -> f64 {
+        let l = self.l;
+        l * l / 6.0 + sigma * (0.25 * sigma - 0.5 * l)
+    }
+
+    /// The extra shoe acceleration per newton of shoe load, m/s² per N, for the pairs
+    /// (rear, rear), (rear, front), (front, front), with the rear shoe at x and speed ζ̇, given
+    /// Σ_{i ≤ N} φ_i(x_a) φ_i(x_b)/k_i² for those pairs: the retained Σ cos(k_i σ)/k_i² is
+    /// Σ cos(k_i (x_b − x_a))/k_i² − 2 Σ φ_i(x_a) φ_i(x_b)/k_i².
+    #[inline(always)]
+    pub fn flex(&self, x: f64, zd: f64, products: [f64; 3]) -> [f64; 3] {
+        let f = self.scale * zd * zd;
+        let sig = [2.0 * x, 2.0 * x + self.d, 2.0 * (x + self.d)];
+        let apart = [self.kept_same, self.kept_apart, self.kept_same];
+        std::array::from_fn(|j| f * (self.full_sum(sig[j]) - apart[j] + 2.0 * products[j]))
     }
 }
 
@@ -40,6 +81,8 @@ pub struct Modes {
     pub groups: Vec<ModeGroup>,
     /// 1 for the real modes of the last group, 0 for its padding.
     pub tail_mask: Lanes,
+    /// What the modes left out would add to the shoes' accelerations (mode acceleration).
+    pub residual: Residual,
     base: f64,
     n: usize,
 }
@@ -56,6 +99,10 @@ impl Modes {
         let c = (p.ei / p.rho_a).sqrt();
         let omega = k2.iter().map(|k2| k2 * c).collect();
         let (sd, cd): (Vec<f64>, Vec<f64>) = k.iter().map(|k| (k * p.d).sin_cos()).unzip();
+        let ik2: Vec<f64> = k2
+            .iter()
+            .map(|&k2| if k2 > 0.0 { 1.0 / k2 } else { 0.0 })
+            .collect();
         let lanes = |v: &[f64], g: usize| Lanes::new(std::array::from_fn(|l| v[g * LANES + l]));
         let groups = (0..padded / LANES)
             .map(|g| ModeGroup {
@@ -63,6 +110,7 @@ impl Modes {
                 k2: lanes(&k2, g),
                 cd: lanes(&cd, g),
                 sd: lanes(&sd, g),
+                ik2: lanes(&ik2, g),
             })
             .collect();
         let tail = padded - p.n;
@@ -72,6 +120,13 @@ impl Modes {
         Modes {
             groups,
             tail_mask,
+            residual: Residual {
+                scale: 4.0 / (p.ei * p.l),
+                l: p.l,
+                d: p.d,
+                kept_same: ik2.iter().sum(),
+                kept_apart: ik2.iter().zip(&cd).map(|(w, c)| w * c).sum(),
+            },
             k,
             omega,
             base,
@@ -323,6 +378,59 @@ mod tests {
             assert!(
                 (s - ws).abs() < 1e-15 && (c - wc).abs() < 1e-15,
                 "x0={x0} x={x}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_residual_closed_form_is_the_fourier_series_summed() {
+        let p = Params::default();
+        let r = Modes::new(&p).residual;
+        for sigma in [0.0, 0.3, 2.0, p.l, 1.7 * p.l, 2.0 * p.l] {
+            // Σ cos(k σ)/k² summed directly to M terms: the rest is at most L²/(π² M).
+            let direct: f64 = (1..=200_000)
+                .map(|i| {
+                    let k = i as f64 * std::f64::consts::PI / p.l;
+                    (k * sigma).cos() / (k * k)
+                })
+                .sum();
+            let full = r.full_sum(sigma);
+            let tail = p.l * p.l / (std::f64::consts::PI.powi(2) * 200_000.0);
+            assert!(
+                (full - direct).abs() <= tail,
+                "σ = {sigma}: {full} vs {direct}"
+            );
+        }
+        // At rest nothing is felt; moving, the residual is the full sum less the N kept terms.
+        assert_eq!(r.flex(1.0, 0.0, [0.0; 3]), [0.0; 3]);
+        let (x, m) = (1.3, Modes::new(&p));
+        let kept = |sigma: f64| -> f64 {
+            m.k.iter()
+                .filter(|&&k| k > 0.0)
+                .map(|k| (k * sigma).cos() / (k * k))
+                .sum()
+        };
+        let prod = |a: f64, b: f64| -> f64 {
+            m.k.iter()
+                .filter(|&&k| k > 0.0)
+                .map(|k| (k * a).sin() * (k * b).sin() / (k * k))
+                .sum()
+        };
+        let f = r.flex(
+            x,
+            10.0,
+            [prod(x, x), prod(x, x + p.d), prod(x + p.d, x + p.d)],
+        );
+        for (j, sigma) in [2.0 * x, 2.0 * x + p.d, 2.0 * (x + p.d)]
+            .into_iter()
+            .enumerate()
+        {
+            let want = r.scale * 100.0 * (r.full_sum(sigma) - kept(sigma));
+            let size = r.scale * 100.0 * p.l * p.l;
+            assert!(
+                (f[j] - want).abs() < 1e-13 * size,
+                "{j}: {} vs {want}",
+                f[j]
             );
         }
     }

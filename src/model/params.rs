@@ -47,7 +47,8 @@ pub struct Params {
     pub g: f64,
     /// Time step, s (> 0; default 1e-4; a phase shorter than it is taken in one shorter step).
     pub dt: f64,
-    /// Number of guideway modes (1 ≤ N ≤ 2000; default 10).
+    /// Number of guideway modes (1 ≤ N ≤ 2000; default 24, chosen for the contact forces: the
+    /// paper's 10 converges the pitch rate but leaves the least forces up to 4 % off).
     #[serde(rename = "N")]
     pub n: usize,
     /// Thrust misalignment: angle between the thrust line and the vehicle axis, rad, positive
@@ -82,7 +83,7 @@ impl Default for Params {
             p_max: 7.0e4,
             g: 9.81,
             dt: 1e-4,
-            n: 10,
+            n: 24,
             thrust_angle: 0.0,
             thrust_arm: 0.0,
             rail_amplitude: 0.0,
@@ -341,7 +342,8 @@ pub const PARAMS: &[ParamDef] = &[
         unit: "1",
         kind: Kind::Integer,
         title: "Modes",
-        description: "number of guideway modes in the modal superposition",
+        description: "number of guideway modes in the modal superposition (not in Table 1: the \
+                      paper used 10, which converges the pitch rate; 24 converges the forces)",
         min: Bound::Closed(1.0),
         max: Bound::Closed(MAX_MODES as f64),
         relation: "",

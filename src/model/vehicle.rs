@@ -77,8 +77,12 @@ pub struct ShoeMotion {
     pub u: [f64; 2],
     /// Its rate (∂u/∂t in the paper convention, the total derivative in the consistent one), m/s.
     pub du: [f64; 2],
-    /// Transverse acceleration ü + 2ζ̇ u̇′ + ζ̇² u″ (+ ζ̈ u′), m/s².
+    /// Transverse acceleration ü + 2ζ̇ u̇′ + ζ̇² u″ (+ ζ̈ u′) of the retained modes, m/s².
     pub acc: [f64; 2],
+    /// What the truncated modes add to those accelerations per newton of shoe load, for the
+    /// pairs (rear, rear), (rear, front), (front, front): the shoe at a feels Σ_b flex_ab F_b
+    /// more, m/s² per N (mode acceleration; zero in the paper convention and on a rigid rail).
+    pub flex: [f64; 3],
 }
 
 impl Default for State {
@@ -166,6 +170,28 @@ impl Tracker {
         }
     }
 
+    /// The shoe loads (R, F) with the truncated modes' quasi-static share of the shoe
+    /// accelerations: (R, F) = m (b − A (acc + H (R, F))) solved for (R, F), given the loads
+    /// `(rear, front)` = m (b − A acc) without it. A zero H returns them unchanged, bit for bit.
+    #[inline(always)]
+    fn recover(&self, rear: f64, front: f64, [hrr, hrf, hff]: [f64; 3]) -> (f64, f64) {
+        if hrr == 0.0 && hrf == 0.0 && hff == 0.0 {
+            return (rear, front);
+        }
+        // I + m A H with A = [[j3, −j1], [−j1, j2]].
+        let [[a00, a01], [a10, a11]] = self.dv.a;
+        let m = self.m;
+        let m00 = 1.0 + m * (a00 * hrr + a01 * hrf);
+        let m01 = m * (a00 * hrf + a01 * hff);
+        let m10 = m * (a10 * hrr + a11 * hrf);
+        let m11 = 1.0 + m * (a10 * hrf + a11 * hff);
+        let det = m00 * m11 - m01 * m10;
+        (
+            (m11 * rear - m01 * front) / det,
+            (m00 * front - m10 * rear) / det,
+        )
+    }
+
     /// The vehicle's response at time t in `phase` given the rail motion under its shoes and
     /// the excitation `x` at t. Tip-off samples must come in time order, starting at t_F.
     ///
@@ -186,6 +212,9 @@ impl Tracker {
                 let pitch_rate = (duf - dur) * self.inv_d;
                 let mt = x.moment * self.inv_md;
                 self.start = (pitch, pitch_rate);
+                let rear = self.m * (g * dv.r2 - mt - dv.j3 * ar + dv.j1 * af);
+                let front = self.m * (g * dv.r1 + mt + dv.j1 * ar - dv.j2 * af);
+                let (rear_force, front_force) = self.recover(rear, front, s.flex);
                 Sample {
                     t,
                     phase,
@@ -196,11 +225,20 @@ impl Tracker {
                     pitch,
                     pitch_rate,
                     pitch_acc: None,
-                    rear_force: self.m * (g * dv.r2 - mt - dv.j3 * ar + dv.j1 * af),
-                    front_force: Some(self.m * (g * dv.r1 + mt + dv.j1 * ar - dv.j2 * af)),
+                    rear_force,
+                    front_force: Some(front_force),
                 }
             }
             Phase::TipOff => {
+                // With the truncated modes, a_R = ar + flex R*, and R* = rear_star (ḡ − a_R) − …
+                // is solved for R*; θ̈* = R* d1/J follows from the same a_R.
+                let lift = 1.0 / (1.0 + self.rear_star * s.flex[0]);
+                let ar = if s.flex[0] == 0.0 {
+                    ar
+                } else {
+                    let rear = self.rear_star * (g - ar) - x.moment * self.moment_rear;
+                    ar + s.flex[0] * rear * lift
+                };
                 let acc = self.pivot * (g - ar) + x.moment * self.moment_pivot;
                 let tau = t - self.t_f;
                 let (pitch, pitch_rate) = match self.conventions {

@@ -336,7 +336,7 @@ impl Stepper {
         // The rail's motion at the step's start, projected from the state before its update: it
         // does not wait for the solve, so its chain runs beside the update's.
         let weights = RailWeights::new(motion.start);
-        let mut rail: RailSums<V> = [[V::zero(); 3]; 2];
+        let mut rail = RailSums::<V>::zero();
         let mut walk = Walk::<V>::new(motion.sc_start);
         let groups = self.state.groups.iter_mut().zip(&launch.modes.groups);
         for ((m, g), w) in groups.zip(&self.work) {
@@ -356,7 +356,7 @@ impl Stepper {
             v.put(&mut m.v);
             x.put(&mut m.a);
         }
-        finish_rail(&rail, &weights)
+        finish_rail::<V, FRONT, CONSISTENT>(&rail, &weights, &launch.modes.residual)
     }
 
     /// The 1-based number of the first mode whose state is not finite, if any.
