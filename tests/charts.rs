@@ -484,3 +484,133 @@ fn reproduce_regenerates_the_shipped_results() {
         check_chart(&out.join(chart));
     }
 }
+
+/// Every text of `fig` inside its canvas, or the ones that are not.
+fn off_canvas(fig: &impl tipoff::chart::Figure) -> Vec<tipoff::chart::TextBox> {
+    let size = fig.size();
+    tipoff::chart::text_boxes(fig)
+        .into_iter()
+        .filter(|b| !b.inside(size))
+        .collect()
+}
+
+/// Each chart kind, drawn with a long name, a long subtitle (many parameters off Table 1) and
+/// its minimum on the right, top or bottom edge, draws no text outside its canvas — measured
+/// on the glyphs' ink through a recording backend — and the audit does catch text that is.
+#[test]
+fn no_chart_draws_text_outside_its_canvas() {
+    use tipoff::chart::figures::{comparison_figure, sweep_figures};
+    use tipoff::sweep::table::ResultsTable;
+    let tmp = tempfile::tempdir().unwrap();
+    let long = "a-long-design-review-name-for-the-launcher-programme-2026-rev-b";
+    let base = r#""N": 4, "dt": 5e-4, "m": 1650, "J": 4800, "zeta_R": 0.15, "t_b": 0.12,
+        "P_max": 72000, "g": 9.80665, "EI": 1.3e7, "rho_A": 155, "thrust_angle": 0.001"#;
+    let specs = [
+        // The rate falls with L: minimum at the right edge of a 1-axis chart.
+        (
+            "lines-right",
+            r#"{"L": {"from": 6, "to": 12, "count": 5}}"#,
+            "elastic",
+        ),
+        // Elastic and rigid lines (Figure 13's kind), minimum on the left.
+        (
+            "fig13-like",
+            r#"{"d": {"from": 2.6, "to": 4.6, "count": 5}}"#,
+            "both",
+        ),
+        // L–d: minimum on the right and bottom edges; d–L: on the left and top.
+        (
+            "l-d",
+            r#"{"L": {"from": 6, "to": 12, "count": 4}, "d": {"from": 2.6, "to": 4.6, "count": 4}}"#,
+            "elastic",
+        ),
+        (
+            "d-l",
+            r#"{"d": {"from": 2.6, "to": 4.6, "count": 4}, "L": {"from": 6, "to": 12, "count": 4}}"#,
+            "elastic",
+        ),
+        (
+            "panels",
+            r#"{"xi": {"values": [0.01, 0.05]}, "L": {"from": 6, "to": 12, "count": 3}, "d": {"from": 2.6, "to": 4.6, "count": 3}}"#,
+            "elastic",
+        ),
+    ];
+    let mut drawn = 0;
+    let mut tables = Vec::new();
+    for (name, axes, guideway) in specs {
+        let spec = tmp.path().join(format!("{name}.json"));
+        std::fs::write(
+            &spec,
+            format!(
+                r#"{{"name": "{long}-{name}", "base": {{{base}}}, "axes": {axes}, "guideway": "{guideway}"}}"#
+            ),
+        )
+        .unwrap();
+        let out = tmp.path().join(name);
+        tipoff()
+            .args([
+                "sweep",
+                spec.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ])
+            .assert()
+            .success();
+        let table = ResultsTable::read(&out).unwrap();
+        for (stem, fig) in sweep_figures(&table, "max_pitch_rate").unwrap() {
+            let bad = off_canvas(&fig);
+            assert!(bad.is_empty(), "{name}/{stem}: {bad:?}");
+            drawn += 1;
+        }
+        tables.push(table);
+    }
+    // The difference chart of two sweeps over one grid.
+    let cmp = tipoff::sweep::compare::compare(&tables[2], &tables[2], "max_pitch_rate").unwrap();
+    let fig = comparison_figure(&tables[2], &cmp).unwrap();
+    assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
+    // Time histories (t_R ends the time axis of the right column).
+    let p = tipoff::model::Params::default();
+    let run = |guideway| {
+        let o = tipoff::model::Options {
+            guideway,
+            ..Default::default()
+        };
+        tipoff::simulate_with_history(&p, o).unwrap()
+    };
+    let ((e, he), (_, hr)) = (
+        run(tipoff::model::Guideway::Elastic),
+        run(tipoff::model::Guideway::Rigid),
+    );
+    let fig = tipoff::chart::HistoryFigure {
+        title: format!("Time histories of {long}"),
+        elastic: he.samples,
+        rigid: hr.samples,
+        t_front_off: e.t_front_off,
+        t_rear_off: e.t_rear_off,
+    };
+    assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
+    // A best-d-per-L chart whose least value is its last point, with a long subtitle.
+    let line = tipoff::chart::LineFigure {
+        title: format!("{long}: best d for each L"),
+        subtitle: format!("best d; fixed: {}", tables[0].fixed_description()).repeat(3),
+        x: "L".into(),
+        y: "max_pitch_rate".into(),
+        series: vec![tipoff::chart::Series {
+            label: "best d".into(),
+            points: (0..8)
+                .map(|i| (6.0 + i as f64, Some(1.0 - 0.1 * i as f64)))
+                .collect(),
+        }],
+        mark_minimum: true,
+    };
+    assert!(off_canvas(&line).is_empty(), "{:?}", off_canvas(&line));
+    assert!(drawn >= 7, "{drawn} sweep charts");
+    // The audit is not blind: a one-word title too wide even at the smallest size is reported.
+    let wide = tipoff::chart::LineFigure {
+        title: long.repeat(8),
+        ..line
+    };
+    let bad = off_canvas(&wide);
+    assert!(bad.len() == 1 && bad[0].text == long.repeat(8), "{bad:?}");
+}

@@ -235,7 +235,10 @@ impl Figure for ContourFigure {
                 self.panels.len() == 1,
             )?;
         }
-        let (bar, legend) = bar.split_vertically(h.saturating_sub(70 + 60));
+        // The bar's own height (the header above it wraps to as many lines as it needs).
+        let _ = h;
+        let bar_height = bar.dim_in_pixel().1;
+        let (bar, legend) = bar.split_vertically(bar_height.saturating_sub(60));
         draw_colour_bar(&bar.margin(10, 10, 10, 10), &self.metric, &levels, lo, hi)?;
         for (k, (label, colour)) in [("invalid", INVALID), ("failed", FAILED)]
             .into_iter()
@@ -346,13 +349,29 @@ where
                     BLACK.mix(0.7).stroke_width(1),
                 )))?;
             }
-            if longest.len() >= 2 {
-                let at = longest[longest.len() / 2];
-                chart.draw_series(std::iter::once(Text::new(
-                    short(level),
-                    at,
-                    (FONT, font - 1).into_font().color(&BLACK),
-                )))?;
+            // The label goes at the first point from the middle of the longest piece outwards
+            // where its box stays inside the plotting area.
+            let text = short(level);
+            let style = (FONT, font - 1).into_font().color(&BLACK);
+            let area = chart.plotting_area();
+            let (tw, th) = area
+                .estimate_text_size(&text, &style)
+                .unwrap_or((8 * text.len() as u32, font));
+            let (xr, yr) = area.get_pixel_range();
+            let fits = |p: &(f64, f64)| {
+                let (px, py) = chart.backend_coord(p);
+                px - 2 >= xr.start
+                    && px + tw as i32 + 2 < xr.end
+                    && py - 2 >= yr.start
+                    && py + th as i32 + 2 < yr.end
+            };
+            let mid = longest.len() / 2;
+            let spot = (0..longest.len())
+                .flat_map(|k| [mid + k, mid.wrapping_sub(k)])
+                .filter_map(|i| longest.get(i))
+                .find(|p| fits(p));
+            if let Some(&at) = spot {
+                chart.draw_series(std::iter::once(Text::new(text, at, style)))?;
             }
         }
     }
@@ -393,7 +412,7 @@ where
             g.y.0,
             short(y)
         );
-        super::draw_marker(&mut chart, (x, y), label, font)?;
+        super::draw_marker(&mut chart, (x, y), label, font, RED, &[])?;
     }
     Ok(())
 }
@@ -414,8 +433,18 @@ where
     if levels.is_empty() {
         return Ok(());
     }
-    let mut chart = ChartBuilder::on(area)
-        .caption(titled(metric), (FONT, 13))
+    // The caption wraps to the bar's width ("Maximum pitch rate" over "(rad/s)").
+    let font: TextStyle = (FONT, 13).into();
+    let width = area.dim_in_pixel().0;
+    let lines = super::wrap(&titled(metric), width, |s| {
+        area.estimate_text_size(s, &font)
+            .map_or(7 * s.len() as u32, |(w, _)| w)
+    });
+    let (caption, area) = area.split_vertically(8 + 17 * lines.len() as u32);
+    for (k, line) in lines.into_iter().enumerate() {
+        caption.draw(&Text::new(line, (0, 17 * k as i32), font.clone()))?;
+    }
+    let mut chart = ChartBuilder::on(&area)
         .y_label_area_size(0)
         .right_y_label_area_size(70)
         .build_cartesian_2d(0.0..1.0, lo..hi)?

@@ -3,9 +3,11 @@
 
 use super::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use super::line::{LineFigure, Series};
-use super::{ChartError, save};
+use super::{ChartError, DrawResult, Figure, save};
 use crate::sweep::Status;
 use crate::sweep::table::{ResultsTable, short};
+use plotters::coord::Shift;
+use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -80,6 +82,46 @@ pub fn draw_sweep_into(
     metric: &str,
     out: &std::path::Path,
 ) -> Result<Vec<PathBuf>, ChartError> {
+    let mut files = Vec::new();
+    for (stem, fig) in sweep_figures(table, metric)? {
+        files.extend(save(&fig, &out.join(stem))?);
+    }
+    Ok(files)
+}
+
+/// A chart of a sweep: a line chart or a contour.
+#[derive(Debug, Clone)]
+pub enum SweepFigure {
+    /// A metric against one axis, or one line per value of a short axis.
+    Line(LineFigure),
+    /// A contour over two axes, or panels of them.
+    Contour(ContourFigure),
+}
+
+impl Figure for SweepFigure {
+    fn size(&self) -> (u32, u32) {
+        match self {
+            SweepFigure::Line(f) => f.size(),
+            SweepFigure::Contour(f) => f.size(),
+        }
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        match self {
+            SweepFigure::Line(f) => f.draw(root),
+            SweepFigure::Contour(f) => f.draw(root),
+        }
+    }
+}
+
+/// Every chart of the table's `metric`, each with the file stem it is saved under.
+pub fn sweep_figures(
+    table: &ResultsTable,
+    metric: &str,
+) -> Result<Vec<(String, SweepFigure)>, ChartError> {
     check_metric(table, metric)?;
     let cells = cells_by_index(table, metric);
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
@@ -151,7 +193,7 @@ pub fn draw_sweep_into(
                 series,
                 mark_minimum: true,
             };
-            files.extend(save(&fig, &out.join(format!("{metric}-vs-{}", a.name)))?);
+            files.push((format!("{metric}-vs-{}", a.name), SweepFigure::Line(fig)));
         }
         2 => {
             let (ax, ay) = (&axes[0], &axes[1]);
@@ -175,7 +217,7 @@ pub fn draw_sweep_into(
                     columns: 1,
                     mark_minimum: true,
                 };
-                files.extend(save(&fig, &out.join(format!("{metric}-contour")))?);
+                files.push((format!("{metric}-contour"), SweepFigure::Contour(fig)));
             }
             // One line per value of the axis with few values (the shorter, if both are).
             let few = [0usize, 1]
@@ -203,7 +245,7 @@ pub fn draw_sweep_into(
                     series,
                     mark_minimum: false,
                 };
-                files.extend(save(&fig, &out.join(format!("{metric}-lines")))?);
+                files.push((format!("{metric}-lines"), SweepFigure::Line(fig)));
             }
         }
         _ => {
@@ -253,7 +295,7 @@ pub fn draw_sweep_into(
                 columns,
                 mark_minimum: true,
             };
-            files.extend(save(&fig, &out.join(format!("{metric}-panels")))?);
+            files.push((format!("{metric}-panels"), SweepFigure::Contour(fig)));
         }
     }
     Ok(files)
@@ -274,6 +316,18 @@ pub fn draw_comparison(
     cmp: &crate::sweep::compare::Comparison,
     out: &std::path::Path,
 ) -> Result<Vec<PathBuf>, ChartError> {
+    let fig = comparison_figure(base, cmp).map_err(|message| ChartError {
+        path: out.to_path_buf(),
+        message,
+    })?;
+    Ok(save(&fig, &out.join(format!("{}-difference", cmp.metric)))?.to_vec())
+}
+
+/// The contour of a comparison (see [`draw_comparison`]).
+pub fn comparison_figure(
+    base: &ResultsTable,
+    cmp: &crate::sweep::compare::Comparison,
+) -> Result<ContourFigure, String> {
     let varying: Vec<&crate::sweep::Axis> = base
         .plan
         .grid
@@ -282,17 +336,14 @@ pub fn draw_comparison(
         .filter(|a| a.values.len() >= 2)
         .collect();
     let [ax, ay] = varying[..] else {
-        return Err(ChartError {
-            path: out.to_path_buf(),
-            message: "a difference chart needs a grid over exactly two axes".into(),
-        });
+        return Err("a difference chart needs a grid over exactly two axes".into());
     };
     let cells = cmp
         .gaps
         .iter()
         .map(|g| g.map_or(Cell::Failed, |g| Cell::Value(100.0 * g.relative)))
         .collect();
-    let fig = ContourFigure {
+    Ok(ContourFigure {
         title: format!(
             "{}: {} against {}",
             crate::response::metric(&cmp.metric).map_or(cmp.metric.as_str(), |m| m.title),
@@ -315,6 +366,5 @@ pub fn draw_comparison(
         }],
         columns: 1,
         mark_minimum: false,
-    };
-    Ok(save(&fig, &out.join(format!("{}-difference", cmp.metric)))?.to_vec())
+    })
 }

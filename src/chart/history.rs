@@ -43,12 +43,7 @@ impl Figure for HistoryFigure {
     where
         DB::ErrorType: 'static,
     {
-        let (header, body) = root.split_vertically(50);
-        header.draw(&Text::new(
-            self.title.clone(),
-            (20, 12),
-            (FONT, 22).into_font().style(FontStyle::Bold),
-        ))?;
+        let body = super::draw_header(root, &self.title, "")?;
         let t1 = self
             .elastic
             .last()
@@ -77,6 +72,7 @@ impl Figure for HistoryFigure {
                 .light_line_style(RGBColor(240, 240, 240))
                 .max_light_lines(2)
                 .draw()?;
+            let mut occupied = Vec::new();
             for (k, (label, samples)) in [("elastic", &self.elastic), ("rigid", &self.rigid)]
                 .into_iter()
                 .enumerate()
@@ -91,6 +87,7 @@ impl Figure for HistoryFigure {
                     .filter(|(i, _)| i % stride == 0 || *i == last)
                     .filter_map(|(_, s)| Some((s.t, pick(s)?)))
                     .collect();
+                occupied.extend(super::trace(&chart, &pts));
                 chart
                     .draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
                     .label(label)
@@ -98,15 +95,38 @@ impl Figure for HistoryFigure {
                         PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
                     });
             }
+            let font: TextStyle = (FONT, 12).into();
+            let (xr, yr) = chart.plotting_area().get_pixel_range();
             for (t, label) in [(self.t_front_off, "t_F"), (self.t_rear_off, "t_R")] {
+                occupied.extend(super::trace(&chart, &[(t, lo - pad), (t, hi + pad)]));
                 chart.draw_series(std::iter::once(PathElement::new(
                     [(t, lo - pad), (t, hi + pad)],
                     BLACK.mix(0.5),
                 )))?;
-                chart.draw_series(std::iter::once(Text::new(label, (t, hi + pad), (FONT, 12))))?;
+                // Right of its line where there is room, else left of it (t_R ends the axis).
+                let width = chart
+                    .plotting_area()
+                    .estimate_text_size(label, &font)
+                    .map_or(20, |(w, _)| w as i32);
+                let px = chart.backend_coord(&(t, hi + pad)).0;
+                let dx = if px + 3 + width < xr.end {
+                    3
+                } else {
+                    -3 - width
+                };
+                let py = chart.backend_coord(&(t, hi + pad)).1;
+                for k in (0..=width).step_by(3) {
+                    occupied.extend((0..=15).step_by(3).map(|j| (px + dx + k, py + j)));
+                }
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((t, hi + pad)) + Text::new(label, (dx, 2), font.clone()),
+                ))?;
             }
+            let corner =
+                super::legend_corner((100, 50), (xr.start, xr.end), (yr.start, yr.end), &occupied);
             chart
                 .configure_series_labels()
+                .position(corner)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
                 .label_font((FONT, 12))

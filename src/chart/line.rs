@@ -51,12 +51,14 @@ impl Figure for LineFigure {
             return Ok(());
         }
         let pad = ((y1 - y0) * 0.08).max(y1.abs().max(1e-12) * 1e-3);
+        // A little room either side, so the end points' markers are drawn whole.
         let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
+        let xpad = 0.02 * (x1 - x0);
         let mut chart = ChartBuilder::on(&body)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
-            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))?;
+            .build_cartesian_2d((x0 - xpad)..(x1 + xpad), (y0 - pad)..(y1 + pad))?;
         chart
             .configure_mesh()
             .x_desc(titled(&self.x))
@@ -66,6 +68,7 @@ impl Figure for LineFigure {
             .light_line_style(RGBColor(240, 240, 240))
             .max_light_lines(2)
             .draw()?;
+        let mut occupied = Vec::new();
         for (k, s) in self.series.iter().enumerate() {
             let colour = series_color(k);
             // Split at gaps so a missing point is not bridged.
@@ -78,6 +81,7 @@ impl Figure for LineFigure {
             }
             let mut first = true;
             for run in runs.into_iter().filter(|r| !r.is_empty()) {
+                occupied.extend(super::trace(&chart, &run));
                 let series =
                     chart.draw_series(LineSeries::new(run.clone(), colour.stroke_width(2)))?;
                 if first {
@@ -89,23 +93,65 @@ impl Figure for LineFigure {
                 chart.draw_series(run.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?;
             }
         }
-        if self.mark_minimum
-            && let Some((x, y)) = self.series.first().and_then(|s| {
-                s.points
+        // Points without a result (invalid or failed) are marked on the bottom edge.
+        let missing: Vec<f64> = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().filter(|p| p.1.is_none()).map(|p| p.0))
+            .collect();
+        if !missing.is_empty() {
+            let grey = RGBColor(120, 120, 120);
+            let base = y0 - pad;
+            chart
+                .draw_series(missing.iter().map(|&x| {
+                    EmptyElement::at((x, base)) + Cross::new((0, -6), 5, grey.stroke_width(2))
+                }))?
+                .label("no result (invalid or failed)")
+                .legend(move |(x, y)| Cross::new((x + 10, y), 5, grey.stroke_width(2)));
+        }
+        if self.mark_minimum {
+            // Each series' least value, in its colour (Figure 13's rigid line is lower there).
+            for (k, s) in self.series.iter().enumerate() {
+                let least = s
+                    .points
                     .iter()
                     .filter_map(|&(x, y)| Some((x, y?)))
-                    .min_by(|a, b| a.1.total_cmp(&b.1))
-            })
-        {
-            let label = format!("min {} at {}={}", short(y), self.x, short(x));
-            super::draw_marker(&mut chart, (x, y), label, 14)?;
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                if let Some((x, y)) = least {
+                    let label = match self.series.len() {
+                        1 => format!("min {} at {}={}", short(y), self.x, short(x)),
+                        _ => format!("{} min {} at {}={}", s.label, short(y), self.x, short(x)),
+                    };
+                    super::draw_marker(&mut chart, (x, y), label, 14, series_color(k), &occupied)?;
+                }
+            }
         }
-        if self.series.len() > 1 {
+        let entries = self.series.len() + usize::from(!missing.is_empty());
+        if entries > 1 {
+            let font: TextStyle = (FONT, 14).into();
+            let area = chart.plotting_area();
+            let widest = self
+                .series
+                .iter()
+                .map(|s| s.label.as_str())
+                .chain((!missing.is_empty()).then_some("no result (invalid or failed)"))
+                .filter_map(|l| area.estimate_text_size(l, &font).ok())
+                .map(|(w, _)| w as i32)
+                .max()
+                .unwrap_or(100);
+            let (xr, yr) = area.get_pixel_range();
+            let corner = super::legend_corner(
+                (widest + 50, 22 * entries as i32 + 10),
+                (xr.start, xr.end),
+                (yr.start, yr.end),
+                &occupied,
+            );
             chart
                 .configure_series_labels()
+                .position(corner)
                 .background_style(WHITE.mix(0.85))
                 .border_style(BLACK)
-                .label_font((FONT, 14))
+                .label_font(font)
                 .draw()?;
         }
         Ok(())

@@ -2,12 +2,14 @@
 //! function generic over the plotters backend, rendered by [`save`] to both PNG and SVG. Text
 //! uses an embedded DejaVu Sans, so a machine without any font package draws the same PNG.
 
+mod backend;
 mod contour;
 pub mod figures;
 mod geometry;
 mod history;
 mod line;
 
+pub use backend::{GlyphText, TextBox, text_boxes};
 pub use contour::{Cell, ContourFigure, ContourPanel, Grid};
 pub use history::HistoryFigure;
 pub use line::{LineFigure, Series};
@@ -74,7 +76,7 @@ pub fn save(fig: &impl Figure, stem: &Path) -> Result<[PathBuf; 2], ChartError> 
         message: e.to_string(),
     };
     {
-        let root = BitMapBackend::new(&png, fig.size()).into_drawing_area();
+        let root = GlyphText(BitMapBackend::new(&png, fig.size())).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&png, &e))?;
         fig.draw(&root).map_err(|e| err(&png, &e))?;
         root.present().map_err(|e| err(&png, &e))?;
@@ -89,6 +91,8 @@ pub fn save(fig: &impl Figure, stem: &Path) -> Result<[PathBuf; 2], ChartError> 
 }
 
 /// Draws the title and subtitle lines across the top of `root`; returns the area below them.
+/// Both wrap to the canvas width at spaces; a word too wide for a line (a long spec name) draws
+/// in a smaller size, so no text runs off the canvas.
 pub fn draw_header<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -97,29 +101,99 @@ pub fn draw_header<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let (header, body) = root.split_vertically(70);
-    header.draw(&Text::new(
-        title.to_string(),
-        (20, 10),
-        (FONT, 24).into_font().style(FontStyle::Bold),
-    ))?;
-    header.draw(&Text::new(subtitle.to_string(), (20, 44), (FONT, 13)))?;
+    let width = root.dim_in_pixel().0.saturating_sub(40);
+    let fit = |text: &str, size: u32, style: FontStyle| -> (TextStyle<'static>, Vec<String>) {
+        // FontDesc::style keeps the regular face's metrics: name the style when building it.
+        let font = |size: u32| -> TextStyle<'static> { (FONT, size, style).into_font().into() };
+        let measure = |f: &TextStyle, s: &str| {
+            root.estimate_text_size(s, f)
+                .map_or(s.len() as u32 * size, |(w, _)| w)
+        };
+        let big = font(size);
+        let lines = wrap(text, width, |s| measure(&big, s));
+        let widest = lines.iter().map(|l| measure(&big, l)).max().unwrap_or(0);
+        if widest <= width {
+            return (big, lines);
+        }
+        let smaller = (size * width / widest).max(8);
+        (font(smaller), lines)
+    };
+    let (title_font, titles) = fit(title, 24, FontStyle::Bold);
+    let (sub_font, subs) = fit(subtitle, 13, FontStyle::Normal);
+    let title_step = title_font.font.get_size() as i32 + 6;
+    let top = 10 + title_step * titles.len().max(1) as i32 + 4;
+    let (header, body) = root.split_vertically((top + 17 * subs.len() as i32 + 10) as u32);
+    for (k, line) in titles.into_iter().enumerate() {
+        header.draw(&Text::new(
+            line,
+            (20, 10 + title_step * k as i32),
+            title_font.clone(),
+        ))?;
+    }
+    for (k, line) in subs.into_iter().enumerate() {
+        header.draw(&Text::new(
+            line,
+            (20, top + 17 * k as i32),
+            sub_font.clone(),
+        ))?;
+    }
     Ok(body)
 }
 
-/// Draws a red cross at a data point with a label beside it on a white box (the optimum). The
-/// label goes up and to the right of the point, or flips left and below where that would leave
-/// the plotting area, so that a minimum on the right or top edge keeps its label in view.
+/// `text` broken into lines no wider than `width` pixels (as `measure` says), at the spaces
+/// after "; " or ", " where it can, else at any space; a word wider than a line stands alone.
+pub fn wrap(text: &str, width: u32, measure: impl Fn(&str) -> u32) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split(' ') {
+        let joined = if line.is_empty() {
+            word.to_string()
+        } else {
+            format!("{line} {word}")
+        };
+        if line.is_empty() || measure(&joined) <= width {
+            line = joined;
+            continue;
+        }
+        // Prefer breaking after the last clause separator of the line, if one is near its end.
+        match line.rfind("; ").or_else(|| line.rfind(", ")) {
+            Some(at) if measure(&line[..at + 1]) * 4 >= width * 3 => {
+                let rest = line[at + 2..].to_string();
+                lines.push(line[..at + 1].to_string());
+                line = format!("{rest} {word}");
+                if measure(&line) > width {
+                    lines.push(rest);
+                    line = word.to_string();
+                }
+            }
+            _ => {
+                lines.push(std::mem::take(&mut line));
+                line = word.to_string();
+            }
+        }
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+/// Draws a cross at a data point with a label beside it on a white box (an optimum), in
+/// `colour`. The label takes the corner around the point (up-right, up-left, down-right,
+/// down-left) that stays inside the plotting area and covers the fewest of the pixels in
+/// `occupied` (the data drawn), so it neither runs off an edge nor hides a curve.
 pub fn draw_marker<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     at: (f64, f64),
     label: String,
     size: u32,
+    colour: RGBColor,
+    occupied: &[(i32, i32)],
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    let font = (FONT, size).into_font().color(&RED);
+    let font = (FONT, size).into_font().color(&colour);
     let area = chart.plotting_area();
     let (tw, th) = area
         .estimate_text_size(&label, &font)
@@ -131,10 +205,11 @@ where
         (tw as i32, th as i32),
         (xr.start, xr.end),
         (yr.start, yr.end),
+        occupied,
     );
     let (w, h) = (tw as i32, th as i32);
     let element = EmptyElement::at(at)
-        + Cross::new((0, 0), 8, RED.stroke_width(3))
+        + Cross::new((0, 0), 8, colour.stroke_width(3))
         + Rectangle::new(
             [(dx - 2, dy - 2), (dx + w + 2, dy + h + 2)],
             WHITE.mix(0.85).filled(),
@@ -145,28 +220,86 @@ where
 }
 
 /// Where a label of `size` (w, h) pixels goes relative to a marker at pixel `point`, within the
-/// pixel ranges `x` and `y` of the plotting area: up-right by default, flipped left when it
-/// would pass the right edge, flipped below when it would pass the top, and pushed back inside
-/// when the area is narrower than the label on that side.
+/// pixel ranges `x` and `y` of the plotting area: the first of up-right, up-left, down-right
+/// and down-left that fits without being pushed and covers fewest `occupied` pixels; a corner
+/// that does not fit is pushed back inside (however narrow the room) and taken only when none
+/// fits.
 pub fn label_offset(
     point: (i32, i32),
     (w, h): (i32, i32),
     x: (i32, i32),
     y: (i32, i32),
+    occupied: &[(i32, i32)],
 ) -> (i32, i32) {
     const GAP: i32 = 12;
-    let mut dx = GAP;
-    if point.0 + dx + w > x.1 {
-        dx = -GAP - w;
+    let corners = [
+        (GAP, -GAP - h),
+        (-GAP - w, -GAP - h),
+        (GAP, GAP),
+        (-GAP - w, GAP),
+    ];
+    let score = |&(dx, dy): &(i32, i32)| {
+        let cx = dx.clamp(x.0 - point.0, (x.1 - w - point.0).max(x.0 - point.0));
+        let cy = dy.clamp(y.0 - point.1, (y.1 - h - point.1).max(y.0 - point.1));
+        let (x0, y0) = (point.0 + cx - 3, point.1 + cy - 3);
+        let covered = occupied
+            .iter()
+            .filter(|p| p.0 >= x0 && p.0 <= x0 + w + 6 && p.1 >= y0 && p.1 <= y0 + h + 6)
+            .count();
+        let pushed = usize::from((cx, cy) != (dx, dy));
+        ((pushed, covered), (cx, cy))
+    };
+    corners
+        .iter()
+        .map(score)
+        .min_by_key(|(s, _)| *s)
+        .map_or((GAP, -GAP - h), |(_, offset)| offset)
+}
+
+/// The corner of the plotting area (pixel ranges `x`, `y`) for a legend box of (w, h) pixels
+/// that covers the fewest `occupied` pixels: upper right, upper left, lower right, lower left,
+/// first on a tie.
+pub fn legend_corner(
+    (w, h): (i32, i32),
+    x: (i32, i32),
+    y: (i32, i32),
+    occupied: &[(i32, i32)],
+) -> plotters::chart::SeriesLabelPosition {
+    use plotters::chart::SeriesLabelPosition as P;
+    const M: i32 = 10;
+    let boxes = [
+        (P::UpperRight, (x.1 - w - M, y.0 + M)),
+        (P::UpperLeft, (x.0 + M, y.0 + M)),
+        (P::LowerRight, (x.1 - w - M, y.1 - h - M)),
+        (P::LowerLeft, (x.0 + M, y.1 - h - M)),
+    ];
+    let covered = |(x0, y0): (i32, i32)| {
+        occupied
+            .iter()
+            .filter(|p| p.0 >= x0 && p.0 <= x0 + w && p.1 >= y0 && p.1 <= y0 + h)
+            .count()
+    };
+    boxes
+        .into_iter()
+        .min_by_key(|(_, at)| covered(*at))
+        .map_or(P::UpperRight, |(pos, _)| pos)
+}
+
+/// Pixels along a polyline of data points: each point and a few between neighbours, for
+/// [`label_offset`] and [`legend_corner`] to steer clear of.
+pub fn trace<DB: DrawingBackend>(
+    chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    line: &[(f64, f64)],
+) -> Vec<(i32, i32)> {
+    let px: Vec<(i32, i32)> = line.iter().map(|p| chart.backend_coord(p)).collect();
+    let mut out = Vec::with_capacity(px.len() * 4);
+    for pair in px.windows(2) {
+        let ((x0, y0), (x1, y1)) = (pair[0], pair[1]);
+        let n = ((x1 - x0).abs().max((y1 - y0).abs()) / 4).clamp(1, 64);
+        out.extend((0..n).map(|k| (x0 + (x1 - x0) * k / n, y0 + (y1 - y0) * k / n)));
     }
-    // Keep the box inside the area however narrow the room.
-    dx = dx.clamp(x.0 - point.0, (x.1 - w - point.0).max(x.0 - point.0));
-    let mut dy = -GAP - h;
-    if point.1 + dy < y.0 {
-        dy = GAP;
-    }
-    dy = dy.clamp(y.0 - point.1, (y.1 - h - point.1).max(y.0 - point.1));
-    (dx, dy)
+    out.extend(px.last());
+    out
 }
 
 /// A perceptual colour for t in [0, 1] (viridis).
@@ -211,7 +344,21 @@ pub fn nice_levels(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 #[cfg(test)]
 mod tests {
-    use super::label_offset;
+    use super::{label_offset, wrap};
+
+    /// Wrapped lines fit, keep every word, and break after a clause where one is close.
+    #[test]
+    fn a_subtitle_wraps_to_the_width_at_clause_breaks() {
+        let measure = |s: &str| 7 * s.chars().count() as u32;
+        let text = "fixed: Table 1 but xi=0.05 theta_E=0.3 m=1700 J=5000 N=10; paper convention, \
+                    elastic and rigid guideways";
+        let lines = wrap(text, 420, measure);
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert!(lines.iter().all(|l| measure(l) <= 420), "{lines:?}");
+        assert_eq!(lines.join(" "), text);
+        assert!(lines[0].ends_with(';'), "{lines:?}");
+        assert_eq!(wrap("short", 420, measure), vec!["short"]);
+    }
 
     /// The label's box stays inside the plotting area wherever the marker is: corners, edges,
     /// the middle, and an area barely wider than the label.
@@ -221,7 +368,7 @@ mod tests {
         let size = (300, 16);
         for px in [60, 61, 300, 600, 859, 860] {
             for py in [80, 81, 400, 699, 700] {
-                let (dx, dy) = label_offset((px, py), size, x, y);
+                let (dx, dy) = label_offset((px, py), size, x, y, &[]);
                 let (x0, y0, x1, y1) = (px + dx, py + dy, px + dx + size.0, py + dy + size.1);
                 assert!(
                     x0 >= x.0 && x1 <= x.1,
@@ -234,9 +381,13 @@ mod tests {
             }
         }
         // Up and to the right when there is room.
-        assert_eq!(label_offset((300, 400), size, x, y), (12, -28));
+        assert_eq!(label_offset((300, 400), size, x, y, &[]), (12, -28));
         // Flipped left at the right edge, below at the top.
-        assert!(label_offset((860, 400), size, x, y).0 < 0);
-        assert!(label_offset((300, 80), size, x, y).1 > 0);
+        assert!(label_offset((860, 400), size, x, y, &[]).0 < 0);
+        assert!(label_offset((300, 80), size, x, y, &[]).1 > 0);
+        // Away from a curve that runs through the up-right corner.
+        let curve: Vec<(i32, i32)> = (300..620).map(|px| (px, 380)).collect();
+        let (dx, dy) = label_offset((300, 400), size, x, y, &curve);
+        assert!(dy > 0 || dx < 0, "({dx}, {dy})");
     }
 }

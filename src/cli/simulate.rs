@@ -125,7 +125,7 @@ fn plot_histories(
     )?;
     let fig = crate::chart::HistoryFigure {
         title: format!(
-            "Time histories, {} conventions (t_F = {:.4} s, t_R = {:.4} s)",
+            "Time histories, {} convention (t_F = {:.4} s, t_R = {:.4} s)",
             options.conventions, runs[0].1.t_front_off, runs[0].1.t_rear_off
         ),
         t_front_off: runs[0].1.t_front_off,
@@ -172,7 +172,7 @@ fn print_summary(p: &Params, o: Options, s: &Summary) {
         Guideway::Rigid => "rigid".to_string(),
     };
     println!(
-        "tipoff: {guideway} guideway, {} conventions, dt = {} s",
+        "tipoff: {guideway} guideway, {} convention, dt = {} s",
         o.conventions, p.dt
     );
     let measured = Measured {

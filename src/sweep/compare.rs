@@ -101,7 +101,7 @@ pub fn compare(
             .map(|g| (g.index, pick(g)))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
     };
-    let label = |t: &ResultsTable| format!("{} ({} conventions)", t.plan.name, t.plan.conventions);
+    let label = |t: &ResultsTable| format!("{} ({} convention)", t.plan.name, t.plan.conventions);
     Ok(Comparison {
         metric: metric.to_string(),
         base: label(base),

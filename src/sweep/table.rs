@@ -197,11 +197,12 @@ impl ResultsTable {
             true => "Table 1".to_string(),
             false => format!("Table 1 but {}", parts.join(" ")),
         };
-        format!(
-            "{params}; {} conventions, {} guideway",
-            p.conventions,
-            format!("{:?}", p.guideway).to_lowercase()
-        )
+        let guideway = match p.guideway {
+            crate::sweep::spec::GuidewayChoice::Both => "elastic and rigid guideways",
+            crate::sweep::spec::GuidewayChoice::Elastic => "elastic guideway",
+            crate::sweep::spec::GuidewayChoice::Rigid => "rigid guideway",
+        };
+        format!("{params}; {} convention, {guideway}", p.conventions)
     }
 }
 
