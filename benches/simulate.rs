@@ -28,14 +28,14 @@ fn bench(c: &mut Criterion) {
     };
     let p10 = Params { n: 10, ..p };
     c.bench_function("simulate/table1-elastic-paper", |b| {
-        b.iter(|| tipoff::simulate(black_box(&p10), paper).unwrap())
+        b.iter(|| tipoff::simulate(black_box(&p10), paper.clone()).unwrap())
     });
     let rigid = Options {
         guideway: Guideway::Rigid,
         ..Options::default()
     };
     c.bench_function("simulate/table1-rigid", |b| {
-        b.iter(|| tipoff::simulate(black_box(&p), rigid).unwrap())
+        b.iter(|| tipoff::simulate(black_box(&p), rigid.clone()).unwrap())
     });
     // The excitation record live: a misaligned thrust (force and moment every step).
     let tilted = Params {

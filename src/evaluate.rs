@@ -40,7 +40,7 @@ pub enum GuidewayChoice {
 }
 
 /// How every point of a study runs besides its parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Setup {
     /// Paper or consistent reading.
     pub conventions: Conventions,
@@ -105,7 +105,7 @@ impl Setup {
     pub fn options(&self, guideway: Guideway) -> Options {
         Options {
             conventions: self.conventions,
-            drive: self.drive,
+            drive: self.drive.clone(),
             guideway,
         }
     }

@@ -15,6 +15,7 @@ pub mod cli;
 pub mod evaluate;
 pub mod input;
 pub mod model;
+pub mod motor;
 pub mod optimum;
 pub mod reference;
 pub mod response;

@@ -272,3 +272,61 @@ fn angles_may_be_given_in_degrees() {
         "$.base.L: invalid type: string \"8 m\", expected a number (only angles take a unit"
     ));
 }
+
+/// A shipped motor drives `simulate`, its figures come with the summary, the ramp's parameters
+/// are refused beside it, and a spec names its motor relative to itself.
+#[test]
+fn a_motor_file_drives_simulate_and_sweeps() {
+    let motor = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/motors/regressive.eng");
+    let v = json(&["--motor", motor]);
+    let m = &v["motor"];
+    assert_eq!(m["name"], "RG75");
+    assert!((m["total_impulse"].as_f64().unwrap() - 161645.0).abs() < 1e-6);
+    assert_eq!(m["burn_time"].as_f64(), Some(2.75));
+    let burnt = m["propellant_burnt_at_tipoff"].as_f64().unwrap();
+    assert!(burnt > 0.0 && burnt < 80.0, "{burnt}");
+    assert!(v["t_rear_off"].as_f64().unwrap() > 0.5);
+    // thrust_scale is a parameter like any other: a weaker motor leaves later.
+    let slow = json(&["--motor", motor, "--set", "thrust_scale=0.9"]);
+    assert!(slow["t_rear_off"].as_f64() > v["t_rear_off"].as_f64());
+    fails_with(
+        &["simulate", "--motor", motor, "--set", "P_max=60000"],
+        "P_max describes the paper's thrust ramp and does not apply with --motor",
+    );
+    fails_with(
+        &["simulate", "--motor", "/nonexistent.eng"],
+        "/nonexistent.eng: cannot read",
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("m")).unwrap();
+    std::fs::copy(motor, tmp.path().join("m/r.eng")).unwrap();
+    let spec = tmp.path().join("s.json");
+    std::fs::write(
+        &spec,
+        r#"{"name": "s", "motor": "m/r.eng", "base": {"N": 4, "dt": 5e-4}, "axes": {"L": {"values": [8, 10]}}}"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    tipoff()
+        .args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+        ])
+        .assert()
+        .success();
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
+    assert_eq!(meta["spec"]["motor"]["name"], "RG75", "{meta}");
+    std::fs::write(
+        &spec,
+        r#"{"name": "s", "motor": "m/r.eng", "base": {"t_b": 0.2}}"#,
+    )
+    .unwrap();
+    fails_with(
+        &["plan", spec.to_str().unwrap()],
+        "$.base.t_b: t_b describes the paper's thrust ramp",
+    );
+}

@@ -305,7 +305,7 @@ fn misaligned_thrust_on_the_rigid_guideway_has_its_closed_form() {
                 conventions,
                 ..rigid()
             };
-            let (s, h) = simulate_with_history(&p, o).unwrap();
+            let (s, h) = simulate_with_history(&p, o.clone()).unwrap();
             let dv = Derived::new(&p);
             let (f, mt) = (p.p_max * delta.sin(), p.p_max * e);
             let closed =
@@ -339,7 +339,7 @@ fn misaligned_thrust_on_the_rigid_guideway_has_its_closed_form() {
                 p_max: p.p_max * delta.cos(),
                 ..Params::default()
             };
-            let plain = simulate(&axial, o).unwrap();
+            let plain = simulate(&axial, o.clone()).unwrap();
             assert_eq!(
                 (s.t_front_off, s.t_rear_off),
                 (plain.t_front_off, plain.t_rear_off)
@@ -358,14 +358,14 @@ fn zero_misalignment_changes_no_bit() {
                 guideway,
                 ..Options::default()
             };
-            let base = simulate_with_history(&Params::default(), o).unwrap();
+            let base = simulate_with_history(&Params::default(), o.clone()).unwrap();
             let zero = Params {
                 thrust_angle: 0.0,
                 thrust_arm: -0.0,
                 ..Params::default()
             };
             assert_eq!(
-                simulate_with_history(&zero, o).unwrap().1.samples,
+                simulate_with_history(&zero, o.clone()).unwrap().1.samples,
                 base.1.samples
             );
             // And a misaligned one changes the response (the terms are live).
@@ -373,7 +373,7 @@ fn zero_misalignment_changes_no_bit() {
                 thrust_angle: 1e-3,
                 ..Params::default()
             };
-            let t = simulate(&tilted, o).unwrap();
+            let t = simulate(&tilted, o.clone()).unwrap();
             assert_ne!(
                 t.max_pitch_rate, base.0.max_pitch_rate,
                 "{guideway:?} {conventions:?}"
@@ -398,7 +398,7 @@ fn a_sinusoidal_rail_on_the_rigid_guideway_has_its_closed_form() {
             conventions,
             ..rigid()
         };
-        let (_, h) = simulate_with_history(&p, o).unwrap();
+        let (_, h) = simulate_with_history(&p, o.clone()).unwrap();
         let k = 2.0 * std::f64::consts::PI / p.rail_wavelength;
         let r = |x: f64| p.rail_amplitude * (k * x + p.rail_phase).sin();
         let r1 = |x: f64| p.rail_amplitude * k * (k * x + p.rail_phase).cos();
@@ -420,10 +420,117 @@ fn a_sinusoidal_rail_on_the_rigid_guideway_has_its_closed_form() {
             rail_phase: 0.4,
             ..Params::default()
         };
-        let plain = simulate_with_history(&Params::default(), o).unwrap().1;
+        let plain = simulate_with_history(&Params::default(), o.clone())
+            .unwrap()
+            .1;
         assert_eq!(
-            simulate_with_history(&flat, o).unwrap().1.samples,
+            simulate_with_history(&flat, o.clone()).unwrap().1.samples,
             plain.samples
         );
     }
+}
+
+/// A motor file that repeats the paper's ramp (0 to P_max over t_b, then P_max until long after
+/// tip-off) gives the ramp's results to 1e-12 in both conventions: the piecewise-cubic motion
+/// and its per-piece exit roots are the closed forms' equals.
+#[test]
+fn a_thrust_table_repeating_the_ramp_reproduces_the_ramp() {
+    use std::sync::Arc;
+    use tipoff::model::ThrustCurve;
+    let p = Params::default();
+    let table = ThrustCurve::new(
+        "ramp",
+        vec![(p.t_b, p.p_max), (50.0, p.p_max), (50.001, 0.0)],
+    )
+    .unwrap();
+    for conventions in [Conventions::Paper, Conventions::Consistent] {
+        let run = |drive: Drive| {
+            simulate(
+                &p,
+                Options {
+                    conventions,
+                    drive,
+                    ..Options::default()
+                },
+            )
+            .unwrap()
+        };
+        let (ramp, motor) = (
+            run(Drive::Thrust),
+            run(Drive::Motor(Arc::new(table.clone()))),
+        );
+        for (name, a, b) in [
+            ("t_F", ramp.t_front_off, motor.t_front_off),
+            ("t_R", ramp.t_rear_off, motor.t_rear_off),
+            ("max_pitch_rate", ramp.max_pitch_rate, motor.max_pitch_rate),
+            (
+                "pitch_rate_at_tipoff",
+                ramp.pitch_rate_at_tipoff,
+                motor.pitch_rate_at_tipoff,
+            ),
+            ("exit_speed", ramp.exit_speed, motor.exit_speed),
+            ("min_rear_force", ramp.min_rear_force, motor.min_rear_force),
+            (
+                "min_front_force",
+                ramp.min_front_force,
+                motor.min_front_force,
+            ),
+        ] {
+            assert!(
+                (a - b).abs() <= 1e-12 * a.abs(),
+                "{conventions:?} {name}: ramp {a} vs table {b}"
+            );
+        }
+        // thrust_scale scales either alike.
+        let half = Params {
+            thrust_scale: 0.8,
+            ..p
+        };
+        let scaled = |drive: Drive| {
+            simulate(
+                &half,
+                Options {
+                    conventions,
+                    drive,
+                    ..Options::default()
+                },
+            )
+            .unwrap()
+            .t_rear_off
+        };
+        let (a, b) = (
+            scaled(Drive::Thrust),
+            scaled(Drive::Motor(Arc::new(table.clone()))),
+        );
+        assert!((a - b).abs() <= 1e-12 * a, "{a} vs {b}");
+        assert!(a > ramp.t_rear_off);
+    }
+}
+
+/// A motor that burns out before the vehicle leaves the rail, or never out-pushes the weight,
+/// makes the point invalid with that reason.
+#[test]
+fn a_motor_that_cannot_launch_gives_an_invalid_point_with_its_reason() {
+    use std::sync::Arc;
+    use tipoff::model::ThrustCurve;
+    let p = Params::default();
+    let run = |points: Vec<(f64, f64)>| {
+        let curve = ThrustCurve::new("short", points).unwrap();
+        simulate(
+            &p,
+            Options {
+                drive: Drive::Motor(Arc::new(curve)),
+                ..Options::default()
+            },
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let stalls = run(vec![(0.01, 70000.0), (0.1, 70000.0), (0.11, 0.0)]);
+    assert!(stalls.contains("the vehicle stops at t ="), "{stalls}");
+    let weak = run(vec![(0.01, 5000.0), (1.0, 5000.0), (1.01, 0.0)]);
+    assert!(
+        weak.contains("does not exceed the weight component"),
+        "{weak}"
+    );
 }

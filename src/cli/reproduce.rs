@@ -78,6 +78,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         rigid: false,
         conventions: crate::model::Conventions::Paper,
         speed: None,
+        motor: None,
         json: false,
         out: None,
         plot: Some(history),

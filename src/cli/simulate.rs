@@ -24,8 +24,12 @@ pub struct Args {
     #[arg(long, default_value = "consistent", value_name = "consistent|paper")]
     pub(super) conventions: Conventions,
     /// Constant speed V (m/s) from t = 0 instead of the thrust curve.
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", conflicts_with = "motor")]
     pub(super) speed: Option<f64>,
+    /// A motor's thrust curve instead of the paper's ramp: a RASP .eng file (FILE#NAME picks one
+    /// of several motors in it) or a CSV table with columns t (s) and thrust (N).
+    #[arg(long, value_name = "FILE[#NAME]")]
+    pub(super) motor: Option<String>,
     /// Print exactly one JSON object with the summary on stdout.
     #[arg(long)]
     pub(super) json: bool,
@@ -43,20 +47,43 @@ pub struct Args {
 
 pub fn run(args: Args) -> anyhow::Result<i32> {
     let mut params = Params::default();
+    // Which parameters were given, for the ones a motor replaces.
+    let mut given: Vec<(String, String)> = Vec::new();
     if let Some(path) = &args.spec {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("cannot read {}", path.display()))?;
         crate::input::apply_json(&mut params, &text, &ParamSource::File(path.clone()))?;
+        if let Ok(serde_json::Value::Object(map)) = serde_json::from_str(&text) {
+            let at = path.display().to_string();
+            given.extend(map.keys().map(|k| (k.clone(), at.clone())));
+        }
     }
     for item in &args.set {
         let (name, value) = parse_assignment(item)?;
         params
             .set(&name, value)
             .with_context(|| format!("--set {item}"))?;
+        given.push((name, format!("--set {item}")));
     }
+    let drive = match (&args.motor, args.speed) {
+        (Some(motor), _) => {
+            if let Some((name, at)) = given
+                .iter()
+                .find(|(n, _)| crate::motor::RAMP_ONLY.contains(&n.as_str()))
+            {
+                anyhow::bail!(
+                    "{at}: {name} describes the paper's thrust ramp and does not apply with \
+                     --motor {motor}; drop it (thrust_scale scales a motor's curve)"
+                );
+            }
+            Drive::Motor(std::sync::Arc::new(crate::motor::load(motor)?))
+        }
+        (None, Some(v)) => Drive::Speed(v),
+        (None, None) => Drive::Thrust,
+    };
     let setup = Setup {
         conventions: args.conventions,
-        drive: args.speed.map_or(Drive::Thrust, Drive::Speed),
+        drive,
         ..Setup::default()
     };
     let options = setup.options(if args.rigid {
@@ -65,24 +92,49 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         Guideway::Elastic
     });
     let (summary, history) = if args.out.is_some() {
-        let (s, h) = crate::simulate_with_history(&params, options)?;
+        let (s, h) = crate::simulate_with_history(&params, options.clone())?;
         (s, Some(h))
     } else {
-        (crate::simulate(&params, options)?, None)
+        (crate::simulate(&params, options.clone())?, None)
     };
     if let (Some(path), Some(history)) = (&args.out, &history) {
         write_history(path, history, args.stride)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if let Some(dir) = &args.plot {
-        plot_histories(dir, &params, options, args.stride)?;
+        plot_histories(dir, &params, options.clone(), args.stride)?;
     }
+    let report = match &options.drive {
+        Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
+        _ => None,
+    };
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        let mut value = serde_json::to_value(summary)?;
+        if let (Some(r), serde_json::Value::Object(map)) = (&report, &mut value) {
+            map.insert("motor".into(), serde_json::to_value(r)?);
+        }
+        println!("{}", serde_json::to_string(&value)?);
     } else {
-        print_summary(&params, options, &summary);
+        print_summary(&params, &options, &summary);
+        if let Some(r) = report {
+            print_motor(&r);
+        }
     }
     Ok(0)
+}
+
+fn print_motor(r: &crate::model::MotorReport) {
+    println!("  motor {}", r.name);
+    println!("  {:<26} {:>14.1} N s", "Total impulse", r.total_impulse);
+    println!("  {:<26} {:>14.6} s", "Burn time", r.burn_time);
+    println!(
+        "  {:<26} {:>14.1} N",
+        "Thrust at tip-off", r.thrust_at_tipoff
+    );
+    if let Some(m) = r.propellant_burnt_at_tipoff {
+        println!("  {:<26} {:>14.4} kg", "Propellant burnt by t_R", m);
+    }
+    println!("  note: {}", r.note);
 }
 
 /// Runs the launch on both guideways and writes their histories, summaries and chart to `dir`.
@@ -99,7 +151,7 @@ fn plot_histories(
             params,
             Options {
                 guideway,
-                ..options
+                ..options.clone()
             },
         )?;
         let name = match guideway {
@@ -166,7 +218,7 @@ pub fn write_history(
     Ok(())
 }
 
-fn print_summary(p: &Params, o: Options, s: &Summary) {
+fn print_summary(p: &Params, o: &Options, s: &Summary) {
     let guideway = match o.guideway {
         Guideway::Elastic => format!("elastic, N = {}", p.n),
         Guideway::Rigid => "rigid".to_string(),

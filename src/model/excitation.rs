@@ -67,14 +67,17 @@ impl Launch {
         (a * s, a * k * c, -a * k * k * s)
     }
 
-    /// The thrust P(t), N: the paper's ramp to P_max over t_b (0 at constant speed).
+    /// The thrust P(t), N: the paper's ramp to P_max over t_b or a motor's curve, times
+    /// thrust_scale (0 at constant speed).
     pub fn thrust(&self, t: f64) -> f64 {
         let p = &self.params;
-        match self.options.drive {
-            Drive::Speed(_) => 0.0,
-            Drive::Thrust if p.t_b > 0.0 && t < p.t_b => p.p_max * t.max(0.0) / p.t_b,
-            Drive::Thrust => p.p_max,
-        }
+        p.thrust_scale
+            * match &self.options.drive {
+                Drive::Speed(_) => 0.0,
+                Drive::Motor(curve) => curve.at(t),
+                Drive::Thrust if p.t_b > 0.0 && t < p.t_b => p.p_max * t.max(0.0) / p.t_b,
+                Drive::Thrust => p.p_max,
+            }
     }
 
     /// The excitation at time t: zero for a steady launch, checked inline so that the paper's

@@ -11,6 +11,7 @@ mod lanes;
 mod modes;
 pub mod motion;
 mod params;
+mod thrust;
 mod vehicle;
 
 pub use excitation::{Excitation, RailOffset};
@@ -24,6 +25,7 @@ pub use params::{
     Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, param, param_list,
     param_names, suggest,
 };
+pub use thrust::{MotorReport, ThrustCurve};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
 
 use serde::{Deserialize, Serialize};
@@ -98,7 +100,7 @@ impl Phase {
 }
 
 /// How a run is set up besides its parameters.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Options {
     /// Paper or consistent reading.
     pub conventions: Conventions,
@@ -132,17 +134,27 @@ impl Launch {
     pub fn new(params: &Params, options: Options) -> Result<Self, ParamError> {
         params.validate()?;
         let p = params;
-        match options.drive {
+        let weight = p.m * p.g * p.theta_e.sin();
+        let axial = p.thrust_scale * p.thrust_angle.cos();
+        match &options.drive {
             Drive::Thrust => {
-                let weight = p.m * p.g * p.theta_e.sin();
-                if p.p_max * p.thrust_angle.cos() <= weight {
+                if p.p_max * axial <= weight {
                     return Err(ParamError::NoClimb {
-                        p_max: p.p_max,
+                        p_max: p.p_max * p.thrust_scale,
                         weight,
                     });
                 }
             }
-            Drive::Speed(v) => {
+            Drive::Motor(curve) => {
+                if curve.peak() * axial <= weight {
+                    return Err(ParamError::MotorTooWeak {
+                        motor: curve.name.clone(),
+                        peak: curve.peak() * axial,
+                        weight,
+                    });
+                }
+            }
+            &Drive::Speed(v) => {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(ParamError::OutOfRange {
                         name: "speed",
@@ -167,9 +179,25 @@ impl Launch {
                 ),
             });
         }
-        let kinematics = Kinematics::new(p, options.drive, options.conventions);
-        let t_front_off = kinematics.time_to_reach(front_exit);
-        let t_rear_off = kinematics.time_to_reach(rear_exit);
+        let kinematics = Kinematics::new(p, &options.drive, options.conventions);
+        let stalls = |target: f64| {
+            let t = kinematics.stop_time();
+            ParamError::Stalls {
+                motor: match &options.drive {
+                    Drive::Motor(c) => c.name.clone(),
+                    _ => String::new(),
+                },
+                t,
+                z: kinematics.at(t).z,
+                target,
+            }
+        };
+        let t_front_off = kinematics
+            .time_to_reach(front_exit)
+            .ok_or_else(|| stalls(front_exit))?;
+        let t_rear_off = kinematics
+            .time_to_reach(rear_exit)
+            .ok_or_else(|| stalls(rear_exit))?;
         let steps = t_rear_off / p.dt;
         if steps.is_nan() || steps > MAX_STEPS {
             return Err(ParamError::TooManySteps {

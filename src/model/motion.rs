@@ -8,24 +8,73 @@ use super::lanes::{LANES, Vector};
 use std::ops::{Add, Mul, Sub};
 
 /// What drives the vehicle along the guideway.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub enum Drive {
     /// The paper's thrust curve: a linear ramp to P_max over t_b, then constant.
     #[default]
     Thrust,
+    /// A motor's thrust curve (P_max and t_b do not apply).
+    Motor(std::sync::Arc<super::ThrustCurve>),
     /// No thrust: the vehicle runs at this constant speed (m/s) from t = 0, for the classical
     /// moving-mass and moving-force checks.
     Speed(f64),
 }
 
 /// The closed-form motion ζ(t) of the rear shoe (absolute coordinate from the lower end).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Kinematics {
     zeta0: f64,
     law: Law,
 }
 
+/// One piece of a motor's motion: its thrust is linear in time, so from t0 the motion is the
+/// cubic ζ = z0 + v0 τ + a0 τ²/2 + j τ³/6, τ = t − t0.
 #[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    t0: f64,
+    z0: f64,
+    v0: f64,
+    a0: f64,
+    j: f64,
+}
+
+impl Segment {
+    #[inline]
+    fn state(&self, t: f64) -> [f64; 3] {
+        let tau = t - self.t0;
+        [
+            self.z0 + tau * (self.v0 + tau * (0.5 * self.a0 + tau * self.j / 6.0)),
+            self.v0 + tau * (self.a0 + 0.5 * tau * self.j),
+            self.a0 + tau * self.j,
+        ]
+    }
+
+    /// The zeros of v(τ) = v0 + a0 τ + j τ²/2 in (0, len), in order.
+    fn speed_zeros(&self, len: f64) -> Vec<f64> {
+        let (a, b, c) = (0.5 * self.j, self.a0, self.v0);
+        let mut out: Vec<f64> = if a == 0.0 {
+            if b == 0.0 { vec![] } else { vec![-c / b] }
+        } else {
+            let disc = b * b - 4.0 * a * c;
+            if disc < 0.0 {
+                vec![]
+            } else {
+                // The stable pair of roots.
+                let q = -0.5 * (b + b.signum() * disc.sqrt());
+                let mut r = vec![q / a];
+                if q != 0.0 {
+                    r.push(c / q);
+                }
+                r
+            }
+        };
+        out.retain(|&t| t > 0.0 && t < len);
+        out.sort_by(f64::total_cmp);
+        out
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
 enum Law {
     Thrust {
         /// Motion starts here (0 in the paper convention, the end of hold-down otherwise), s.
@@ -46,6 +95,12 @@ enum Law {
         r3: f64,
     },
     Speed(f64),
+    /// A motor's curve: at rest until the first segment starts, then one cubic per piece of the
+    /// curve, the last a coast without thrust; the vehicle stops at `t_stop` (∞ if never).
+    Curve {
+        segments: Vec<Segment>,
+        t_stop: f64,
+    },
 }
 
 /// The pieces of a motion: at rest (hold-down), on the thrust ramp, after it (or at constant
@@ -109,6 +164,99 @@ impl Kinematics {
         k
     }
 
+    /// Motion under a motor's axial thrust `axial(t)` = its curve × thrust_scale × cos δ, with
+    /// the curve's breakpoints `times`; `hold_down` keeps the vehicle at rest until the thrust
+    /// first exceeds the weight component. The caller has checked that it does.
+    pub fn curve(
+        zeta0: f64,
+        m: f64,
+        times: &[f64],
+        axial: impl Fn(f64) -> f64,
+        g: f64,
+        theta_e: f64,
+        hold_down: bool,
+    ) -> Self {
+        let w = g * theta_e.sin();
+        let weight = m * w;
+        // Hold-down ends where the (linear) thrust crosses the weight in its piece.
+        let t_start = if hold_down && weight > 0.0 {
+            times
+                .windows(2)
+                .find_map(|p| {
+                    let (f0, f1) = (axial(p[0]), axial(p[1]));
+                    (f0 <= weight && f1 > weight)
+                        .then(|| p[0] + (weight - f0) * (p[1] - p[0]) / (f1 - f0))
+                })
+                .unwrap_or(0.0)
+        } else {
+            0.0
+        };
+        let mut segments = Vec::with_capacity(times.len());
+        let (mut z, mut v) = (zeta0, 0.0);
+        let burn = times.last().copied().unwrap_or(0.0);
+        for p in times.windows(2).filter(|p| p[1] > t_start) {
+            let (t0, t1) = (p[0].max(t_start), p[1]);
+            let (f0, f1) = (axial(t0), axial(t1));
+            let seg = Segment {
+                t0,
+                z0: z,
+                v0: v,
+                a0: f0 / m - w,
+                j: (f1 - f0) / (m * (t1 - t0)),
+            };
+            [z, v, _] = seg.state(t1);
+            segments.push(seg);
+        }
+        segments.push(Segment {
+            t0: burn.max(t_start),
+            z0: z,
+            v0: v,
+            a0: -w,
+            j: 0.0,
+        });
+        // The vehicle stops where its speed, once positive, returns to zero (the paper
+        // convention's vehicle may first creep back while the thrust builds).
+        let mut t_stop = f64::INFINITY;
+        let mut forward = false;
+        'pieces: for (k, seg) in segments.iter().enumerate() {
+            let len = segments.get(k + 1).map_or(f64::INFINITY, |n| n.t0 - seg.t0);
+            let mut last = 0.0;
+            for root in seg.speed_zeros(len).into_iter().chain([len]) {
+                let mid = if root.is_finite() {
+                    0.5 * (last + root)
+                } else {
+                    last + 1.0
+                };
+                let moving = seg.state(seg.t0 + mid)[1] > 0.0;
+                if forward && !moving {
+                    t_stop = seg.t0 + last;
+                    break 'pieces;
+                }
+                forward |= moving;
+                if root < len
+                    && forward
+                    && seg.state(seg.t0 + root + 1e-9 * root.max(1e-9))[1] <= 0.0
+                {
+                    t_stop = seg.t0 + root;
+                    break 'pieces;
+                }
+                last = root;
+            }
+        }
+        Kinematics {
+            zeta0,
+            law: Law::Curve { segments, t_stop },
+        }
+    }
+
+    /// When a motor's vehicle stops on the rail (∞ for other drives or if it never does).
+    pub fn stop_time(&self) -> f64 {
+        match &self.law {
+            Law::Curve { t_stop, .. } => *t_stop,
+            _ => f64::INFINITY,
+        }
+    }
+
     /// Constant speed from t = 0.
     pub fn speed(zeta0: f64, v: f64) -> Self {
         Kinematics {
@@ -118,19 +266,33 @@ impl Kinematics {
     }
 
     /// The motion for a drive and a convention.
-    pub fn new(p: &super::Params, drive: Drive, conventions: Conventions) -> Self {
+    pub fn new(p: &super::Params, drive: &Drive, conventions: Conventions) -> Self {
+        let hold_down = conventions == Conventions::Consistent;
+        // The axial part of a misaligned thrust drives the motion.
+        let axial = p.thrust_scale * p.thrust_angle.cos();
         match drive {
-            // The axial part of a misaligned thrust drives the motion.
             Drive::Thrust => Self::thrust(
                 p.zeta_r,
                 p.m,
-                p.p_max * p.thrust_angle.cos(),
+                p.p_max * axial,
                 p.t_b,
                 p.g,
                 p.theta_e,
-                conventions == Conventions::Consistent,
+                hold_down,
             ),
-            Drive::Speed(v) => Self::speed(p.zeta_r, v),
+            Drive::Motor(curve) => {
+                let times: Vec<f64> = curve.points.iter().map(|q| q.0).collect();
+                Self::curve(
+                    p.zeta_r,
+                    p.m,
+                    &times,
+                    |t| axial * curve.at(t),
+                    p.g,
+                    p.theta_e,
+                    hold_down,
+                )
+            }
+            Drive::Speed(v) => Self::speed(p.zeta_r, *v),
         }
     }
 
@@ -145,7 +307,7 @@ impl Kinematics {
     #[inline(always)]
     fn piece(&self, t: f64) -> Piece {
         match self.law {
-            Law::Speed(_) => Piece::Cruise,
+            Law::Speed(_) | Law::Curve { .. } => Piece::Cruise,
             Law::Thrust { t_start, t_b, .. } => {
                 if t <= t_start {
                     Piece::Rest
@@ -168,6 +330,8 @@ impl Kinematics {
     {
         match self.law {
             Law::Speed(v) => [k(self.zeta0) + k(v) * t, k(v), k(0.0)],
+            // Evaluated one time at a time (see `at`).
+            Law::Curve { .. } => unreachable!("a motor's motion is evaluated by Kinematics::at"),
             Law::Thrust {
                 t_start,
                 c,
@@ -203,7 +367,16 @@ impl Kinematics {
     /// The state at time t (s).
     #[inline]
     pub fn at(&self, t: f64) -> State {
-        let [z, zd, zdd] = self.state_in(self.piece(t), t, |c| c);
+        let [z, zd, zdd] = match &self.law {
+            Law::Curve { segments, .. } => {
+                let k = segments.partition_point(|s| s.t0 <= t);
+                match k {
+                    0 => [self.zeta0, 0.0, 0.0],
+                    _ => segments[k - 1].state(t),
+                }
+            }
+            _ => self.state_in(self.piece(t), t, |c| c),
+        };
         State { z, zd, zdd }
     }
 
@@ -212,7 +385,7 @@ impl Kinematics {
     #[inline(always)]
     pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
         let first = self.piece(t[0]);
-        if t.iter().any(|&t| self.piece(t) != first) {
+        if matches!(self.law, Law::Curve { .. }) || t.iter().any(|&t| self.piece(t) != first) {
             let st = t.map(|t| self.at(t));
             return [
                 V::from_array(st.map(|s| s.z)),
@@ -224,9 +397,49 @@ impl Kinematics {
     }
 
     /// The first time the rear shoe reaches `target` (m) moving forward; `target` must lie
-    /// ahead of the start position.
-    pub fn time_to_reach(&self, target: f64) -> f64 {
+    /// ahead of the start position. None when a motor's vehicle stops short of it.
+    pub fn time_to_reach(&self, target: f64) -> Option<f64> {
+        match &self.law {
+            Law::Curve { segments, t_stop } => {
+                // The first piece that ends past the target holds the one crossing (before
+                // moving forward the vehicle is behind its start; after, ζ only grows).
+                for (k, seg) in segments.iter().enumerate() {
+                    let end = segments.get(k + 1).map_or(*t_stop, |n| n.t0.min(*t_stop));
+                    let end = if end.is_finite() {
+                        end
+                    } else {
+                        // A coast that never stops (a level rail): far enough to pass the target.
+                        seg.t0 + (target - seg.z0).max(0.0) / seg.v0.max(1e-300) + 1.0
+                    };
+                    if seg.state(end)[0] < target {
+                        if end >= *t_stop {
+                            return None;
+                        }
+                        continue;
+                    }
+                    let (mut lo, mut hi) = (seg.t0, end);
+                    for _ in 0..200 {
+                        let mid = 0.5 * (lo + hi);
+                        if mid <= lo || mid >= hi {
+                            break;
+                        }
+                        if seg.state(mid)[0] < target {
+                            lo = mid
+                        } else {
+                            hi = mid
+                        }
+                    }
+                    return Some(hi);
+                }
+                None
+            }
+            _ => Some(self.time_to_reach_closed(target)),
+        }
+    }
+
+    fn time_to_reach_closed(&self, target: f64) -> f64 {
         match self.law {
+            Law::Curve { .. } => unreachable!("handled by time_to_reach"),
             Law::Speed(v) => (target - self.zeta0) / v,
             Law::Thrust {
                 t_start,
@@ -281,9 +494,9 @@ mod tests {
     #[test]
     fn paper_times_reproduce_table_1() {
         let p = Params::default();
-        let k = Kinematics::new(&p, Drive::Thrust, Conventions::Paper);
-        let t_f = k.time_to_reach(p.zeta_f());
-        let t_r = k.time_to_reach(p.zeta_f() + p.d);
+        let k = Kinematics::new(&p, &Drive::Thrust, Conventions::Paper);
+        let t_f = k.time_to_reach(p.zeta_f()).unwrap();
+        let t_r = k.time_to_reach(p.zeta_f() + p.d).unwrap();
         assert!((t_f - 0.5136).abs() < 5e-5, "{t_f}");
         assert!((t_r - 0.6876).abs() < 5e-5, "{t_r}");
         assert!((k.at(t_f).z - p.zeta_f()).abs() < 1e-12);
@@ -299,7 +512,7 @@ mod tests {
     fn motion_is_continuous_and_differentiates() {
         let p = Params::default();
         for conv in [Conventions::Paper, Conventions::Consistent] {
-            let k = Kinematics::new(&p, Drive::Thrust, conv);
+            let k = Kinematics::new(&p, &Drive::Thrust, conv);
             let h = 1e-6;
             for i in 1..300 {
                 let t = i as f64 * 2.3e-3;
@@ -319,11 +532,11 @@ mod tests {
     #[test]
     fn hold_down_starts_when_thrust_exceeds_weight() {
         let p = Params::default();
-        let k = Kinematics::new(&p, Drive::Thrust, Conventions::Consistent);
+        let k = Kinematics::new(&p, &Drive::Thrust, Conventions::Consistent);
         let t0 = p.t_b * p.m * p.g * p.theta_e.sin() / p.p_max;
         assert_eq!(k.at(0.5 * t0).z, p.zeta_r);
         assert!(k.at(t0 + 1e-3).z > p.zeta_r);
-        let paper = Kinematics::new(&p, Drive::Thrust, Conventions::Paper);
+        let paper = Kinematics::new(&p, &Drive::Thrust, Conventions::Paper);
         assert!(
             paper.at(0.5 * t0).z < p.zeta_r,
             "the paper's vehicle creeps back first"
@@ -334,7 +547,7 @@ mod tests {
     fn lanes_give_the_same_bits_as_one_by_one() {
         use crate::model::Lanes;
         for conv in [Conventions::Paper, Conventions::Consistent] {
-            let k = Kinematics::new(&Params::default(), Drive::Thrust, conv);
+            let k = Kinematics::new(&Params::default(), &Drive::Thrust, conv);
             // Rest, ramp, after the ramp, and groups straddling the pieces.
             for t0 in [0.0, 0.001, 0.03, 0.0995, 0.1, 0.4] {
                 let t = std::array::from_fn(|l| t0 + l as f64 * 3e-4);
@@ -354,10 +567,10 @@ mod tests {
             t_b: 1.0,
             ..Params::default()
         };
-        let k = Kinematics::new(&p, Drive::Thrust, Conventions::Paper);
+        let k = Kinematics::new(&p, &Drive::Thrust, Conventions::Paper);
         let target = k.at(0.6).z;
-        assert!((k.time_to_reach(target) - 0.6).abs() < 1e-12);
+        assert!((k.time_to_reach(target).unwrap() - 0.6).abs() < 1e-12);
         let s = Kinematics::speed(0.0, 20.0);
-        assert_eq!(s.time_to_reach(8.0), 0.4);
+        assert_eq!(s.time_to_reach(8.0).unwrap(), 0.4);
     }
 }

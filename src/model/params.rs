@@ -57,6 +57,9 @@ pub struct Params {
     /// Thrust misalignment: perpendicular distance of the thrust line from the CG, m, positive
     /// when the thrust's moment about the CG is nose-down (default 0).
     pub thrust_arm: f64,
+    /// Multiplies any thrust, the ramp or a motor's curve (> 0; default 1): a motor's impulse
+    /// spread, or a throttled test.
+    pub thrust_scale: f64,
     /// Rail irregularity: amplitude of a sinusoidal running surface r(x) = A sin(2πx/λ + φ), m,
     /// positive towards the rail (default 0, a straight rail).
     pub rail_amplitude: f64,
@@ -86,6 +89,7 @@ impl Default for Params {
             n: 24,
             thrust_angle: 0.0,
             thrust_arm: 0.0,
+            thrust_scale: 1.0,
             rail_amplitude: 0.0,
             rail_wavelength: 1.0,
             rail_phase: 0.0,
@@ -378,6 +382,19 @@ pub const PARAMS: &[ParamDef] = &[
         set: |p, v| p.thrust_arm = v,
     },
     ParamDef {
+        name: "thrust_scale",
+        unit: "1",
+        kind: Kind::Real,
+        title: "Thrust scale",
+        description: "multiplies any thrust, the ramp or a motor's curve (a motor's impulse spread)",
+        min: Bound::Open(0.0),
+        max: Bound::Open(f64::INFINITY),
+        relation: "",
+        note: "",
+        get: |p| p.thrust_scale,
+        set: |p, v| p.thrust_scale = v,
+    },
+    ParamDef {
         name: "rail_amplitude",
         unit: "m",
         kind: Kind::Real,
@@ -587,6 +604,35 @@ pub enum ParamError {
         p_max: f64,
         /// m g sin(theta_E).
         weight: f64,
+    },
+    /// A motor's thrust never exceeds the weight component.
+    #[error(
+        "motor {motor}: its peak thrust {peak} N (times thrust_scale and cos(thrust_angle)) does \
+         not exceed the weight component m g sin(theta_E) = {weight} N: the vehicle cannot move \
+         up the guideway"
+    )]
+    MotorTooWeak {
+        /// The motor's name.
+        motor: String,
+        /// Its peak axial thrust, N.
+        peak: f64,
+        /// m g sin(theta_E), N.
+        weight: f64,
+    },
+    /// The vehicle stops on the rail before the shoe leaves it.
+    #[error(
+        "motor {motor}: the vehicle stops at t = {t:.4} s, {z:.4} m along the guideway, before \
+         the shoe leaves it at {target} m (the thrust is spent)"
+    )]
+    Stalls {
+        /// The motor's name.
+        motor: String,
+        /// When it stops, s.
+        t: f64,
+        /// Where it stops, m.
+        z: f64,
+        /// Where the shoe would leave, m.
+        target: f64,
     },
     /// The run would take absurdly many steps.
     #[error(

@@ -24,7 +24,7 @@ impl Plan {
         let options = self.setup().options(crate::model::Guideway::Elastic);
         for i in 0..self.points {
             let (_, p) = self.point(i);
-            if let Err(e) = Launch::new(&p, options) {
+            if let Err(e) = Launch::new(&p, options.clone()) {
                 out.count += 1;
                 // The reason without the point's own numbers, so that like points group together.
                 let key = e.to_string();

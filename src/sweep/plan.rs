@@ -114,6 +114,10 @@ pub struct Plan {
     pub guideway: GuidewayChoice,
     /// d1 = cg_fraction · d when given.
     pub cg_fraction: Option<f64>,
+    /// The motor's thrust curve when the spec names one (kept whole, so a results directory
+    /// does not depend on the motor file staying where it was).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub motor: Option<std::sync::Arc<crate::model::ThrustCurve>>,
     /// Number of grid points.
     pub points: u64,
 }
@@ -267,6 +271,34 @@ impl Plan {
                 ));
             }
         }
+        let motor = match &spec.motor {
+            None => None,
+            Some(m) => {
+                // The paper's ramp does not apply with a motor: refuse what would be ignored.
+                let ramp = crate::motor::RAMP_ONLY;
+                for (part, names) in [
+                    (
+                        "base",
+                        &spec.base.0.iter().map(|e| &e.0).collect::<Vec<_>>(),
+                    ),
+                    ("axes", &spec.axes.0.iter().map(|e| &e.0).collect()),
+                ] {
+                    if let Some(n) = names.iter().find(|n| ramp.contains(&n.as_str())) {
+                        return Err(err(
+                            format!("$.{part}.{n}"),
+                            format!(
+                                "{n} describes the paper's thrust ramp and does not apply with \
+                                 \"motor\": {m:?}; drop it (thrust_scale scales a motor's curve)"
+                            ),
+                        ));
+                    }
+                }
+                let path = crate::motor::beside(Path::new(file), m);
+                let curve =
+                    crate::motor::load(&path).map_err(|e| err("$.motor".into(), e.to_string()))?;
+                Some(std::sync::Arc::new(curve))
+            }
+        };
         Ok(Plan {
             name: spec.name,
             description: spec.description,
@@ -275,6 +307,7 @@ impl Plan {
             conventions: spec.conventions,
             guideway: spec.guideway,
             cg_fraction: spec.cg_fraction,
+            motor,
             points: points.unwrap_or(1),
         })
     }
@@ -309,7 +342,12 @@ impl Plan {
         Setup {
             conventions: self.conventions,
             guideway: self.guideway,
-            ..Setup::default()
+            drive: self
+                .motor
+                .as_ref()
+                .map_or(crate::model::Drive::Thrust, |c| {
+                    crate::model::Drive::Motor(c.clone())
+                }),
         }
     }
 

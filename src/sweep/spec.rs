@@ -29,6 +29,10 @@ pub struct SpecFile {
     /// When given, d1 = cg_fraction · d at every point.
     #[serde(default)]
     pub cg_fraction: Option<f64>,
+    /// A motor file (RASP .eng, `FILE#NAME` for one of several, or a CSV thrust table),
+    /// relative to the spec's directory; it replaces the paper's ramp (P_max, t_b).
+    #[serde(default)]
+    pub motor: Option<String>,
 }
 
 /// A parameter value as written: a number, or a string with a unit for an angle ("30 deg").
