@@ -46,6 +46,24 @@ fn bench(c: &mut Criterion) {
     c.bench_function("simulate/table1-misaligned", |b| {
         b.iter(|| tipoff::simulate(black_box(&tilted), Options::default()).unwrap())
     });
+    // Imperfections: misalignment, a random profile and the sag; then a sinusoid besides.
+    let rough = Params {
+        thrust_angle: 0.003,
+        thrust_arm: 0.002,
+        rail_psd: 1e-7,
+        rail_self_weight: 1,
+        ..p
+    };
+    c.bench_function("simulate/table1-imperfect", |b| {
+        b.iter(|| tipoff::simulate(black_box(&rough), Options::default()).unwrap())
+    });
+    let wavy = Params {
+        rail_amplitude: 0.001,
+        ..rough
+    };
+    c.bench_function("simulate/table1-imperfect-sine", |b| {
+        b.iter(|| tipoff::simulate(black_box(&wavy), Options::default()).unwrap())
+    });
     c.bench_function("simulate/table1-N10", |b| {
         b.iter(|| tipoff::simulate(black_box(&p10), Options::default()).unwrap())
     });

@@ -48,6 +48,8 @@ pub struct Setup {
     pub guideway: GuidewayChoice,
     /// Thrust or constant speed.
     pub drive: Drive,
+    /// A measured running surface, if any.
+    pub rail_profile: Option<std::sync::Arc<crate::model::MeasuredRail>>,
 }
 
 /// What became of a point.
@@ -106,6 +108,7 @@ impl Setup {
         Options {
             conventions: self.conventions,
             drive: self.drive.clone(),
+            rail_profile: self.rail_profile.clone(),
             guideway,
         }
     }

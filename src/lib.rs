@@ -17,6 +17,7 @@ pub mod input;
 pub mod model;
 pub mod motor;
 pub mod optimum;
+pub mod profile;
 pub mod reference;
 pub mod response;
 pub mod solver;

@@ -330,3 +330,43 @@ fn a_motor_file_drives_simulate_and_sweeps() {
         "$.base.t_b: t_b describes the paper's thrust ramp",
     );
 }
+
+/// A measured profile runs when it covers the shoes' path, is refused with the range it lacks
+/// otherwise, and `--plot` draws the running surface.
+#[test]
+fn a_measured_rail_profile_must_cover_the_path() {
+    let tmp = tempfile::tempdir().unwrap();
+    let write = |name: &str, to: f64| {
+        let path = tmp.path().join(name);
+        let mut text = String::from("x,r\n");
+        let n = 200;
+        for i in 0..=n {
+            let x = to * i as f64 / n as f64;
+            text.push_str(&format!("{x},{}\n", 0.001 * (1.3 * x).sin()));
+        }
+        std::fs::write(&path, text).unwrap();
+        path.display().to_string()
+    };
+    let (whole, short) = (write("whole.csv", 8.0), write("short.csv", 7.0));
+    let v = json(&["--rail-profile", &whole]);
+    let plain = json(&[]);
+    assert_ne!(v["max_pitch_rate"], plain["max_pitch_rate"]);
+    fails_with(
+        &["simulate", "--rail-profile", &short],
+        "covers x = 0 to 7 m, but the shoes run over x = 0.1000 to 8.0000 m",
+    );
+    let plot = tmp.path().join("plot");
+    tipoff()
+        .args([
+            "simulate",
+            "--rail-profile",
+            &whole,
+            "--stride",
+            "50",
+            "--plot",
+        ])
+        .arg(&plot)
+        .assert()
+        .success();
+    assert!(plot.join("rail.png").exists() && plot.join("rail.svg").exists());
+}

@@ -534,3 +534,114 @@ fn a_motor_that_cannot_launch_gives_an_invalid_point_with_its_reason() {
         "{weak}"
     );
 }
+
+/// A random rail's sample spectrum, measured by projecting long records onto each cosine and
+/// averaged over seeds, is S(Ω) = S0 Ω^(−w); its variance over the rail, averaged over seeds, is
+/// Σ S ΔΩ, which converges to ∫ S dΩ as the bands narrow.
+#[test]
+fn a_random_rail_has_the_spectrum_and_rms_of_its_psd() {
+    use tipoff::model::Components;
+    let base = Params {
+        rail_psd: 2e-7,
+        rail_psd_exponent: 2.0,
+        rail_components: 16,
+        ..Params::default()
+    };
+    let s = |w: f64| base.rail_psd * w.powf(-base.rail_psd_exponent);
+    let (len, dx) = (500.0, 0.05);
+    let n = (len / dx) as usize;
+    let seeds = 10;
+    let mut estimate = vec![0.0; base.rail_components];
+    let mut variance = 0.0;
+    for seed in 0..seeds {
+        let c = Components::new(&Params {
+            rail_seed: seed,
+            ..base
+        });
+        let r: Vec<f64> = (0..n).map(|i| c.at(i as f64 * dx).0).collect();
+        variance += r.iter().map(|v| v * v).sum::<f64>() / n as f64 / seeds as f64;
+        for (k, &w) in c.omega.iter().enumerate() {
+            let (mut a, mut b) = (0.0, 0.0);
+            for (i, v) in r.iter().enumerate() {
+                let (sn, cs) = (w * i as f64 * dx).sin_cos();
+                a += v * cs;
+                b += v * sn;
+            }
+            let amp2 = (2.0 * a / n as f64).powi(2) + (2.0 * b / n as f64).powi(2);
+            // One-sided PSD from a band's power: a²/2 = S ΔΩ.
+            estimate[k] += 0.5 * amp2 / c.band / seeds as f64;
+        }
+    }
+    let c = Components::new(&base);
+    for (k, &w) in c.omega.iter().enumerate() {
+        let rel = estimate[k] / s(w) - 1.0;
+        assert!(
+            rel.abs() < 0.03,
+            "band {k} (Ω = {w:.3}): {} vs {}",
+            estimate[k],
+            s(w)
+        );
+    }
+    assert!(
+        (variance / c.variance() - 1.0).abs() < 0.03,
+        "{variance} vs {}",
+        c.variance()
+    );
+    // The bands' sum tends to the integral ∫ S0 Ω^-2 dΩ over [2π/λ_max, 2π/λ_min].
+    let (lo, hi) = (
+        std::f64::consts::TAU / base.rail_lambda_max,
+        std::f64::consts::TAU / base.rail_lambda_min,
+    );
+    let integral = base.rail_psd * (1.0 / lo - 1.0 / hi);
+    let fine = Components::new(&Params {
+        rail_components: 4096,
+        ..base
+    });
+    assert!(
+        (fine.variance() / integral - 1.0).abs() < 1e-3,
+        "{} vs {integral}",
+        fine.variance()
+    );
+}
+
+/// The running surface enters as the sinusoid does: a random rail and the self-weight sag
+/// change the launch, zero levels change no bit, and the rigid guideway with only the sag
+/// pitches by (r(ζ + d) − r(ζ))/d in the two-shoe phase.
+#[test]
+fn random_and_self_weight_rails_enter_the_launch() {
+    let plain = simulate_with_history(&Params::default(), Options::default()).unwrap();
+    let off = simulate_with_history(
+        &Params {
+            rail_psd: 0.0,
+            rail_seed: 7,
+            rail_self_weight: 0,
+            ..Params::default()
+        },
+        Options::default(),
+    )
+    .unwrap();
+    assert_eq!(plain.1.samples, off.1.samples);
+    let rough = simulate(
+        &Params {
+            rail_psd: 1e-7,
+            ..Params::default()
+        },
+        Options::default(),
+    )
+    .unwrap();
+    assert!((rough.max_pitch_rate / plain.0.max_pitch_rate - 1.0).abs() > 1e-4);
+    let sag = Params {
+        rail_self_weight: 1,
+        ..Params::default()
+    };
+    let rigid = Options {
+        guideway: Guideway::Rigid,
+        ..Options::default()
+    };
+    let launch = Launch::new(&sag, rigid.clone()).unwrap();
+    let (_, h) = simulate_with_history(&sag, rigid).unwrap();
+    for row in h.samples.iter().filter(|r| r.phase == Phase::TwoShoe) {
+        let want = (launch.rail(row.zeta + sag.d).0 - launch.rail(row.zeta).0) / sag.d;
+        assert!((row.pitch - want).abs() < 1e-15, "{} vs {want}", row.pitch);
+    }
+}

@@ -90,7 +90,11 @@ impl Figure for LineFigure {
                     });
                     first = false;
                 }
-                chart.draw_series(run.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?;
+                // Markers where points are few enough to tell apart (a dense trace is a line).
+                if s.points.len() <= 200 {
+                    chart
+                        .draw_series(run.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?;
+                }
             }
         }
         // Points without a result (invalid or failed) are marked on the bottom edge.

@@ -79,6 +79,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         conventions: crate::model::Conventions::Paper,
         speed: None,
         motor: None,
+        rail_profile: None,
         json: false,
         out: None,
         plot: Some(history),

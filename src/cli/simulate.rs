@@ -30,6 +30,10 @@ pub struct Args {
     /// of several motors in it) or a CSV table with columns t (s) and thrust (N).
     #[arg(long, value_name = "FILE[#NAME]")]
     pub(super) motor: Option<String>,
+    /// A measured rail profile: CSV with columns x and r (m, r positive towards the rail),
+    /// added to any irregularity the parameters give; it must cover every x a shoe visits.
+    #[arg(long, value_name = "FILE.csv")]
+    pub(super) rail_profile: Option<PathBuf>,
     /// Print exactly one JSON object with the summary on stdout.
     #[arg(long)]
     pub(super) json: bool,
@@ -81,9 +85,14 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         (None, Some(v)) => Drive::Speed(v),
         (None, None) => Drive::Thrust,
     };
+    let rail_profile = match &args.rail_profile {
+        Some(path) => Some(std::sync::Arc::new(crate::profile::load(path)?)),
+        None => None,
+    };
     let setup = Setup {
         conventions: args.conventions,
         drive,
+        rail_profile,
         ..Setup::default()
     };
     let options = setup.options(if args.rigid {
@@ -185,6 +194,34 @@ fn plot_histories(
         elastic: runs[0].2.samples.clone(),
         rigid: runs[1].2.samples.clone(),
     };
+    // The running surface along the path, when the rail is not straight.
+    let launch = crate::model::Launch::new(params, options.clone())?;
+    if !launch.surface.is_flat() {
+        let (x0, x1) = (params.zeta_r, params.l);
+        let points = (0..=800)
+            .map(|i| {
+                let x = x0 + (x1 - x0) * i as f64 / 800.0;
+                (x, Some(1e3 * launch.rail(x).0))
+            })
+            .collect();
+        let rail = crate::chart::LineFigure {
+            title: "Running surface r(x) along the shoes' path".into(),
+            subtitle: format!(
+                "r positive towards the rail; rear shoe from x = {x0} m, both leave at x = {} m",
+                params.l
+            ),
+            x: "x along the guideway (m)".into(),
+            y: "r (mm)".into(),
+            series: vec![crate::chart::Series {
+                label: "r(x)".into(),
+                points,
+            }],
+            mark_minimum: false,
+        };
+        for f in crate::chart::save(&rail, &dir.join("rail"))? {
+            eprintln!("chart: {}", f.display());
+        }
+    }
     for f in crate::chart::save(&fig, &dir.join("time-history"))? {
         eprintln!("chart: {}", f.display());
     }

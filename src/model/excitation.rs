@@ -54,17 +54,13 @@ impl Launch {
     #[inline(always)]
     pub fn steady(&self) -> bool {
         let p = &self.params;
-        p.thrust_angle == 0.0 && p.thrust_arm == 0.0 && p.rail_amplitude == 0.0
+        p.thrust_angle == 0.0 && p.thrust_arm == 0.0 && self.surface.is_flat()
     }
 
-    /// The running surface at x: r, r′, r″ (a sinusoid of `rail_amplitude`).
+    /// The running surface at x: r, r′, r″ (every irregularity of the launch summed).
     #[inline]
     pub fn rail(&self, x: f64) -> (f64, f64, f64) {
-        let p = &self.params;
-        let k = 2.0 * std::f64::consts::PI / p.rail_wavelength;
-        let (s, c) = (k * x + p.rail_phase).sin_cos();
-        let a = p.rail_amplitude;
-        (a * s, a * k * c, -a * k * k * s)
+        self.surface.at(x)
     }
 
     /// The thrust P(t), N: the paper's ramp to P_max over t_b or a motor's curve, times
@@ -110,7 +106,7 @@ impl Launch {
         Excitation {
             force: thrust * self.derived.thrust_sin,
             moment: thrust * p.thrust_arm,
-            rail: if p.rail_amplitude == 0.0 {
+            rail: if self.surface.is_flat() {
                 [RailOffset::default(); 2]
             } else {
                 [under(st.z), under(st.z + p.d)]

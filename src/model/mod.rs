@@ -11,6 +11,7 @@ mod lanes;
 mod modes;
 pub mod motion;
 mod params;
+mod rail;
 mod thrust;
 mod vehicle;
 
@@ -25,6 +26,7 @@ pub use params::{
     Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, param, param_list,
     param_names, suggest,
 };
+pub use rail::{Components, MeasuredRail, Surface};
 pub use thrust::{MotorReport, ThrustCurve};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
 
@@ -108,6 +110,8 @@ pub struct Options {
     pub drive: Drive,
     /// Elastic or rigid guideway.
     pub guideway: Guideway,
+    /// A measured running surface, added to the parameters' irregularities.
+    pub rail_profile: Option<std::sync::Arc<MeasuredRail>>,
 }
 
 /// One fully resolved launch: parameters, motion, exit times, modes and derived constants.
@@ -127,6 +131,8 @@ pub struct Launch {
     pub t_front_off: f64,
     /// Time the rear shoe leaves the rail (tip-off time), s.
     pub t_rear_off: f64,
+    /// The rail's running surface.
+    pub surface: Surface,
 }
 
 impl Launch {
@@ -208,6 +214,25 @@ impl Launch {
         }
         // A phase shorter than dt is taken in one shorter step (the solver lands every phase's
         // last step on its end), so a tiny shoe spacing at speed runs at the default dt.
+        if let Some(m) = &options.rail_profile {
+            // Every x a shoe visits: from the rear shoe's lowest point (the paper's vehicle may
+            // creep back first) to where the front and rear shoes leave.
+            let lowest = (0..=400)
+                .map(|i| kinematics.at(t_front_off * i as f64 / 400.0).z)
+                .fold(p.zeta_r, f64::min);
+            let need = (lowest, rear_exit.max(front_exit + p.d));
+            let (from, to) = m.span();
+            if from > need.0 || to < need.1 {
+                return Err(ParamError::ProfileShort {
+                    name: m.name.clone(),
+                    from,
+                    to,
+                    need_from: need.0,
+                    need_to: need.1,
+                });
+            }
+        }
+        let surface = Surface::new(p, options.rail_profile.clone());
         Ok(Launch {
             params: *p,
             options,
@@ -216,6 +241,7 @@ impl Launch {
             derived: Derived::new(p),
             t_front_off,
             t_rear_off,
+            surface,
         })
     }
 

@@ -67,6 +67,21 @@ pub struct Params {
     pub rail_wavelength: f64,
     /// Rail irregularity: its phase φ at x = 0, rad (default 0).
     pub rail_phase: f64,
+    /// Random rail: level S0 of the one-sided PSD S(Ω) = S0 (Ω / 1 rad/m)^(−w), m³/rad
+    /// (≥ 0; default 0, no random profile).
+    pub rail_psd: f64,
+    /// Random rail: the PSD's exponent w (default 2).
+    pub rail_psd_exponent: f64,
+    /// Random rail: shortest and longest wavelength in the profile, m (defaults 0.5 and 20).
+    pub rail_lambda_min: f64,
+    pub rail_lambda_max: f64,
+    /// Random rail: number K of cosines in the profile (default 64).
+    pub rail_components: usize,
+    /// Random rail: seed of the cosines' phases (default 0).
+    pub rail_seed: u64,
+    /// 1 adds the rail's static sag under its own weight to the running surface (default 0,
+    /// the paper's weightless rail).
+    pub rail_self_weight: u8,
 }
 
 impl Default for Params {
@@ -93,6 +108,13 @@ impl Default for Params {
             rail_amplitude: 0.0,
             rail_wavelength: 1.0,
             rail_phase: 0.0,
+            rail_psd: 0.0,
+            rail_psd_exponent: 2.0,
+            rail_lambda_min: 0.5,
+            rail_lambda_max: 20.0,
+            rail_components: 64,
+            rail_seed: 0,
+            rail_self_weight: 0,
         }
     }
 }
@@ -433,6 +455,97 @@ pub const PARAMS: &[ParamDef] = &[
         get: |p| p.rail_phase,
         set: |p, v| p.rail_phase = v,
     },
+    ParamDef {
+        name: "rail_psd",
+        unit: "m^3/rad",
+        kind: Kind::Real,
+        title: "Random rail PSD level",
+        description: "level S0 of the random running surface's one-sided PSD S(Omega) = S0 (Omega / 1 rad/m)^(-rail_psd_exponent) between rail_lambda_max and rail_lambda_min (0: no random profile)",
+        min: Bound::Closed(0.0),
+        max: Bound::Open(f64::INFINITY),
+        relation: "",
+        note: "",
+        get: |p| p.rail_psd,
+        set: |p, v| p.rail_psd = v,
+    },
+    ParamDef {
+        name: "rail_psd_exponent",
+        unit: "1",
+        kind: Kind::Real,
+        title: "Random rail PSD exponent",
+        description: "exponent w of the random running surface's PSD",
+        min: Bound::Closed(0.0),
+        max: Bound::Closed(10.0),
+        relation: "",
+        note: "",
+        get: |p| p.rail_psd_exponent,
+        set: |p, v| p.rail_psd_exponent = v,
+    },
+    ParamDef {
+        name: "rail_lambda_min",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Random rail shortest wavelength",
+        description: "shortest wavelength in the random running surface",
+        min: Bound::Closed(0.01),
+        max: Bound::Open(f64::INFINITY),
+        relation: "rail_lambda_min < rail_lambda_max",
+        note: "",
+        get: |p| p.rail_lambda_min,
+        set: |p, v| p.rail_lambda_min = v,
+    },
+    ParamDef {
+        name: "rail_lambda_max",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Random rail longest wavelength",
+        description: "longest wavelength in the random running surface",
+        min: POS,
+        max: Bound::Open(f64::INFINITY),
+        relation: "rail_lambda_min < rail_lambda_max",
+        note: "",
+        get: |p| p.rail_lambda_max,
+        set: |p, v| p.rail_lambda_max = v,
+    },
+    ParamDef {
+        name: "rail_components",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Random rail components",
+        description: "number K of cosines (equal bands of Omega) in the random running surface",
+        min: Bound::Closed(1.0),
+        max: Bound::Closed(4096.0),
+        relation: "",
+        note: "",
+        get: |p| p.rail_components as f64,
+        set: |p, v| p.rail_components = v as usize,
+    },
+    ParamDef {
+        name: "rail_seed",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Random rail seed",
+        description: "seed of the random running surface's phases (ChaCha8, docs/model.md): one seed, one profile, on any machine",
+        min: Bound::Closed(0.0),
+        max: Bound::Closed(9007199254740992.0),
+        relation: "",
+        note: "",
+        get: |p| p.rail_seed as f64,
+        set: |p, v| p.rail_seed = v as u64,
+    },
+    ParamDef {
+        name: "rail_self_weight",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Rail self-weight sag",
+        description: "1 adds the rail's static sag under its own weight, w x (L^3 - 2 L x^2 + x^3)/(24 EI) with w = rho_A g cos(theta_E), to the running surface; 0 (the paper) leaves the rail weightless",
+        min: Bound::Closed(0.0),
+        max: Bound::Closed(1.0),
+        relation: "",
+        note: "",
+        get: |p| f64::from(p.rail_self_weight),
+        set: |p, v| p.rail_self_weight = v as u8,
+    },
 ];
 
 /// The parameter called `name`, if there is one.
@@ -634,6 +747,21 @@ pub enum ParamError {
         /// Where the shoe would leave, m.
         target: f64,
     },
+    /// A measured rail profile does not reach every x a shoe visits.
+    #[error(
+        "rail profile {name} covers x = {from} to {to} m, but the shoes run over x = \
+         {need_from:.4} to {need_to:.4} m: measure (or extend) the profile over the whole path"
+    )]
+    ProfileShort {
+        /// The profile's name.
+        name: String,
+        /// What it covers, m.
+        from: f64,
+        to: f64,
+        /// What the shoes visit, m.
+        need_from: f64,
+        need_to: f64,
+    },
     /// The run would take absurdly many steps.
     #[error(
         "dt = {dt} s would take about {steps:.3e} steps, more than the limit of {limit:.0e} \
@@ -700,6 +828,16 @@ impl Params {
             if !def.admits(value) {
                 return Err(def.out_of_range(value));
             }
+        }
+        if self.rail_lambda_min >= self.rail_lambda_max {
+            return Err(ParamError::OutOfRange {
+                name: "rail_lambda_min",
+                value: self.rail_lambda_min,
+                expected: format!(
+                    "rail_lambda_min < rail_lambda_max = {} m",
+                    self.rail_lambda_max
+                ),
+            });
         }
         if self.d1 > self.d {
             return Err(ParamError::OutOfRange {

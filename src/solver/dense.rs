@@ -147,8 +147,8 @@ fn rel_err(fast: &[f64], dense: &DVector<f64>) -> f64 {
 fn structured_step_matches_dense_lu() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
         // The last two carry a misaligned thrust: the excitation reaches the fast path's loads.
-        // The last three carry a misaligned thrust and a rail irregularity: the excitation
-        // reaches the fast path's loads.
+        // The last three carry a misaligned thrust and rail irregularities (the last all of
+        // them at once): the excitation reaches the fast path's loads.
         for (ei, n, delta, e, rail) in [
             (1.2e7, 10, 0.0, 0.0, 0.0),
             (1.2e7, 25, 0.0, 0.0, 0.0),
@@ -165,6 +165,9 @@ fn structured_step_matches_dense_lu() {
                 thrust_arm: e,
                 rail_amplitude: rail,
                 rail_wavelength: 1.7,
+                // With the sinusoid, every other irregularity too: a random profile and the sag.
+                rail_psd: if rail != 0.0 { 1e-7 } else { 0.0 },
+                rail_self_weight: u8::from(rail != 0.0),
                 ..Params::default()
             };
             let launch = Launch::new(

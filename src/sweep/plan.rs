@@ -118,6 +118,9 @@ pub struct Plan {
     /// does not depend on the motor file staying where it was).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub motor: Option<std::sync::Arc<crate::model::ThrustCurve>>,
+    /// The measured rail profile when the spec names one (kept whole, like the motor).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rail_profile: Option<std::sync::Arc<crate::model::MeasuredRail>>,
     /// Number of grid points.
     pub points: u64,
 }
@@ -299,6 +302,15 @@ impl Plan {
                 Some(std::sync::Arc::new(curve))
             }
         };
+        let rail_profile = match &spec.rail_profile {
+            None => None,
+            Some(f) => {
+                let path = crate::motor::beside(Path::new(file), f);
+                let profile = crate::profile::load(Path::new(&path))
+                    .map_err(|e| err("$.rail_profile".into(), e.to_string()))?;
+                Some(std::sync::Arc::new(profile))
+            }
+        };
         Ok(Plan {
             name: spec.name,
             description: spec.description,
@@ -308,6 +320,7 @@ impl Plan {
             guideway: spec.guideway,
             cg_fraction: spec.cg_fraction,
             motor,
+            rail_profile,
             points: points.unwrap_or(1),
         })
     }
@@ -348,6 +361,7 @@ impl Plan {
                 .map_or(crate::model::Drive::Thrust, |c| {
                     crate::model::Drive::Motor(c.clone())
                 }),
+            rail_profile: self.rail_profile.clone(),
         }
     }
 

@@ -33,6 +33,9 @@ pub struct SpecFile {
     /// relative to the spec's directory; it replaces the paper's ramp (P_max, t_b).
     #[serde(default)]
     pub motor: Option<String>,
+    /// A measured rail profile (CSV of x and r, m), relative to the spec's directory.
+    #[serde(default)]
+    pub rail_profile: Option<String>,
 }
 
 /// A parameter value as written: a number, or a string with a unit for an angle ("30 deg").

@@ -1,0 +1,111 @@
+//! Measured rail profiles: a CSV of the running surface's offset from straight, columns `x` and
+//! `r` (m, r positive towards the rail), read into the model's [`MeasuredRail`] (a natural
+//! cubic spline, C²). This module owns the format; refusals name the file and line.
+
+use crate::model::MeasuredRail;
+use std::path::Path;
+use thiserror::Error;
+
+/// A profile file that cannot be used.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{file}{}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct ProfileError {
+    /// The file.
+    pub file: String,
+    /// The 1-based line at fault, if one is.
+    pub line: Option<usize>,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+/// Reads a profile file.
+pub fn load(path: &Path) -> Result<MeasuredRail, ProfileError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ProfileError {
+        file: file.clone(),
+        line: None,
+        message: format!("cannot read: {e}"),
+    })?;
+    let name = path
+        .file_name()
+        .map_or(file.clone(), |n| n.to_string_lossy().into_owned());
+    parse(&text, &name).map_err(|(line, message)| ProfileError {
+        file,
+        line,
+        message,
+    })
+}
+
+/// A profile from CSV text, or the line at fault and why.
+pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, String)> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
+        .clone();
+    let col = |want: &str| {
+        header.iter().position(|h| h == want).ok_or_else(|| {
+            (
+                Some(1),
+                format!(
+                    "no `{want}` column; the header must name `x` (m) and `r` (m), found: {}",
+                    header.iter().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
+    };
+    let (cx, cr) = (col("x")?, col("r")?);
+    let (mut xs, mut rs) = (Vec::new(), Vec::new());
+    for (k, row) in reader.records().enumerate() {
+        let n = k + 2;
+        let row = row.map_err(|e| (Some(n), e.to_string()))?;
+        let num = |c: usize, what: &str| {
+            let f = row.get(c).unwrap_or("");
+            f.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| (Some(n), format!("{what} `{f}` is not a finite number")))
+        };
+        let (x, r) = (num(cx, "x")?, num(cr, "r")?);
+        if let Some(&before) = xs.last()
+            && x <= before
+        {
+            return Err((
+                Some(n),
+                format!("x = {x} m does not increase (the point before is at {before} m)"),
+            ));
+        }
+        xs.push(x);
+        rs.push(r);
+    }
+    if xs.len() < 4 {
+        return Err((
+            None,
+            format!(
+                "{} points: a profile needs at least 4 for its spline",
+                xs.len()
+            ),
+        ));
+    }
+    Ok(MeasuredRail::new(name, xs, rs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+
+    #[test]
+    fn a_profile_reads_by_column_and_refuses_what_is_wrong() {
+        let p = parse("r,x\n0,0\n0.001,1\n0,2\n-0.001,3\n", "p").unwrap();
+        assert_eq!(p.x, vec![0.0, 1.0, 2.0, 3.0]);
+        let (l, m) = parse("x,r\n0,0\n1,0\n1,0\n2,0\n", "p").unwrap_err();
+        assert_eq!(l, Some(4));
+        assert!(m.contains("does not increase"), "{m}");
+        let (l, _) = parse("x,y\n0,0\n", "p").unwrap_err();
+        assert_eq!(l, Some(1));
+        let (_, m) = parse("x,r\n0,0\n1,0\n", "p").unwrap_err();
+        assert!(m.contains("at least 4"), "{m}");
+    }
+}
