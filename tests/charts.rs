@@ -460,6 +460,11 @@ fn reproduce_regenerates_the_shipped_results() {
         "fig13-d/results.csv",
         "fig13-d-consistent/results.csv",
         "table1/results.csv",
+        "motor-boost-sustain/results.csv",
+        "motor-regressive/results.csv",
+        "motor-progressive/results.csv",
+        "imperfection-thrust-line/results.csv",
+        "imperfection-rail-wavelength/results.csv",
         "table1-history/history-elastic.csv",
         "table1-history/history-rigid.csv",
         "table1-history/summary.json",
@@ -480,6 +485,8 @@ fn reproduce_regenerates_the_shipped_results() {
         "design-L-d/max_pitch_rate-contour",
         "fig14-conventions/max_pitch_rate-difference",
         "table1-history/time-history",
+        "motor-regressive/max_pitch_rate-contour",
+        "imperfection-rail-wavelength/max_pitch_rate-lines",
     ] {
         check_chart(&out.join(chart));
     }

@@ -1,8 +1,9 @@
 //! `tipoff reproduce`: the main job. Regenerates everything shipped in results/: the paper's
 //! Figure 14 and Figure 13 sweeps (paper convention) and their consistent-physics twins, the
 //! difference between the two conventions over Figure 14's grid, the wide design sweep whose
-//! optimum lies inside its grid, the Table 1 point on both guideways, the optima, and the Table 1
-//! time histories.
+//! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
+//! shipped motors, the misalignment and rail-wavelength sweeps, the optima, and the Table 1 time
+//! histories.
 
 use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
@@ -26,6 +27,11 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "fig13-d",
         "fig13-d-consistent",
         "table1",
+        "motor-boost-sustain",
+        "motor-regressive",
+        "motor-progressive",
+        "imperfection-thrust-line",
+        "imperfection-rail-wavelength",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(
