@@ -465,6 +465,8 @@ fn reproduce_regenerates_the_shipped_results() {
         "motor-progressive/results.csv",
         "imperfection-thrust-line/results.csv",
         "imperfection-rail-wavelength/results.csv",
+        "dispersion-table1/results.csv",
+        "dispersion-table1/summary.csv",
         "table1-history/history-elastic.csv",
         "table1-history/history-rigid.csv",
         "table1-history/summary.json",

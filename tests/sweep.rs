@@ -694,3 +694,176 @@ fn a_spec_without_conventions_runs_and_records_the_consistent_one() {
     assert!(sweep(&paper, &out, &[]).status.success());
     assert_eq!(meta_without_timing(&out)["spec"]["conventions"], "paper");
 }
+
+const SAMPLED: &str = r#"{
+  "name": "dispersion",
+  "base": {"N": 4, "dt": 5e-4},
+  "axes": {"L": {"values": [7.0, 9.0]}},
+  "uncertain": {
+    "thrust_scale": {"normal": {"mean": 1.0, "sd": 0.02}},
+    "d1": {"uniform": {"low": 2.45, "high": 2.55}},
+    "thrust_angle": {"normal": {"mean": 0.0, "sd": "0.1 deg"}},
+    "rail_seed": "per-sample",
+    "rail_psd": {"triangular": {"low": 0, "mode": 1e-8, "high": 3e-8}}
+  },
+  "samples": {"method": "latin-hypercube", "count": 40, "seed": 7}
+}"#;
+
+/// A sampling study runs every sample at every design point with the same values (common
+/// random numbers), the same bits on one thread and two and after a resume, and its summary
+/// holds what a direct computation from results.csv gives.
+#[test]
+fn a_sampling_study_is_reproducible_and_summarised() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "s.json", SAMPLED);
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    assert!(sweep(&spec, &one, &["--threads", "1"]).status.success());
+    assert!(sweep(&spec, &two, &["--threads", "2"]).status.success());
+    for f in ["results.csv", "summary.csv"] {
+        assert_eq!(
+            std::fs::read(one.join(f)).unwrap(),
+            std::fs::read(two.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let r = rows(&one);
+    assert_eq!(r.len(), 80);
+    let header = csv::Reader::from_path(one.join("results.csv"))
+        .unwrap()
+        .headers()
+        .unwrap()
+        .clone();
+    let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+    // The same sample values at both designs.
+    for i in 0..40 {
+        for name in [
+            "sample",
+            "thrust_scale",
+            "d1",
+            "thrust_angle",
+            "rail_seed",
+            "rail_psd",
+        ] {
+            assert_eq!(
+                r[i][col(name)],
+                r[40 + i][col(name)],
+                "{name} of sample {i}"
+            );
+        }
+    }
+    assert_eq!(header.iter().filter(|h| *h == "d1").count(), 1);
+    // A resume over a cut file finishes with the same bytes.
+    let text = std::fs::read_to_string(one.join("results.csv")).unwrap();
+    let cut: String = text.lines().take(30).map(|l| format!("{l}\n")).collect();
+    std::fs::write(two.join("results.csv"), cut).unwrap();
+    assert!(sweep(&spec, &two, &["--resume"]).status.success());
+    assert_eq!(
+        std::fs::read_to_string(two.join("results.csv")).unwrap(),
+        text
+    );
+    // p50 and p99 of max_pitch_rate at design 1, recomputed from the rows.
+    let mut v: Vec<f64> = r[40..]
+        .iter()
+        .filter(|row| &row[col("status")] == "ok")
+        .map(|row| row[col("max_pitch_rate")].parse().unwrap())
+        .collect();
+    v.sort_by(f64::total_cmp);
+    let numpy = |q: f64| {
+        let h = (v.len() - 1) as f64 * q / 100.0;
+        let lo = h.floor() as usize;
+        v[lo] + (h - lo as f64) * (v[(lo + 1).min(v.len() - 1)] - v[lo])
+    };
+    let mut s = csv::Reader::from_path(one.join("summary.csv")).unwrap();
+    let sh = s.headers().unwrap().clone();
+    let row = s
+        .records()
+        .map(|r| r.unwrap())
+        .find(|r| {
+            &r[0] == "1" && &r[sh.iter().position(|h| h == "metric").unwrap()] == "max_pitch_rate"
+        })
+        .unwrap();
+    let get = |n: &str| -> f64 {
+        row[sh.iter().position(|h| h == n).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    assert!((get("p50") - numpy(50.0)).abs() < 1e-15);
+    assert!((get("p99") - numpy(99.0)).abs() < 1e-15);
+    assert_eq!(get("ok") as usize, v.len());
+    assert!(get("p99_lo") <= get("p99") && get("p99") <= get("p99_hi"));
+    // Sample i's row is reproduced bit for bit by simulate --set with its values.
+    let mut args: Vec<String> = vec!["simulate".into(), "--json".into()];
+    for (name, value) in [("N", "4"), ("dt", "5e-4"), ("L", &r[0][col("L")])]
+        .into_iter()
+        .chain(
+            [
+                "thrust_scale",
+                "d1",
+                "thrust_angle",
+                "rail_seed",
+                "rail_psd",
+            ]
+            .map(|n| (n, &r[0][col(n)])),
+        )
+    {
+        args.push("--set".into());
+        args.push(format!("{name}={value}"));
+    }
+    let out = tipoff().args(&args).output().unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        v["max_pitch_rate"].as_f64().unwrap().to_string(),
+        r[0][col("max_pitch_rate")]
+    );
+}
+
+/// Bad sampling specs are refused with the path and what would be valid.
+#[test]
+fn bad_sampling_specs_are_refused_with_their_path() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (text, needle) in [
+        (
+            r#"{"name": "x", "uncertain": {"m": {"normal": {"mean": 1600, "sd": 10}}}}"#,
+            "$.uncertain.m: uncertain parameters need \"samples\"",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"normal": {"mean": 1600}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "$.uncertain.m.normal.sd: missing",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"normal": {"mean": 1600, "sd": -1}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "sd > 0",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"mm": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "did you mean `m`",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": "per-sample"}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "not an integer parameter",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"beta": {"a": 1}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "unknown distribution `beta`",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "quasi", "count": 10}}"#,
+            "$.samples.method: unknown method `quasi`",
+        ),
+        (
+            r#"{"name": "x", "base": {"m": 1500}, "uncertain": {"m": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
+            "also in `base` or `axes`",
+        ),
+    ] {
+        let spec = write_spec(tmp.path(), "bad.json", text);
+        let out = tipoff()
+            .args(["plan", spec.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && err.contains(needle),
+            "{text}: {err}"
+        );
+    }
+}

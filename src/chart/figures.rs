@@ -123,6 +123,11 @@ pub fn sweep_figures(
     metric: &str,
 ) -> Result<Vec<(String, SweepFigure)>, ChartError> {
     check_metric(table, metric)?;
+    // A sampling study's rows are samples, not grid points: its charts would need the summary
+    // (not drawn yet; summary.csv holds the numbers).
+    if table.plan.sampling.is_some() {
+        return Ok(Vec::new());
+    }
     let cells = cells_by_index(table, metric);
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
     let varying: Vec<usize> = (0..table.plan.grid.axes.len())

@@ -2,8 +2,8 @@
 //! Figure 14 and Figure 13 sweeps (paper convention) and their consistent-physics twins, the
 //! difference between the two conventions over Figure 14's grid, the wide design sweep whose
 //! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
-//! shipped motors, the misalignment and rail-wavelength sweeps, the optima, and the Table 1 time
-//! histories.
+//! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1,
+//! the optima, and the Table 1 time histories.
 
 use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
@@ -32,6 +32,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "motor-progressive",
         "imperfection-thrust-line",
         "imperfection-rail-wavelength",
+        "dispersion-table1",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(

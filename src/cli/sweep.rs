@@ -76,8 +76,15 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
             .map_err(anyhow::Error::msg)?,
     };
     let outcome = execute(&plan, &cfg, &Engine)?;
+    // A sampling study's dispersion, design point by design point (a shard's by `merge`).
+    if plan.sampling.is_some() && cfg.shard.is_none() {
+        let path = crate::sweep::summary::write_summary(&cfg.dir)?;
+        if !args.quiet {
+            eprintln!("summary: {}", path.display());
+        }
+    }
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.
-    let charts = if cfg.shard.is_none() {
+    let charts = if cfg.shard.is_none() && plan.sampling.is_none() {
         let columns = crate::chart::figures::chart_columns(OBJECTIVE.name);
         let table = crate::sweep::table::ResultsTable::read_columns(&cfg.dir, Some(&columns))?;
         crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?

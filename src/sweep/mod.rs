@@ -10,9 +10,11 @@ pub mod merge;
 pub mod plan;
 pub mod results;
 pub mod runner;
+pub mod samples;
 pub mod slurm;
 pub mod spec;
 pub mod store;
+pub mod summary;
 pub mod table;
 
 pub use plan::{Axis, DEFAULT_MAX_POINTS, Design, Grid, Plan, SpecError};

@@ -121,7 +121,10 @@ pub struct Plan {
     /// The measured rail profile when the spec names one (kept whole, like the motor).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rail_profile: Option<std::sync::Arc<crate::model::MeasuredRail>>,
-    /// Number of grid points.
+    /// Samples of uncertain parameters at every design point, when the spec asks for them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<super::samples::Sampling>,
+    /// Number of points (grid points × samples).
     pub points: u64,
 }
 
@@ -311,6 +314,24 @@ impl Plan {
                 Some(std::sync::Arc::new(profile))
             }
         };
+        let sampling = sampling(&spec, &axes, &err)?;
+        let points = points.unwrap_or(1);
+        let points = match &sampling {
+            None => points,
+            Some(s) => match points.checked_mul(s.count) {
+                Some(p) if p <= max_points => p,
+                _ => {
+                    return Err(err(
+                        "$.samples.count".into(),
+                        format!(
+                            "{points} design points × {} samples is more than the limit of \
+                             {max_points} points; use fewer or raise the limit with --max-points",
+                            s.count
+                        ),
+                    ));
+                }
+            },
+        };
         Ok(Plan {
             name: spec.name,
             description: spec.description,
@@ -321,18 +342,37 @@ impl Plan {
             cg_fraction: spec.cg_fraction,
             motor,
             rail_profile,
-            points: points.unwrap_or(1),
+            sampling,
+            points,
         })
     }
 
-    /// The names of the factors each point sets, in column order.
+    /// The names of the factors each point sets, in column order: the grid's axes, then for a
+    /// sampling study `sample` and the uncertain parameters.
     pub fn factors(&self) -> impl Iterator<Item = &str> {
-        self.grid.factors()
+        let sampled = self.sampling.iter().flat_map(|s| {
+            std::iter::once(SAMPLE).chain(s.uncertain.iter().map(|(n, _)| n.as_str()))
+        });
+        self.grid.factors().chain(sampled)
     }
 
-    /// The factors' values at point `index`.
+    /// The factors' values at point `index` (point = design point × samples + sample).
     pub fn coordinates(&self, index: u64) -> Vec<f64> {
-        self.grid.coordinates(index)
+        match &self.sampling {
+            None => self.grid.coordinates(index),
+            Some(s) => {
+                let (design, sample) = (index / s.count, index % s.count);
+                let mut c = self.grid.coordinates(design);
+                c.push(sample as f64);
+                c.extend(s.values(sample));
+                c
+            }
+        }
+    }
+
+    /// Samples per design point (1 without sampling).
+    pub fn samples_per_design(&self) -> u64 {
+        self.sampling.as_ref().map_or(1, |s| s.count)
     }
 
     /// The parameters of point `index` (not yet validated: an invalid point is a result).
@@ -411,6 +451,14 @@ impl Plan {
         for (a, &x) in self.grid.axes.iter().zip(coords) {
             p.set(&a.name, x).ok()?;
         }
+        if let Some(s) = &self.sampling {
+            let values = coords.get(self.grid.axes.len() + 1..).unwrap_or(&[]);
+            for ((name, _), &x) in s.uncertain.iter().zip(values) {
+                // A value the parameter cannot take (out of range) is caught by validation
+                // and makes the sample invalid with its reason.
+                p.set(name, x).ok()?;
+            }
+        }
         if let Some(f) = self.cg_fraction {
             p.d1 = f * p.d;
         }
@@ -430,6 +478,183 @@ impl Plan {
         }
         format!("{h:016x}")
     }
+}
+
+/// The factor naming a point's sample in a sampling study.
+pub const SAMPLE: &str = "sample";
+
+/// Stage two of `uncertain` and `samples`.
+fn sampling(
+    spec: &SpecFile,
+    axes: &[Axis],
+    err: &impl Fn(String, String) -> SpecError,
+) -> Result<Option<super::samples::Sampling>, SpecError> {
+    use super::samples::{Distribution, MAX_SAMPLES, Method, Sampling};
+    let Some(samples) = &spec.samples else {
+        return match spec.uncertain.0.first() {
+            Some((name, _)) => Err(err(
+                format!("$.uncertain.{name}"),
+                "uncertain parameters need \"samples\": {\"method\": \"monte-carlo\", \"count\": N, \"seed\": S}".into(),
+            )),
+            None => Ok(None),
+        };
+    };
+    let method = match samples.method.as_str() {
+        "monte-carlo" => Method::MonteCarlo,
+        "latin-hypercube" => Method::LatinHypercube,
+        "sobol" => {
+            return Err(err(
+                "$.samples.method".into(),
+                "sobol sensitivity studies are not available yet; valid: monte-carlo, latin-hypercube".into(),
+            ));
+        }
+        other => {
+            return Err(err(
+                "$.samples.method".into(),
+                format!("unknown method `{other}`; valid: monte-carlo, latin-hypercube"),
+            ));
+        }
+    };
+    if !(1..=MAX_SAMPLES).contains(&samples.count) {
+        return Err(err(
+            "$.samples.count".into(),
+            format!("{}: expected 1 to {MAX_SAMPLES} samples", samples.count),
+        ));
+    }
+    if spec.uncertain.0.is_empty() {
+        return Err(err(
+            "$.uncertain".into(),
+            "a sampling study needs at least one uncertain parameter".into(),
+        ));
+    }
+    let mut uncertain = Vec::new();
+    for (name, value) in &spec.uncertain.0 {
+        let here = format!("$.uncertain.{name}");
+        let Some(def) = param(name) else {
+            let hint = suggest(name, &param_names().collect::<Vec<_>>())
+                .map(|s| format!(", did you mean `{s}`?"))
+                .unwrap_or_default();
+            return Err(err(
+                here,
+                format!("unknown parameter `{name}`{hint}; valid: {}", param_list()),
+            ));
+        };
+        if axes.iter().any(|a| a.name == *name) || spec.base.0.iter().any(|(b, _)| b == name) {
+            return Err(err(
+                here,
+                format!("`{name}` is uncertain and also in `base` or `axes`; give it in one place"),
+            ));
+        }
+        if spec.cg_fraction.is_some() && CG_FRACTION_SETS.contains(&name.as_str()) {
+            return Err(err(here, "`d1` is set by `cg_fraction`; drop one".into()));
+        }
+        if spec.motor.is_some() && crate::motor::RAMP_ONLY.contains(&name.as_str()) {
+            return Err(err(here, format!("{name} does not apply with a motor")));
+        }
+        let dist = match value {
+            serde_json::Value::String(s) if s == "per-sample" => {
+                if def.kind != Kind::Integer {
+                    return Err(err(
+                        here,
+                        format!(
+                            "\"per-sample\" draws integer seeds; `{name}` is not an integer parameter"
+                        ),
+                    ));
+                }
+                Distribution::PerSample
+            }
+            serde_json::Value::Object(map) if map.len() == 1 => {
+                let (kind, fields) = map.iter().next().expect("one entry");
+                let wanted: &[&str] = match kind.as_str() {
+                    "normal" => &["mean", "sd"],
+                    "truncated-normal" => &["mean", "sd", "low", "high"],
+                    "uniform" => &["low", "high"],
+                    "triangular" => &["low", "mode", "high"],
+                    "lognormal" => &["median", "sigma"],
+                    other => {
+                        return Err(err(
+                            here,
+                            format!(
+                                "unknown distribution `{other}`; valid: normal, truncated-normal, uniform, triangular, lognormal, or \"per-sample\""
+                            ),
+                        ));
+                    }
+                };
+                let serde_json::Value::Object(fields) = fields else {
+                    return Err(err(
+                        format!("{here}.{kind}"),
+                        format!("expected an object with {}", wanted.join(", ")),
+                    ));
+                };
+                if let Some(extra) = fields.keys().find(|k| !wanted.contains(&k.as_str())) {
+                    return Err(err(
+                        format!("{here}.{kind}.{extra}"),
+                        format!("unknown field; {kind} takes {}", wanted.join(", ")),
+                    ));
+                }
+                let mut v = Vec::new();
+                for f in wanted {
+                    let at = format!("{here}.{kind}.{f}");
+                    let x = match fields.get(*f) {
+                        Some(serde_json::Value::Number(n)) => n.as_f64().unwrap_or(f64::NAN),
+                        // An angle's spread may carry its unit ("0.1 deg"); sigma is unitless.
+                        Some(serde_json::Value::String(t))
+                            if def.unit == "rad" && *f != "sigma" =>
+                        {
+                            def.parse_value(t).map_err(|m| err(at.clone(), m))?
+                        }
+                        Some(other) => {
+                            return Err(err(at, format!("expected a number, got {other}")));
+                        }
+                        None => {
+                            return Err(err(
+                                at,
+                                format!("missing; {kind} takes {}", wanted.join(", ")),
+                            ));
+                        }
+                    };
+                    v.push(x);
+                }
+                let d = match kind.as_str() {
+                    "normal" => Distribution::Normal {
+                        mean: v[0],
+                        sd: v[1],
+                    },
+                    "truncated-normal" => Distribution::TruncatedNormal {
+                        mean: v[0],
+                        sd: v[1],
+                        low: v[2],
+                        high: v[3],
+                    },
+                    "uniform" => Distribution::Uniform {
+                        low: v[0],
+                        high: v[1],
+                    },
+                    "triangular" => Distribution::Triangular {
+                        low: v[0],
+                        mode: v[1],
+                        high: v[2],
+                    },
+                    _ => Distribution::Lognormal {
+                        median: v[0],
+                        sigma: v[1],
+                    },
+                };
+                d.check().map_err(|m| err(format!("{here}.{kind}"), m))?;
+                d
+            }
+            _ => {
+                return Err(err(here, "expected {\"normal\": {\"mean\": .., \"sd\": ..}} (or truncated-normal, uniform, triangular, lognormal) or \"per-sample\"".into()));
+            }
+        };
+        uncertain.push((name.clone(), dist));
+    }
+    Ok(Some(Sampling::new(
+        method,
+        samples.count,
+        samples.seed,
+        uncertain,
+    )))
 }
 
 /// What `cg_fraction` sets: d1 = cg_fraction · d.

@@ -77,7 +77,12 @@ impl Schema {
         let both = plan.guideway == super::spec::GuidewayChoice::Both;
         let metric = |m: &'static MetricDef| (m.name.to_string(), Column::Metric(m));
         columns.extend(METRICS.iter().filter(|m| !m.needs_rigid).map(metric));
-        for name in PARAM_COLUMNS {
+        // A parameter column already written as a factor (a d1 axis, an uncertain d1) is not
+        // written twice.
+        for name in PARAM_COLUMNS
+            .iter()
+            .filter(|n| !plan.factors().any(|f| f == **n))
+        {
             let def = param(name).expect("a parameter of the table");
             columns.push((name.to_string(), Column::Param(def)));
         }

@@ -36,6 +36,26 @@ pub struct SpecFile {
     /// A measured rail profile (CSV of x and r, m), relative to the spec's directory.
     #[serde(default)]
     pub rail_profile: Option<String>,
+    /// Uncertain parameters: `{"normal": {"mean": 1, "sd": 0.02}}` and the like, or
+    /// `"per-sample"` for an integer seed (checked in stage two).
+    #[serde(default)]
+    pub uncertain: Entries<serde_json::Value>,
+    /// How many samples of them, drawn how, from which seed.
+    #[serde(default)]
+    pub samples: Option<SamplesSpec>,
+}
+
+/// `"samples"` as written.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplesSpec {
+    /// `monte-carlo` or `latin-hypercube`.
+    pub method: String,
+    /// Samples at every design point.
+    pub count: u64,
+    /// The study's seed.
+    #[serde(default)]
+    pub seed: u64,
 }
 
 /// A parameter value as written: a number, or a string with a unit for an angle ("30 deg").

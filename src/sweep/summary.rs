@@ -1,0 +1,232 @@
+//! The dispersion summary of a sampling study: for each design point and each metric, how many
+//! samples were ok, invalid or failed, their mean, spread, extremes and percentiles (linear
+//! interpolation between order statistics, numpy's default), a 95 % bootstrap interval on p95
+//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe would pull
+//! off the rail. It is computed from results.csv after the samples have run, one design point at
+//! a time (rows are sorted by index, a design's samples consecutive).
+
+use super::plan::Design;
+use super::table::{ResultsTable, TableError};
+use crate::evaluate::Status;
+use crate::response::METRICS;
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+use std::path::{Path, PathBuf};
+
+/// The summary file's name.
+pub const SUMMARY_CSV: &str = "summary.csv";
+
+/// The percentiles reported.
+pub const PERCENTILES: [(&str, f64); 5] = [
+    ("p1", 1.0),
+    ("p5", 5.0),
+    ("p50", 50.0),
+    ("p95", 95.0),
+    ("p99", 99.0),
+];
+
+/// Resamples of the bootstrap intervals, and their fixed seed.
+pub const BOOTSTRAP: usize = 200;
+const BOOTSTRAP_SEED: u64 = 0x7469_706f_6666;
+
+/// The q-th percentile (0–100) of sorted values, interpolating linearly between order
+/// statistics at rank (n − 1) q/100 (numpy's default).
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        1 => sorted[0],
+        n => {
+            let h = (n - 1) as f64 * q / 100.0;
+            let lo = (h.floor() as usize).min(n - 2);
+            sorted[lo] + (h - lo as f64) * (sorted[lo + 1] - sorted[lo])
+        }
+    }
+}
+
+/// 95 % percentile-bootstrap intervals on the `qs` percentiles of `sorted` (ascending), from
+/// the same [`BOOTSTRAP`] resamples. A resample is drawn as how many times each order statistic
+/// is picked, so its percentiles are read off the cumulative counts without sorting: O(n) each.
+pub fn bootstrap_intervals(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> Vec<(f64, f64)> {
+    let n = sorted.len();
+    if n < 2 {
+        return vec![(f64::NAN, f64::NAN); qs.len()];
+    }
+    let mut stats = vec![Vec::with_capacity(BOOTSTRAP); qs.len()];
+    let mut counts = vec![0u32; n];
+    for _ in 0..BOOTSTRAP {
+        counts.iter_mut().for_each(|c| *c = 0);
+        for _ in 0..n {
+            counts[(rng.next_u64() % n as u64) as usize] += 1;
+        }
+        // The value of rank r (0-based) in the resample.
+        let at = |r: usize| {
+            let mut seen = 0usize;
+            for (k, &c) in counts.iter().enumerate() {
+                seen += c as usize;
+                if seen > r {
+                    return sorted[k];
+                }
+            }
+            sorted[n - 1]
+        };
+        for (q, out) in qs.iter().zip(&mut stats) {
+            let h = (n - 1) as f64 * q / 100.0;
+            let lo = (h.floor() as usize).min(n - 2);
+            let (a, b) = (at(lo), at(lo + 1));
+            out.push(a + (h - lo as f64) * (b - a));
+        }
+    }
+    stats
+        .into_iter()
+        .map(|mut v| {
+            v.sort_by(f64::total_cmp);
+            (percentile(&v, 2.5), percentile(&v, 97.5))
+        })
+        .collect()
+}
+
+/// Writes DIR/summary.csv for a sampling study's results; returns its path.
+pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
+    let table = ResultsTable::read(dir)?;
+    let plan = &table.plan;
+    let per = plan.samples_per_design();
+    let metrics: Vec<&str> = METRICS
+        .iter()
+        .map(|m| m.name)
+        .filter(|m| table.loaded.iter().any(|c| c == m))
+        .collect();
+    let axes: Vec<&str> = plan.grid.axes.iter().map(|a| a.name.as_str()).collect();
+    let path = dir.join(SUMMARY_CSV);
+    let err = |e: &dyn std::fmt::Display| TableError::Read {
+        path: path.clone(),
+        message: e.to_string(),
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(|e| err(&e))?;
+    let mut header: Vec<String> = vec!["design".into()];
+    header.extend(axes.iter().map(|a| a.to_string()));
+    header.extend(["metric", "ok", "invalid", "failed", "mean", "sd", "min"].map(String::from));
+    header.extend(PERCENTILES.iter().map(|p| p.0.to_string()));
+    header.extend(
+        [
+            "max",
+            "p95_lo",
+            "p95_hi",
+            "p99_lo",
+            "p99_hi",
+            "pull_off_fraction",
+        ]
+        .map(String::from),
+    );
+    w.write_record(&header).map_err(|e| err(&e))?;
+    let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+    let mut start = 0;
+    while start < table.rows.len() {
+        let design = table.rows[start].index / per;
+        let end = start
+            + table.rows[start..]
+                .iter()
+                .take_while(|r| r.index / per == design)
+                .count();
+        let rows = &table.rows[start..end];
+        let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+        let ok: Vec<_> = rows.iter().filter(|r| r.status == Status::Ok).collect();
+        let pull_off = ok
+            .iter()
+            .filter(|r| {
+                ["min_rear_force", "min_front_force"]
+                    .iter()
+                    .any(|f| table.value(r, f).is_some_and(|v| v < 0.0))
+            })
+            .count() as f64
+            / ok.len().max(1) as f64;
+        let coords = plan.grid.coordinates(design);
+        for m in &metrics {
+            let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
+            v.sort_by(f64::total_cmp);
+            let n = v.len() as f64;
+            let mean = v.iter().sum::<f64>() / n;
+            let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let ci = bootstrap_intervals(&v, &[95.0, 99.0], &mut rng);
+            let (p95, p99) = (ci[0], ci[1]);
+            let mut rec: Vec<String> = vec![design.to_string()];
+            rec.extend(coords.iter().map(|c| c.to_string()));
+            rec.push(m.to_string());
+            rec.extend(
+                [
+                    count(Status::Ok),
+                    count(Status::Invalid),
+                    count(Status::Failed),
+                ]
+                .map(|c| c.to_string()),
+            );
+            let num = |x: f64| {
+                if x.is_finite() {
+                    x.to_string()
+                } else {
+                    String::new()
+                }
+            };
+            rec.extend([mean, sd, v.first().copied().unwrap_or(f64::NAN)].map(num));
+            rec.extend(PERCENTILES.iter().map(|p| num(percentile(&v, p.1))));
+            rec.extend(
+                [
+                    v.last().copied().unwrap_or(f64::NAN),
+                    p95.0,
+                    p95.1,
+                    p99.0,
+                    p99.1,
+                    pull_off,
+                ]
+                .map(num),
+            );
+            w.write_record(&rec).map_err(|e| err(&e))?;
+        }
+        start = end;
+    }
+    w.flush().map_err(|e| err(&e))?;
+    Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// numpy.percentile(x, q) for x = [3, 1, 4, 1, 5, 9, 2, 6] (sorted 1 1 2 3 4 5 6 9).
+    #[test]
+    fn percentiles_interpolate_as_numpy_does() {
+        let x = [1.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 9.0];
+        for (q, want) in [
+            (0.0, 1.0),
+            (50.0, 3.5),
+            (95.0, 7.95),
+            (99.0, 8.79),
+            (100.0, 9.0),
+            (1.0, 1.0),
+            (25.0, 1.75),
+        ] {
+            assert!(
+                (percentile(&x, q) - want).abs() < 1e-12,
+                "q = {q}: {}",
+                percentile(&x, q)
+            );
+        }
+        assert_eq!(percentile(&[2.0], 99.0), 2.0);
+    }
+
+    /// The bootstrap interval brackets the sample's percentile and is reproducible.
+    #[test]
+    fn the_bootstrap_interval_brackets_the_percentile() {
+        let v: Vec<f64> = (0..500).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut s = v.clone();
+        s.sort_by(f64::total_cmp);
+        let ci = bootstrap_intervals(&s, &[95.0, 99.0], &mut ChaCha8Rng::seed_from_u64(1));
+        for (&(lo, hi), q) in ci.iter().zip([95.0, 99.0]) {
+            let p = percentile(&s, q);
+            assert!(lo <= p && p <= hi && lo < hi, "{lo} {p} {hi}");
+        }
+        assert_eq!(
+            ci,
+            bootstrap_intervals(&s, &[95.0, 99.0], &mut ChaCha8Rng::seed_from_u64(1))
+        );
+    }
+}
