@@ -141,6 +141,54 @@ pub fn kind(v: &serde_json::Value) -> &'static str {
     }
 }
 
+/// A line-located refusal of a data file: the 1-based line at fault (if one is) and why.
+pub type LineError = (Option<usize>, String);
+
+/// The columns `wanted` of a CSV text with a header row, found by name and read as finite
+/// numbers: each row with its 1-based line number. `described` names the columns for the error
+/// when one is missing ("`t` (s) and `thrust` (N)"). Errors carry the line at fault.
+pub fn numeric_columns<const K: usize>(
+    text: &str,
+    wanted: [&str; K],
+    described: &str,
+) -> Result<Vec<(usize, [f64; K])>, LineError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
+    let header = reader
+        .headers()
+        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
+        .clone();
+    let mut cols = [0usize; K];
+    for (c, want) in cols.iter_mut().zip(wanted) {
+        *c = header.iter().position(|h| h == want).ok_or_else(|| {
+            (
+                Some(1),
+                format!(
+                    "no `{want}` column; the header must name {described}, found: {}",
+                    header.iter().collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })?;
+    }
+    let mut rows = Vec::new();
+    for (k, row) in reader.records().enumerate() {
+        let n = k + 2;
+        let row = row.map_err(|e| (Some(n), e.to_string()))?;
+        let mut v = [0.0; K];
+        for ((x, &c), name) in v.iter_mut().zip(&cols).zip(wanted) {
+            let f = row.get(c).unwrap_or("");
+            *x = f
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| (Some(n), format!("{name} `{f}` is not a finite number")))?;
+        }
+        rows.push((n, v));
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

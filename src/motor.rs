@@ -249,36 +249,13 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
 
 /// A CSV thrust table (columns `t` and `thrust`), or the line at fault and why.
 pub fn parse_csv(text: &str, name: &str) -> Result<ThrustCurve, (Option<usize>, String)> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
-        .clone();
-    let col = |want: &str| {
-        header.iter().position(|h| h == want).ok_or_else(|| {
-            (
-                Some(1),
-                format!(
-                    "no `{want}` column; the header must name `t` (s) and `thrust` (N), found: {}",
-                    header.iter().collect::<Vec<_>>().join(", ")
-                ),
-            )
-        })
-    };
-    let (ct, cp) = (col("t")?, col("thrust")?);
-    let mut points = Vec::new();
-    for (k, row) in reader.records().enumerate() {
-        let n = k + 2;
-        let row = row.map_err(|e| (Some(n), e.to_string()))?;
-        let field =
-            |c: usize, what: &str| number(row.get(c).unwrap_or(""), what).map_err(|e| (Some(n), e));
-        let (t, p) = (field(ct, "t")?, field(cp, "thrust")?);
+    let rows = crate::input::numeric_columns(text, ["t", "thrust"], "`t` (s) and `thrust` (N)")?;
+    let mut points: Vec<(f64, f64)> = Vec::new();
+    for (n, [t, p]) in rows {
         if p < 0.0 {
             return Err((Some(n), format!("thrust {p} N is negative")));
         }
-        let before = points.last().map_or(0.0, |q: &(f64, f64)| q.0);
+        let before = points.last().map_or(0.0, |q| q.0);
         if t < 0.0 || (t <= before && !(points.is_empty() && t == 0.0)) {
             return Err((
                 Some(n),

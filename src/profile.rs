@@ -38,37 +38,9 @@ pub fn load(path: &Path) -> Result<MeasuredRail, ProfileError> {
 
 /// A profile from CSV text, or the line at fault and why.
 pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, String)> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
-    let header = reader
-        .headers()
-        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
-        .clone();
-    let col = |want: &str| {
-        header.iter().position(|h| h == want).ok_or_else(|| {
-            (
-                Some(1),
-                format!(
-                    "no `{want}` column; the header must name `x` (m) and `r` (m), found: {}",
-                    header.iter().collect::<Vec<_>>().join(", ")
-                ),
-            )
-        })
-    };
-    let (cx, cr) = (col("x")?, col("r")?);
-    let (mut xs, mut rs) = (Vec::new(), Vec::new());
-    for (k, row) in reader.records().enumerate() {
-        let n = k + 2;
-        let row = row.map_err(|e| (Some(n), e.to_string()))?;
-        let num = |c: usize, what: &str| {
-            let f = row.get(c).unwrap_or("");
-            f.parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| (Some(n), format!("{what} `{f}` is not a finite number")))
-        };
-        let (x, r) = (num(cx, "x")?, num(cr, "r")?);
+    let rows = crate::input::numeric_columns(text, ["x", "r"], "`x` (m) and `r` (m)")?;
+    let (mut xs, mut rs): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
+    for (n, [x, r]) in rows {
         if let Some(&before) = xs.last()
             && x <= before
         {

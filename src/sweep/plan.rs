@@ -212,13 +212,7 @@ impl Plan {
         for (name, a) in &spec.axes.0 {
             let here = format!("$.axes.{name}");
             let Some(def) = param(name) else {
-                let hint = suggest(name, &param_names().collect::<Vec<_>>())
-                    .map(|s| format!(", did you mean `{s}`?"))
-                    .unwrap_or_default();
-                return Err(err(
-                    here,
-                    format!("unknown parameter `{name}`{hint}; valid: {}", param_list()),
-                ));
+                return Err(err(here, unknown_parameter(name)));
             };
             if spec.base.0.iter().any(|(b, _)| b == name) {
                 return Err(err(
@@ -480,6 +474,14 @@ impl Plan {
     }
 }
 
+/// What is said of a name no parameter has, with the closest one when it looks like a typo.
+fn unknown_parameter(name: &str) -> String {
+    let hint = suggest(name, &param_names().collect::<Vec<_>>())
+        .map(|s| format!(", did you mean `{s}`?"))
+        .unwrap_or_default();
+    format!("unknown parameter `{name}`{hint}; valid: {}", param_list())
+}
+
 /// The factor naming a point's sample in a sampling study.
 pub const SAMPLE: &str = "sample";
 
@@ -531,13 +533,7 @@ fn sampling(
     for (name, value) in &spec.uncertain.0 {
         let here = format!("$.uncertain.{name}");
         let Some(def) = param(name) else {
-            let hint = suggest(name, &param_names().collect::<Vec<_>>())
-                .map(|s| format!(", did you mean `{s}`?"))
-                .unwrap_or_default();
-            return Err(err(
-                here,
-                format!("unknown parameter `{name}`{hint}; valid: {}", param_list()),
-            ));
+            return Err(err(here, unknown_parameter(name)));
         };
         if axes.iter().any(|a| a.name == *name) || spec.base.0.iter().any(|(b, _)| b == name) {
             return Err(err(
