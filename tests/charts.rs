@@ -467,6 +467,8 @@ fn reproduce_regenerates_the_shipped_results() {
         "imperfection-rail-wavelength/results.csv",
         "dispersion-table1/results.csv",
         "dispersion-table1/summary.csv",
+        "robust-L-d/summary.csv",
+        "design-L-d/optimum-max_pitch_rate-where-min_rear_force-ge-0-where-min_front_force-ge-0.json",
         "table1-history/history-elastic.csv",
         "table1-history/history-rigid.csv",
         "table1-history/summary.json",
@@ -489,6 +491,7 @@ fn reproduce_regenerates_the_shipped_results() {
         "table1-history/time-history",
         "motor-regressive/max_pitch_rate-contour",
         "imperfection-rail-wavelength/max_pitch_rate-lines",
+        "robust-L-d/max_pitch_rate-p99-contour",
     ] {
         check_chart(&out.join(chart));
     }

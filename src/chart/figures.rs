@@ -123,12 +123,38 @@ pub fn sweep_figures(
     metric: &str,
 ) -> Result<Vec<(String, SweepFigure)>, ChartError> {
     check_metric(table, metric)?;
-    // A sampling study's rows are samples, not grid points: its charts would need the summary
-    // (not drawn yet; summary.csv holds the numbers).
+    // A sampling study's rows are samples, not grid points: its design charts draw the
+    // summary's p99 and p50 over the design grid (one design: nothing to draw over).
     if table.plan.sampling.is_some() {
-        return Ok(Vec::new());
+        let mut out = Vec::new();
+        if table.plan.grid.axes.iter().any(|a| a.values.len() >= 2) {
+            for stat in ["p99", "p50"] {
+                let values = crate::sweep::summary::read_statistic(&table.dir, metric, stat)
+                    .map_err(|e| ChartError {
+                        path: table.dir.join(crate::sweep::summary::SUMMARY_CSV),
+                        message: e.to_string(),
+                    })?;
+                let cells = values
+                    .into_iter()
+                    .map(|(d, v)| (d, v.map_or(Cell::Invalid, Cell::Value)))
+                    .collect();
+                out.extend(grid_figures(table, metric, cells, Some(stat)));
+            }
+        }
+        return Ok(out);
     }
     let cells = cells_by_index(table, metric);
+    Ok(grid_figures(table, metric, cells, None))
+}
+
+/// The charts of one value per grid point (`cells`, by grid index): the metric itself, or a
+/// sampling study's `stat` of it.
+fn grid_figures(
+    table: &ResultsTable,
+    metric: &str,
+    cells: BTreeMap<u64, Cell>,
+    stat: Option<&str>,
+) -> Vec<(String, SweepFigure)> {
     // Axes with a single value are fixed parameters as far as the chart's shape goes.
     let varying: Vec<usize> = (0..table.plan.grid.axes.len())
         .filter(|&k| table.plan.grid.axes[k].values.len() >= 2)
@@ -145,7 +171,12 @@ pub fn sweep_figures(
     };
     let cell = |idx: &[usize]| cell_in(&cells, idx);
     let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
-    let title = format!("{}: {readable}", table.plan.name);
+    let title = match stat {
+        None => format!("{}: {readable}", table.plan.name),
+        Some(s) => format!("{}: {s} of {readable} over the samples", table.plan.name),
+    };
+    // A statistic's charts are saved beside the metric's own names: max_pitch_rate-p99-contour.
+    let metric_stem = stat.map_or(metric.to_string(), |s| format!("{metric}-{s}"));
     let single: Vec<String> = table
         .plan
         .grid
@@ -181,6 +212,7 @@ pub fn sweep_figures(
             }];
             if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both
                 && metric == "max_pitch_rate"
+                && stat.is_none()
             {
                 let rigid = cells_by_index(table, RIGID_RATE);
                 series.push(Series {
@@ -198,7 +230,10 @@ pub fn sweep_figures(
                 series,
                 mark_minimum: true,
             };
-            files.push((format!("{metric}-vs-{}", a.name), SweepFigure::Line(fig)));
+            files.push((
+                format!("{metric_stem}-vs-{}", a.name),
+                SweepFigure::Line(fig),
+            ));
         }
         2 => {
             let (ax, ay) = (&axes[0], &axes[1]);
@@ -222,7 +257,7 @@ pub fn sweep_figures(
                     columns: 1,
                     mark_minimum: true,
                 };
-                files.push((format!("{metric}-contour"), SweepFigure::Contour(fig)));
+                files.push((format!("{metric_stem}-contour"), SweepFigure::Contour(fig)));
             }
             // One line per value of the axis with few values (the shorter, if both are).
             let few = [0usize, 1]
@@ -250,7 +285,7 @@ pub fn sweep_figures(
                     series,
                     mark_minimum: false,
                 };
-                files.push((format!("{metric}-lines"), SweepFigure::Line(fig)));
+                files.push((format!("{metric_stem}-lines"), SweepFigure::Line(fig)));
             }
         }
         _ => {
@@ -300,10 +335,10 @@ pub fn sweep_figures(
                 columns,
                 mark_minimum: true,
             };
-            files.push((format!("{metric}-panels"), SweepFigure::Contour(fig)));
+            files.push((format!("{metric_stem}-panels"), SweepFigure::Contour(fig)));
         }
     }
-    Ok(files)
+    files
 }
 
 fn value(c: Cell) -> Option<f64> {

@@ -2,8 +2,9 @@
 //! Figure 14 and Figure 13 sweeps (paper convention) and their consistent-physics twins, the
 //! difference between the two conventions over Figure 14's grid, the wide design sweep whose
 //! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
-//! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1,
-//! the optima, and the Table 1 time histories.
+//! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1
+//! and one at every design of an L–d grid, the optima (the design sweep's also with both shoes
+//! pressing on the rail), and the Table 1 time histories.
 
 use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
@@ -33,6 +34,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "imperfection-thrust-line",
         "imperfection-rail-wavelength",
         "dispersion-table1",
+        "robust-L-d",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(
@@ -65,6 +67,17 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             })?;
         }
     }
+    // The design sweep's best with both shoes pressing on the rail throughout.
+    eprintln!("== optimum of design-L-d with both least forces >= 0");
+    optimum::run(optimum::OptimumArgs {
+        dir: args.results.join("design-L-d"),
+        metric: crate::response::OBJECTIVE.name.into(),
+        maximize: false,
+        constraints: vec!["min_rear_force>=0".into(), "min_front_force>=0".into()],
+        top: 5,
+        refine: false,
+        json: false,
+    })?;
     let conventions = args.results.join("fig14-conventions");
     eprintln!(
         "== the two conventions over Figure 14's grid, into {}",

@@ -187,6 +187,41 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
     Ok(path)
 }
 
+/// One statistic of one metric for every design point, from DIR/summary.csv (columns found
+/// by name): design index → value, None where no sample was ok.
+pub fn read_statistic(
+    dir: &Path,
+    metric: &str,
+    stat: &str,
+) -> Result<std::collections::BTreeMap<u64, Option<f64>>, TableError> {
+    let path = dir.join(SUMMARY_CSV);
+    let err = |message: String| TableError::Read {
+        path: path.clone(),
+        message,
+    };
+    let mut r = csv::Reader::from_path(&path).map_err(|e| err(e.to_string()))?;
+    let header = r.headers().map_err(|e| err(e.to_string()))?.clone();
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| h == n)
+            .ok_or_else(|| err(format!("no `{n}` column")))
+    };
+    let (cd, cm, cs) = (col("design")?, col("metric")?, col(stat)?);
+    let mut out = std::collections::BTreeMap::new();
+    for row in r.records() {
+        let row = row.map_err(|e| err(e.to_string()))?;
+        if &row[cm] != metric {
+            continue;
+        }
+        let design = row[cd]
+            .parse()
+            .map_err(|_| err(format!("design `{}` is not an index", &row[cd])))?;
+        out.insert(design, row[cs].parse::<f64>().ok());
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
