@@ -791,6 +791,36 @@ fn a_sampling_study_is_reproducible_and_summarised() {
     assert!((get("p99") - numpy(99.0)).abs() < 1e-15);
     assert_eq!(get("ok") as usize, v.len());
     assert!(get("p99_lo") <= get("p99") && get("p99") <= get("p99_hi"));
+    // optimum ranks the designs by a statistic from the summary.
+    let out = tipoff()
+        .args([
+            "optimum",
+            one.to_str().unwrap(),
+            "--metric",
+            "max_pitch_rate:p99",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let best: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let p99: Vec<f64> = csv::Reader::from_path(one.join("summary.csv"))
+        .unwrap()
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| &r[sh.iter().position(|h| h == "metric").unwrap()] == "max_pitch_rate")
+        .map(|r| {
+            r[sh.iter().position(|h| h == "p99").unwrap()]
+                .parse()
+                .unwrap()
+        })
+        .collect();
+    let least = p99.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(best["top"][0]["max_pitch_rate:p99"].as_f64(), Some(least));
     // Sample i's row is reproduced bit for bit by simulate --set with its values.
     let mut args: Vec<String> = vec!["simulate".into(), "--json".into()];
     for (name, value) in [("N", "4"), ("dt", "5e-4"), ("L", &r[0][col("L")])]

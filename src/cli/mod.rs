@@ -7,6 +7,7 @@ mod optimum;
 mod params;
 mod plot;
 mod reproduce;
+mod robust;
 mod simulate;
 mod sweep;
 

@@ -34,13 +34,14 @@ pub struct OptimumArgs {
 pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     // The names first (from the header alone), then only the columns this query reads.
     let (plan, columns) = ResultsTable::header(&args.dir)?;
-    anyhow::ensure!(
-        plan.sampling.is_none(),
-        "{}: a sampling study's rows are samples, not designs; its dispersion per design is in \
-         {}/summary.csv (ranking designs by a statistic such as p99 is not available yet)",
-        args.dir.display(),
-        args.dir.display()
-    );
+    // A sampling study's rows are samples: its designs are ranked by a statistic.
+    if plan.sampling.is_some() {
+        anyhow::ensure!(
+            !args.refine,
+            "--refine: a sampling study's statistics exist at its designs only"
+        );
+        return super::robust::run(&args, &plan);
+    }
     let names = constraint_names(&columns);
     let constraints = args
         .constraints

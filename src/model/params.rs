@@ -119,6 +119,11 @@ impl Default for Params {
     }
 }
 
+/// Most knots of a random rail's table (L · 32/λ_min).
+pub const MAX_RAIL_KNOTS: f64 = 2e5;
+/// Most knots × components of a random rail's table.
+pub const MAX_RAIL_WORK: f64 = 2e7;
+
 /// Whether a parameter takes any real value or whole numbers only.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -838,6 +843,25 @@ impl Params {
                     self.rail_lambda_max
                 ),
             });
+        }
+        // A random rail is tabulated at λ_min/32 over the rail, K cosines at every knot: refuse
+        // a table too large to build before building it.
+        if self.rail_psd > 0.0 {
+            let knots = self.l * 32.0 / self.rail_lambda_min + 5.0;
+            let work = knots * self.rail_components as f64;
+            if knots > MAX_RAIL_KNOTS || work > MAX_RAIL_WORK {
+                return Err(ParamError::OutOfRange {
+                    name: "rail_lambda_min",
+                    value: self.rail_lambda_min,
+                    expected: format!(
+                        "a random rail of L = {} m with rail_lambda_min = {} m and {} components \
+                         needs {knots:.3e} table knots × components = {work:.3e}; at most \
+                         {MAX_RAIL_KNOTS:.0e} knots and {MAX_RAIL_WORK:.0e} in all: raise \
+                         rail_lambda_min or lower rail_components",
+                        self.l, self.rail_lambda_min, self.rail_components
+                    ),
+                });
+            }
         }
         if self.d1 > self.d {
             return Err(ParamError::OutOfRange {
