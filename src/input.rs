@@ -141,6 +141,19 @@ pub fn kind(v: &serde_json::Value) -> &'static str {
     }
 }
 
+/// A file named in a spec: relative paths are relative to the spec's directory.
+pub fn relative_to(spec_file: &std::path::Path, file: &str) -> PathBuf {
+    let p = std::path::Path::new(file);
+    if p.is_absolute() {
+        p.to_path_buf()
+    } else {
+        spec_file
+            .parent()
+            .unwrap_or(std::path::Path::new(""))
+            .join(p)
+    }
+}
+
 /// A line-located refusal of a data file: the 1-based line at fault (if one is) and why.
 pub type LineError = (Option<usize>, String);
 

@@ -95,12 +95,7 @@ pub fn beside(spec_file: &Path, motor: &str) -> String {
         Some((f, n)) => (f, Some(n)),
         None => (motor, None),
     };
-    let p = Path::new(file);
-    let full = if p.is_absolute() {
-        p.to_path_buf()
-    } else {
-        spec_file.parent().unwrap_or(Path::new("")).join(p)
-    };
+    let full = crate::input::relative_to(spec_file, file);
     match name {
         Some(n) => format!("{}#{n}", full.display()),
         None => full.display().to_string(),

@@ -482,11 +482,7 @@ pub fn finish_rail<V: Vector, const FRONT: bool, const CONSISTENT: bool>(
     } else if FRONT {
         residual.flex(w.state.z, w.state.zd, [r0, r1, r2.sum()])
     } else {
-        [
-            residual.flex(w.state.z, w.state.zd, [r0, 0.0, 0.0])[0],
-            0.0,
-            0.0,
-        ]
+        [residual.flex_rear(w.state.z, w.state.zd, r0), 0.0, 0.0]
     };
     ShoeMotion {
         state: w.state,

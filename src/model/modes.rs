@@ -56,6 +56,12 @@ impl Residual {
         l * l / 6.0 + sigma * (0.25 * sigma - 0.5 * l)
     }
 
+    /// [`Residual::flex`] for the rear pair alone (the tip-off phase's one shoe).
+    #[inline(always)]
+    pub fn flex_rear(&self, x: f64, zd: f64, product: f64) -> f64 {
+        self.scale * zd * zd * (self.full_sum(2.0 * x) - self.kept_same + 2.0 * product)
+    }
+
     /// The extra shoe acceleration per newton of shoe load, m/s² per N, for the pairs
     /// (rear, rear), (rear, front), (front, front), with the rear shoe at x and speed ζ̇, given
     /// Σ_{i ≤ N} φ_i(x_a) φ_i(x_b)/k_i² for those pairs: the retained Σ cos(k_i σ)/k_i² is

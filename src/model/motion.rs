@@ -232,14 +232,9 @@ impl Kinematics {
                     t_stop = seg.t0 + last;
                     break 'pieces;
                 }
+                // Each interval between zeros of v has one sign: a stop is caught at the start
+                // of the first backward interval after a forward one.
                 forward |= moving;
-                if root < len
-                    && forward
-                    && seg.state(seg.t0 + root + 1e-9 * root.max(1e-9))[1] <= 0.0
-                {
-                    t_stop = seg.t0 + root;
-                    break 'pieces;
-                }
                 last = root;
             }
         }

@@ -232,10 +232,10 @@ impl Tracker {
             Phase::TipOff => {
                 // With the truncated modes, a_R = ar + flex R*, and R* = rear_star (ḡ − a_R) − …
                 // is solved for R*; θ̈* = R* d1/J follows from the same a_R.
-                let lift = 1.0 / (1.0 + self.rear_star * s.flex[0]);
                 let ar = if s.flex[0] == 0.0 {
                     ar
                 } else {
+                    let lift = 1.0 / (1.0 + self.rear_star * s.flex[0]);
                     let rear = self.rear_star * (g - ar) - x.moment * self.moment_rear;
                     ar + s.flex[0] * rear * lift
                 };

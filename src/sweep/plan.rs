@@ -302,8 +302,8 @@ impl Plan {
         let rail_profile = match &spec.rail_profile {
             None => None,
             Some(f) => {
-                let path = crate::motor::beside(Path::new(file), f);
-                let profile = crate::profile::load(Path::new(&path))
+                let path = crate::input::relative_to(Path::new(file), f);
+                let profile = crate::profile::load(&path)
                     .map_err(|e| err("$.rail_profile".into(), e.to_string()))?;
                 Some(std::sync::Arc::new(profile))
             }
