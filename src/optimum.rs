@@ -172,6 +172,9 @@ pub struct Design {
     /// The grid index (absent for refined designs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub index: Option<u64>,
+    /// The names of its categories (a motor axis's motor), by factor.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub labels: BTreeMap<String, String>,
     /// The axes at whose end the design sits: the true optimum may lie beyond the grid.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub on_edge: Vec<Edge>,
@@ -193,7 +196,7 @@ pub fn edges(plan: &Plan, params: &BTreeMap<String, f64>) -> Vec<Edge> {
     plan.grid
         .axes
         .iter()
-        .filter(|a| a.values.len() >= 2)
+        .filter(|a| a.values.len() >= 2 && !a.is_categorical())
         .filter_map(|a| {
             let x = *params.get(&a.name)?;
             let (lo, hi) = a
@@ -312,11 +315,22 @@ fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> De
     }
     Design {
         on_edge: edges(&table.plan, &params),
+        labels: labels(&table.plan, &params),
         params,
         metric: metric.to_string(),
         value,
         index: Some(row.index),
     }
+}
+
+/// The category names of a design's categorical factors (its motor).
+fn labels(plan: &Plan, params: &BTreeMap<String, f64>) -> BTreeMap<String, String> {
+    plan.grid
+        .axes
+        .iter()
+        .filter(|a| a.is_categorical())
+        .filter_map(|a| Some((a.name.clone(), a.field(*params.get(&a.name)?))))
+        .collect()
 }
 
 /// Ranks the ok points of `table` by `metric` (lowest first) under `constraints`.
@@ -476,7 +490,7 @@ pub fn refine(
         for _round in 0..2 {
             for (k, axis) in plan.grid.axes.iter().enumerate() {
                 let whole = param(&axis.name).is_some_and(|d| d.kind == Kind::Integer);
-                if whole || axis.values.len() < 2 {
+                if whole || axis.values.len() < 2 || axis.is_categorical() {
                     continue;
                 }
                 let mut sorted = axis.values.clone();
@@ -516,6 +530,7 @@ pub fn refine(
             winner = (
                 Design {
                     on_edge: edges(plan, &params),
+                    labels: labels(plan, &params),
                     params,
                     metric: best.metric.clone(),
                     value: goal.key(fx),
@@ -619,6 +634,7 @@ mod tests {
         let v = objective.value(&[7.0, 3.0]).unwrap();
         assert!((v - 0.55).abs() < 1e-12, "{v}");
         let start = Design {
+            labels: BTreeMap::new(),
             params: [("L".to_string(), 7.0), ("d".to_string(), 3.0)].into(),
             metric: "elastic_rigid_ratio".into(),
             value: 0.55,
@@ -654,6 +670,7 @@ mod tests {
         }
         let up = PlanObjective::new(&plan, &Cap, "max_pitch_rate", Goal::Maximize, &[]).unwrap();
         let start = Design {
+            labels: BTreeMap::new(),
             value: -1.09,
             metric: "max_pitch_rate".into(),
             ..start

@@ -211,6 +211,7 @@ fn isolines_of_an_analytic_field_lie_where_the_field_says() {
     let grid = Grid {
         x: ("x".into(), xs.clone()),
         y: ("y".into(), ys.clone()),
+        titles: ["x".into(), "y".into()],
         cells,
     };
     let levels = [1.0, 3.0, 5.5, 8.0];
@@ -240,6 +241,7 @@ fn isolines_of_an_analytic_field_lie_where_the_field_says() {
     let grid = Grid {
         x: ("x".into(), xs.clone()),
         y: ("y".into(), xs.clone()),
+        titles: ["x".into(), "y".into()],
         cells,
     };
     for (level, pieces) in grid.isolines(&[4.0, 9.0]).unwrap() {
@@ -460,9 +462,7 @@ fn reproduce_regenerates_the_shipped_results() {
         "fig13-d/results.csv",
         "fig13-d-consistent/results.csv",
         "table1/results.csv",
-        "motor-boost-sustain/results.csv",
-        "motor-regressive/results.csv",
-        "motor-progressive/results.csv",
+        "motors-L-d/results.csv",
         "imperfection-thrust-line/results.csv",
         "imperfection-rail-wavelength/results.csv",
         "dispersion-table1/results.csv",
@@ -489,7 +489,7 @@ fn reproduce_regenerates_the_shipped_results() {
         "design-L-d/max_pitch_rate-contour",
         "fig14-conventions/max_pitch_rate-difference",
         "table1-history/time-history",
-        "motor-regressive/max_pitch_rate-contour",
+        "motors-L-d/max_pitch_rate-panels",
         "imperfection-rail-wavelength/max_pitch_rate-lines",
         "robust-L-d/max_pitch_rate-p99-contour",
     ] {
@@ -607,6 +607,8 @@ fn no_chart_draws_text_outside_its_canvas() {
         title: format!("{long}: best d for each L"),
         subtitle: format!("best d; fixed: {}", tables[0].fixed_description()).repeat(3),
         x: "L".into(),
+        x_title: "Guideway length L (m)".into(),
+        x_labels: Vec::new(),
         y: "max_pitch_rate".into(),
         series: vec![tipoff::chart::Series {
             label: "best d".into(),
@@ -617,6 +619,22 @@ fn no_chart_draws_text_outside_its_canvas() {
         mark_minimum: true,
     };
     assert!(off_canvas(&line).is_empty(), "{:?}", off_canvas(&line));
+    // A categorical x (a motor axis) whose least value is its last, long-named category.
+    let motors = tipoff::chart::LineFigure {
+        x: "motor".into(),
+        x_title: "Motor".into(),
+        x_labels: vec![
+            "BS70".into(),
+            "RG75".into(),
+            "A-very-long-motor-name-PG65".into(),
+        ],
+        series: vec![tipoff::chart::Series {
+            label: "max_pitch_rate".into(),
+            points: vec![(0.0, Some(0.3)), (1.0, Some(0.25)), (2.0, Some(0.2))],
+        }],
+        ..line.clone()
+    };
+    assert!(off_canvas(&motors).is_empty(), "{:?}", off_canvas(&motors));
     assert!(drawn >= 7, "{drawn} sweep charts");
     // The audit is not blind: a one-word title too wide even at the smallest size is reported.
     let wide = tipoff::chart::LineFigure {

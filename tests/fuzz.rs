@@ -190,7 +190,7 @@ fn seeds_are_rejected_with_the_right_path() {
         (
             "deep-nesting.json",
             "$.axes.L.values[0]",
-            "invalid type: sequence, expected f64",
+            "invalid type: sequence, expected a number, or a string such as \"30 deg\"",
         ),
         (
             "nan-string.json",

@@ -35,6 +35,8 @@ pub struct Grid {
     pub x: (String, Vec<f64>),
     /// y axis name and values.
     pub y: (String, Vec<f64>),
+    /// The x and the y axis's titles, e.g. "Guideway length L (m)".
+    pub titles: [String; 2],
     /// The cells.
     pub cells: Vec<Cell>,
 }
@@ -209,7 +211,9 @@ impl Figure for ContourFigure {
         if self.panels.len() == 1 {
             (1000, 760)
         } else {
-            (160 + 380 * cols, 110 + 330 * rows)
+            // A row of a few panels (one per motor) gets panels large enough to read alone.
+            let (pw, ph) = if cols <= 3 { (480, 500) } else { (380, 330) };
+            (160 + pw * cols, 110 + ph * rows)
         }
     }
 
@@ -304,8 +308,8 @@ where
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(titled(&g.x.0))
-        .y_desc(titled(&g.y.0))
+        .x_desc(g.titles[0].as_str())
+        .y_desc(g.titles[1].as_str())
         .label_style((FONT, font))
         .axis_desc_style((FONT, font + 1))
         .draw()?;

@@ -5,7 +5,7 @@ use super::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use super::line::{LineFigure, Series};
 use super::{ChartError, DrawResult, Figure, save};
 use crate::sweep::Status;
-use crate::sweep::table::{ResultsTable, short};
+use crate::sweep::table::{ResultsTable, axis_value_text, factor_title, shown_axis};
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::collections::BTreeMap;
@@ -155,10 +155,14 @@ fn grid_figures(
     cells: BTreeMap<u64, Cell>,
     stat: Option<&str>,
 ) -> Vec<(String, SweepFigure)> {
-    // Axes with a single value are fixed parameters as far as the chart's shape goes.
-    let varying: Vec<usize> = (0..table.plan.grid.axes.len())
-        .filter(|&k| table.plan.grid.axes[k].values.len() >= 2)
+    let plan = &table.plan;
+    // Axes with a single value are fixed parameters as far as the chart's shape goes. A
+    // categorical axis (motors) comes first, so that it is drawn as lines or panels, never as
+    // a contour's coordinate.
+    let mut varying: Vec<usize> = (0..plan.grid.axes.len())
+        .filter(|&k| plan.grid.axes[k].values.len() >= 2)
         .collect();
+    varying.sort_by_key(|&k| !plan.grid.axes[k].is_categorical());
     let index_of = |idx: &[usize]| {
         let mut full = vec![0; table.plan.grid.axes.len()];
         for (&k, &i) in varying.iter().zip(idx) {
@@ -183,7 +187,13 @@ fn grid_figures(
         .axes
         .iter()
         .filter(|a| a.values.len() == 1)
-        .map(|a| format!("{}={}", a.name, short(a.values[0])))
+        .map(|a| {
+            format!(
+                "{}={}",
+                a.name,
+                axis_value_text(plan, &shown_axis(plan, a), 0)
+            )
+        })
         .collect();
     let subtitle = format!(
         "fixed: {}",
@@ -193,8 +203,16 @@ fn grid_figures(
             .collect::<Vec<_>>()
             .join(" ")
     );
-    let axes: Vec<&crate::sweep::Axis> =
-        varying.iter().map(|&k| &table.plan.grid.axes[k]).collect();
+    let axes: Vec<crate::sweep::Axis> = varying
+        .iter()
+        .map(|&k| shown_axis(plan, &plan.grid.axes[k]))
+        .collect();
+    let grid_of = |ax: &crate::sweep::Axis, ay: &crate::sweep::Axis, cells| Grid {
+        x: (ax.name.clone(), ax.values.clone()),
+        y: (ay.name.clone(), ay.values.clone()),
+        titles: [factor_title(plan, &ax.name), factor_title(plan, &ay.name)],
+        cells,
+    };
     let mut files = Vec::new();
     match axes.len() {
         0 => {}
@@ -226,6 +244,8 @@ fn grid_figures(
                 title,
                 subtitle,
                 x: a.name.clone(),
+                x_title: factor_title(plan, &a.name),
+                x_labels: a.labels.clone(),
                 y: metric.to_string(),
                 series,
                 mark_minimum: true,
@@ -237,15 +257,13 @@ fn grid_figures(
         }
         2 => {
             let (ax, ay) = (&axes[0], &axes[1]);
-            if ax.values.len() >= 2 && ay.values.len() >= 2 {
-                let grid = Grid {
-                    x: (ax.name.clone(), ax.values.clone()),
-                    y: (ay.name.clone(), ay.values.clone()),
-                    cells: (0..ax.values.len())
-                        .flat_map(|i| (0..ay.values.len()).map(move |j| (i, j)))
-                        .map(|(i, j)| cell(&[i, j]))
-                        .collect(),
-                };
+            let categorical = ax.is_categorical() || ay.is_categorical();
+            if !categorical {
+                let cells = (0..ax.values.len())
+                    .flat_map(|i| (0..ay.values.len()).map(move |j| (i, j)))
+                    .map(|(i, j)| cell(&[i, j]))
+                    .collect();
+                let grid = grid_of(ax, ay, cells);
                 let fig = ContourFigure {
                     title: title.clone(),
                     subtitle: subtitle.clone(),
@@ -259,16 +277,17 @@ fn grid_figures(
                 };
                 files.push((format!("{metric_stem}-contour"), SweepFigure::Contour(fig)));
             }
-            // One line per value of the axis with few values (the shorter, if both are).
+            // One line per value of the axis with few values (the shorter, if both are), or
+            // per category.
             let few = [0usize, 1]
                 .into_iter()
-                .filter(|&k| axes[k].values.len() <= MAX_LINES)
-                .min_by_key(|&k| axes[k].values.len());
+                .filter(|&k| axes[k].values.len() <= MAX_LINES || axes[k].is_categorical())
+                .min_by_key(|&k| (!axes[k].is_categorical(), axes[k].values.len()));
             if let Some(k) = few {
                 let (fixed, along) = (&axes[k], &axes[1 - k]);
                 let series = (0..fixed.values.len())
                     .map(|f| Series {
-                        label: format!("{} = {}", fixed.name, short(fixed.values[f])),
+                        label: format!("{} = {}", fixed.name, axis_value_text(plan, fixed, f)),
                         points: (0..along.values.len())
                             .map(|i| {
                                 let idx = if k == 0 { [f, i] } else { [i, f] };
@@ -281,6 +300,8 @@ fn grid_figures(
                     title,
                     subtitle,
                     x: along.name.clone(),
+                    x_title: factor_title(plan, &along.name),
+                    x_labels: along.labels.clone(),
                     y: metric.to_string(),
                     series,
                     mark_minimum: false,
@@ -306,7 +327,7 @@ fn grid_figures(
                     let title = extra
                         .iter()
                         .zip(&fixed)
-                        .map(|(a, &i)| format!("{} = {}", a.name, short(a.values[i])))
+                        .map(|(a, &i)| format!("{} = {}", a.name, axis_value_text(plan, a, i)))
                         .collect::<Vec<_>>()
                         .join(", ");
                     let cells = (0..ax.values.len())
@@ -319,11 +340,7 @@ fn grid_figures(
                         .collect();
                     ContourPanel {
                         title,
-                        grid: Grid {
-                            x: (ax.name.clone(), ax.values.clone()),
-                            y: (ay.name.clone(), ay.values.clone()),
-                            cells,
-                        },
+                        grid: grid_of(ax, ay, cells),
                     }
                 })
                 .collect();
@@ -368,14 +385,15 @@ pub fn comparison_figure(
     base: &ResultsTable,
     cmp: &crate::sweep::compare::Comparison,
 ) -> Result<ContourFigure, String> {
-    let varying: Vec<&crate::sweep::Axis> = base
+    let varying: Vec<crate::sweep::Axis> = base
         .plan
         .grid
         .axes
         .iter()
         .filter(|a| a.values.len() >= 2)
+        .map(|a| shown_axis(&base.plan, a))
         .collect();
-    let [ax, ay] = varying[..] else {
+    let [ax, ay] = &varying[..] else {
         return Err("a difference chart needs a grid over exactly two axes".into());
     };
     let cells = cmp
@@ -401,6 +419,10 @@ pub fn comparison_figure(
             grid: Grid {
                 x: (ax.name.clone(), ax.values.clone()),
                 y: (ay.name.clone(), ay.values.clone()),
+                titles: [
+                    factor_title(&base.plan, &ax.name),
+                    factor_title(&base.plan, &ay.name),
+                ],
                 cells,
             },
         }],

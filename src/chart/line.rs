@@ -21,14 +21,28 @@ pub struct LineFigure {
     pub title: String,
     /// Second title line.
     pub subtitle: String,
-    /// x quantity name.
+    /// x quantity name (in the minimum's label).
     pub x: String,
+    /// The x axis's title, e.g. "Inclination theta_E (deg)".
+    pub x_title: String,
+    /// Tick labels for a categorical x (values 0, 1, …: motor names); empty for numbers.
+    pub x_labels: Vec<String>,
     /// y quantity name.
     pub y: String,
     /// The lines.
     pub series: Vec<Series>,
     /// Mark the least value of the first series.
     pub mark_minimum: bool,
+}
+
+impl LineFigure {
+    /// An x value as its labels show it: a category's name, or the number.
+    fn x_text(&self, x: f64) -> String {
+        match self.x_labels.get(x.round() as usize) {
+            Some(l) => l.clone(),
+            None => short(x),
+        }
+    }
 }
 
 impl Figure for LineFigure {
@@ -53,21 +67,37 @@ impl Figure for LineFigure {
         let pad = ((y1 - y0) * 0.08).max(y1.abs().max(1e-12) * 1e-3);
         // A little room either side, so the end points' markers are drawn whole.
         let x1 = if x1 > x0 { x1 } else { x0 + 1.0 };
-        let xpad = 0.02 * (x1 - x0);
+        // Categories sit in the middle of their slots; numbers get a little room.
+        let xpad = if self.x_labels.is_empty() {
+            0.02 * (x1 - x0)
+        } else {
+            0.5
+        };
         let mut chart = ChartBuilder::on(&body)
             .margin(15)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d((x0 - xpad)..(x1 + xpad), (y0 - pad)..(y1 + pad))?;
-        chart
-            .configure_mesh()
-            .x_desc(titled(&self.x))
+        // A categorical x is labelled by name at its whole-number positions only.
+        let category = |v: &f64| {
+            let i = v.round();
+            match (v - i).abs() < 1e-9 {
+                true => self.x_labels.get(i as usize).cloned().unwrap_or_default(),
+                false => String::new(),
+            }
+        };
+        let mut mesh = chart.configure_mesh();
+        mesh.x_desc(self.x_title.as_str())
             .y_desc(titled(&self.y))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 15))
             .light_line_style(RGBColor(240, 240, 240))
-            .max_light_lines(2)
-            .draw()?;
+            .max_light_lines(2);
+        if !self.x_labels.is_empty() {
+            mesh.x_labels(self.x_labels.len())
+                .x_label_formatter(&category);
+        }
+        mesh.draw()?;
         let mut occupied = Vec::new();
         for (k, s) in self.series.iter().enumerate() {
             let colour = series_color(k);
@@ -123,8 +153,14 @@ impl Figure for LineFigure {
                     .min_by(|a, b| a.1.total_cmp(&b.1));
                 if let Some((x, y)) = least {
                     let label = match self.series.len() {
-                        1 => format!("min {} at {}={}", short(y), self.x, short(x)),
-                        _ => format!("{} min {} at {}={}", s.label, short(y), self.x, short(x)),
+                        1 => format!("min {} at {}={}", short(y), self.x, self.x_text(x)),
+                        _ => format!(
+                            "{} min {} at {}={}",
+                            s.label,
+                            short(y),
+                            self.x,
+                            self.x_text(x)
+                        ),
                     };
                     super::draw_marker(&mut chart, (x, y), label, 14, series_color(k), &occupied)?;
                 }

@@ -4,7 +4,7 @@ use crate::chart::{LineFigure, Series, save};
 use crate::optimum::{
     Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
 };
-use crate::sweep::table::{ResultsTable, short};
+use crate::sweep::table::{ResultsTable, param_value_text, short};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -100,6 +100,8 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
                 w => format!("best {w}; fixed: {}", table.fixed_description()),
             },
             x: crate::optimum::TRADE_OFF.0.into(),
+            x_title: crate::sweep::table::factor_title(&table.plan, crate::optimum::TRADE_OFF.0),
+            x_labels: Vec::new(),
             y: args.metric.clone(),
             series: vec![Series {
                 label: "best d".into(),
@@ -170,7 +172,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             .iter()
             .map(|a| (a, d.params.get(*a).copied()))
             .chain(constrained.iter().map(|c| (c, value_at(&table, index, c))))
-            .map(|(a, v)| format!(" {:>w$}", v.map_or("-".into(), short), w = a.len().max(9)))
+            .map(|(a, v)| {
+                let text = v.map_or("-".into(), |v| param_value_text(&table.plan, a, v));
+                format!(" {text:>w$}", w = a.len().max(9))
+            })
             .collect();
         println!("  {:>4}  {:>8}  {cols}  {:>10.6}", k + 1, index, d.value);
     }
@@ -194,7 +199,13 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         let params: Vec<String> = r
             .params
             .iter()
-            .map(|(k, v)| format!("{k} = {v:.6}"))
+            .map(|(k, v)| match r.labels.get(k) {
+                Some(l) => format!("{k} = {l}"),
+                None if table.plan.degrees.contains(k) => {
+                    format!("{k} = {:.6} deg", v.to_degrees())
+                }
+                None => format!("{k} = {v:.6}"),
+            })
             .collect();
         println!(
             "refined: {} = {:.6} at {} (grid best {:.6})",

@@ -76,8 +76,11 @@ pub fn run(args: &OptimumArgs, plan: &Plan) -> anyhow::Result<i32> {
         .map(|&(d, v)| {
             let mut o = serde_json::Map::new();
             o.insert("design".into(), d.into());
-            for (a, x) in axes.iter().zip(plan.grid.coordinates(d)) {
-                o.insert(a.to_string(), x.into());
+            for (a, x) in plan.grid.axes.iter().zip(plan.grid.coordinates(d)) {
+                o.insert(a.name.clone(), x.into());
+                if a.is_categorical() {
+                    o.insert(format!("{}_name", a.name), a.field(x).into());
+                }
             }
             o.insert(format!("{metric}:{stat}"), v.into());
             serde_json::Value::Object(o)
@@ -108,8 +111,8 @@ pub fn run(args: &OptimumArgs, plan: &Plan) -> anyhow::Result<i32> {
     println!(" {title:>width$}");
     for (k, &(d, v)) in ranked.iter().enumerate() {
         print!("  {:>6} {d:>8}", k + 1);
-        for x in plan.grid.coordinates(d) {
-            print!(" {x:>10}");
+        for (a, x) in axes.iter().zip(plan.grid.coordinates(d)) {
+            print!(" {:>10}", crate::sweep::table::param_value_text(plan, a, x));
         }
         println!(" {v:>width$.6}");
     }

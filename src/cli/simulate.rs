@@ -210,7 +210,9 @@ fn plot_histories(
                 "r positive towards the rail; rear shoe from x = {x0} m, both leave at x = {} m",
                 params.l
             ),
-            x: "x along the guideway (m)".into(),
+            x: "x".into(),
+            x_title: "x along the guideway (m)".into(),
+            x_labels: Vec::new(),
             y: "r (mm)".into(),
             series: vec![crate::chart::Series {
                 label: "r(x)".into(),

@@ -114,7 +114,13 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
             let coords: Vec<String> = plan
                 .factors()
                 .zip(plan.coordinates(index))
-                .map(|(name, x)| format!("{name} = {x}"))
+                .map(|(name, x)| match plan.grid.axis(name) {
+                    Some((_, a)) if a.is_categorical() => format!("{name} = {}", a.field(x)),
+                    _ if plan.degrees.iter().any(|d| d == name) => {
+                        format!("{name} = {x} ({} deg)", x.to_degrees())
+                    }
+                    _ => format!("{name} = {x}"),
+                })
                 .collect();
             eprintln!(
                 "best: {} = {value:.6} {} at index {index} ({})",

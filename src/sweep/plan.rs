@@ -34,9 +34,39 @@ pub struct SpecError {
 pub struct Axis {
     /// Parameter name.
     pub name: String,
-    /// Grid values, computed by index.
+    /// Grid values, computed by index (a categorical axis: 0, 1, 2, … into `labels`).
     pub values: Vec<f64>,
+    /// A categorical axis's category names (the motors of a motor axis); empty for a numeric one.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub labels: Vec<String>,
 }
+
+impl Axis {
+    /// Whether the axis names categories (motors) rather than values of a parameter.
+    pub fn is_categorical(&self) -> bool {
+        !self.labels.is_empty()
+    }
+
+    /// A value of the axis as a results field: its label on a categorical axis (a motor's
+    /// name), else the number at round-trip precision.
+    pub fn field(&self, v: f64) -> String {
+        match self.labels.get(v as usize) {
+            Some(l) if self.is_categorical() => l.clone(),
+            _ => v.to_string(),
+        }
+    }
+
+    /// Reads back a results field written by [`Axis::field`].
+    pub fn parse_field(&self, text: &str) -> Option<f64> {
+        match self.labels.iter().position(|l| l == text) {
+            Some(i) => Some(i as f64),
+            None => text.parse().ok(),
+        }
+    }
+}
+
+/// The categorical axis over motor files: `"axes": {"motor": {"values": ["a.eng", "b.eng"]}}`.
+pub const MOTOR_AXIS: &str = "motor";
 
 /// A design: a set of points, each a pure function of its index, over named factors.
 pub trait Design {
@@ -121,9 +151,15 @@ pub struct Plan {
     /// The measured rail profile when the spec names one (kept whole, like the motor).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rail_profile: Option<std::sync::Arc<crate::model::MeasuredRail>>,
+    /// The motors of a motor axis, in its order (kept whole, like `motor`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub motors: Vec<std::sync::Arc<crate::model::ThrustCurve>>,
     /// Samples of uncertain parameters at every design point, when the spec asks for them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sampling: Option<super::samples::Sampling>,
+    /// The angles the spec wrote in degrees: stored in radians, shown in degrees.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub degrees: Vec<String>,
     /// Number of points (grid points × samples).
     pub points: u64,
 }
@@ -209,8 +245,23 @@ impl Plan {
             }
         }
         let mut axes = Vec::new();
+        let mut motors = Vec::new();
+        let mut degrees: Vec<String> = spec
+            .base
+            .0
+            .iter()
+            .filter(|(_, q)| matches!(q, super::spec::Quantity::Text(t) if in_degrees(t)))
+            .map(|(n, _)| n.clone())
+            .collect();
         for (name, a) in &spec.axes.0 {
             let here = format!("$.axes.{name}");
+            if name == MOTOR_AXIS {
+                let (axis, curves) =
+                    motor_axis(&spec, a, file).map_err(|(f, m)| err(format!("{here}{f}"), m))?;
+                axes.push(axis);
+                motors = curves;
+                continue;
+            }
             let Some(def) = param(name) else {
                 return Err(err(here, unknown_parameter(name)));
             };
@@ -230,11 +281,15 @@ impl Plan {
             // anything is allocated.
             let so_far: u64 = axes.iter().map(|a: &Axis| a.values.len() as u64).product();
             let limit = (max_points / so_far.max(1)).min(MAX_AXIS_VALUES);
-            let values = axis_values(a, def, limit, max_points)
+            let (values, deg) = axis_values(a, def, limit, max_points)
                 .map_err(|(field, m)| err(format!("{here}{field}"), m))?;
+            if deg {
+                degrees.push(name.clone());
+            }
             axes.push(Axis {
                 name: name.clone(),
                 values,
+                labels: Vec::new(),
             });
         }
         if let Some(f) = spec.cg_fraction {
@@ -274,25 +329,13 @@ impl Plan {
         let motor = match &spec.motor {
             None => None,
             Some(m) => {
-                // The paper's ramp does not apply with a motor: refuse what would be ignored.
-                let ramp = crate::motor::RAMP_ONLY;
-                for (part, names) in [
-                    (
-                        "base",
-                        &spec.base.0.iter().map(|e| &e.0).collect::<Vec<_>>(),
-                    ),
-                    ("axes", &spec.axes.0.iter().map(|e| &e.0).collect()),
-                ] {
-                    if let Some(n) = names.iter().find(|n| ramp.contains(&n.as_str())) {
-                        return Err(err(
-                            format!("$.{part}.{n}"),
-                            format!(
-                                "{n} describes the paper's thrust ramp and does not apply with \
-                                 \"motor\": {m:?}; drop it (thrust_scale scales a motor's curve)"
-                            ),
-                        ));
-                    }
+                if !motors.is_empty() {
+                    return Err(err(
+                        "$.motor".into(),
+                        "the spec has both \"motor\" and a motor axis; give the motors on the axis only".into(),
+                    ));
                 }
+                refuse_ramp(&spec, &format!("\"motor\": {m:?}")).map_err(|(at, m)| err(at, m))?;
                 let path = crate::motor::beside(Path::new(file), m);
                 let curve =
                     crate::motor::load(&path).map_err(|e| err("$.motor".into(), e.to_string()))?;
@@ -335,8 +378,10 @@ impl Plan {
             guideway: spec.guideway,
             cg_fraction: spec.cg_fraction,
             motor,
+            motors,
             rail_profile,
             sampling,
+            degrees,
             points,
         })
     }
@@ -384,19 +429,29 @@ impl Plan {
         (coords, params)
     }
 
-    /// How every point runs besides its parameters.
-    pub fn setup(&self) -> Setup {
+    /// How the point at factor values `coords` runs besides its parameters (its motor, on a
+    /// motor axis).
+    pub fn setup_at(&self, coords: &[f64]) -> Setup {
+        let motor = match self.grid.axis(MOTOR_AXIS) {
+            Some((k, _)) => coords
+                .get(k)
+                .and_then(|&i| self.motors.get(i as usize))
+                .or(self.motor.as_ref()),
+            None => self.motor.as_ref(),
+        };
         Setup {
             conventions: self.conventions,
             guideway: self.guideway,
-            drive: self
-                .motor
-                .as_ref()
-                .map_or(crate::model::Drive::Thrust, |c| {
-                    crate::model::Drive::Motor(c.clone())
-                }),
+            drive: motor.map_or(crate::model::Drive::Thrust, |c| {
+                crate::model::Drive::Motor(c.clone())
+            }),
             rail_profile: self.rail_profile.clone(),
         }
+    }
+
+    /// How the first point runs (every point, without a motor axis).
+    pub fn setup(&self) -> Setup {
+        self.setup_at(&self.coordinates(0))
     }
 
     /// Evaluates point `index`: the one path from a plan's point to a results row.
@@ -406,7 +461,7 @@ impl Plan {
             status,
             reason,
             measured,
-        } = self.setup().evaluate(&params, eval);
+        } = self.setup_at(&coords).evaluate(&params, eval);
         Row {
             index,
             coords,
@@ -425,7 +480,7 @@ impl Plan {
         eval: &E,
     ) -> Option<(Params, Evaluation)> {
         let params = self.params_at(coords)?;
-        Some((params, self.setup().evaluate(&params, eval)))
+        Some((params, self.setup_at(coords).evaluate(&params, eval)))
     }
 
     /// The parameters that follow from others rather than from the spec's values (d1 with
@@ -443,7 +498,10 @@ impl Plan {
     pub fn params_at(&self, coords: &[f64]) -> Option<Params> {
         let mut p = self.base;
         for (a, &x) in self.grid.axes.iter().zip(coords) {
-            p.set(&a.name, x).ok()?;
+            // A categorical axis picks the setup (a motor), not a parameter.
+            if !a.is_categorical() {
+                p.set(&a.name, x).ok()?;
+            }
         }
         if let Some(s) = &self.sampling {
             let values = coords.get(self.grid.axes.len() + 1..).unwrap_or(&[]);
@@ -544,7 +602,9 @@ fn sampling(
         if spec.cg_fraction.is_some() && CG_FRACTION_SETS.contains(&name.as_str()) {
             return Err(err(here, "`d1` is set by `cg_fraction`; drop one".into()));
         }
-        if spec.motor.is_some() && crate::motor::RAMP_ONLY.contains(&name.as_str()) {
+        let motor_axis = axes.iter().any(|a| a.name == MOTOR_AXIS);
+        if (spec.motor.is_some() || motor_axis) && crate::motor::RAMP_ONLY.contains(&name.as_str())
+        {
             return Err(err(here, format!("{name} does not apply with a motor")));
         }
         let dist = match value {
@@ -653,14 +713,192 @@ fn sampling(
     )))
 }
 
+/// The paper's ramp does not apply with a motor (`with`, as the spec gave it): refuses what
+/// would be ignored, located.
+fn refuse_ramp(spec: &SpecFile, with: &str) -> Result<(), (String, String)> {
+    let ramp = crate::motor::RAMP_ONLY;
+    let parts = [
+        ("base", spec.base.0.iter().map(|e| &e.0).collect::<Vec<_>>()),
+        ("axes", spec.axes.0.iter().map(|e| &e.0).collect()),
+    ];
+    for (part, names) in parts {
+        if let Some(n) = names.iter().find(|n| ramp.contains(&n.as_str())) {
+            return Err((
+                format!("$.{part}.{n}"),
+                format!(
+                    "{n} describes the paper's thrust ramp and does not apply with {with}; drop it \
+                     (thrust_scale scales a motor's curve)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The thrust curves of a motor axis, in its order.
+type Motors = Vec<std::sync::Arc<crate::model::ThrustCurve>>;
+
+/// A motor axis: its values are motor files (`FILE` or `FILE#NAME`, relative to the spec),
+/// read here; the axis holds their indices and their names as labels.
+fn motor_axis(
+    spec: &SpecFile,
+    a: &AxisSpec,
+    file: &str,
+) -> Result<(Axis, Motors), (String, String)> {
+    use super::spec::Quantity;
+    let files = match a {
+        AxisSpec {
+            values: Some(v),
+            from: None,
+            to: None,
+            count: None,
+            step: None,
+        } if !v.is_empty() => v,
+        _ => {
+            return Err((
+                String::new(),
+                "a motor axis takes {\"values\": [\"a.eng\", \"b.eng\", ...]}: motor files, relative to the spec".into(),
+            ));
+        }
+    };
+    refuse_ramp(spec, "a motor axis")?;
+    let mut curves = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    for (i, q) in files.iter().enumerate() {
+        let at = format!(".values[{i}]");
+        let Quantity::Text(m) = q else {
+            return Err((
+                at,
+                "expected a motor file (a string such as \"motors/a.eng\")".into(),
+            ));
+        };
+        if files[..i].contains(q) {
+            return Err((
+                at,
+                format!("{m:?} is listed twice; each motor may appear once"),
+            ));
+        }
+        let curve = crate::motor::load(&crate::motor::beside(Path::new(file), m))
+            .map_err(|e| (at, e.to_string()))?;
+        // Two files may hold motors of one name: the later is labelled by its file too.
+        let label = if labels.contains(&curve.name) {
+            format!("{} ({m})", curve.name)
+        } else {
+            curve.name.clone()
+        };
+        labels.push(label);
+        curves.push(std::sync::Arc::new(curve));
+    }
+    let axis = Axis {
+        name: MOTOR_AXIS.to_string(),
+        values: (0..curves.len()).map(|i| i as f64).collect(),
+        labels,
+    };
+    Ok((axis, curves))
+}
+
+/// Whether a value as written is in degrees ("30 deg", "30°").
+fn in_degrees(text: &str) -> bool {
+    let t = text.trim();
+    t.ends_with("deg") || t.ends_with('°')
+}
+
+/// A value of an axis as written: the number in its written unit and whether that is degrees.
+fn written(q: &super::spec::Quantity, def: &crate::model::ParamDef) -> Result<(f64, bool), String> {
+    match q {
+        super::spec::Quantity::Number(v) => Ok((*v, false)),
+        super::spec::Quantity::Text(t) if def.unit != "rad" => Err(format!(
+            "invalid type: string {t:?}, expected a number (only angles take a unit, e.g. \"30 deg\")"
+        )),
+        super::spec::Quantity::Text(t) => {
+            let rad = def.parse_value(t)?;
+            let number = t
+                .trim()
+                .trim_end_matches("deg")
+                .trim_end_matches('°')
+                .trim();
+            Ok(match number.parse::<f64>() {
+                Ok(deg) if in_degrees(t) => (deg, true),
+                _ => (rad, false),
+            })
+        }
+    }
+}
+
 /// What `cg_fraction` sets: d1 = cg_fraction · d.
 const CG_FRACTION_SETS: [&str; 1] = ["d1"];
 
 /// Most values one axis may have.
 const MAX_AXIS_VALUES: u64 = 10_000_000;
 
+/// An axis's fields as numbers in the unit they were written in.
+struct Numbers {
+    values: Option<Vec<f64>>,
+    from: Option<f64>,
+    to: Option<f64>,
+    count: Option<u64>,
+    step: Option<f64>,
+}
+
+/// The values of an axis, in the parameter's stored unit, and whether they were written in
+/// degrees (then the grid is laid out in degrees, so that "from 10 deg in steps of 5 deg" is
+/// 10, 15, 20 degrees exactly, and each value converted).
 fn axis_values(
     a: &AxisSpec,
+    def: &crate::model::ParamDef,
+    limit: u64,
+    max_points: u64,
+) -> Result<(Vec<f64>, bool), (String, String)> {
+    let mut units = Vec::new();
+    let mut one = |field: String, q: &Option<super::spec::Quantity>| {
+        q.as_ref()
+            .map(|q| {
+                let (v, deg) = written(q, def).map_err(|m| (format!(".{field}"), m))?;
+                units.push((field, deg));
+                Ok::<f64, (String, String)>(v)
+            })
+            .transpose()
+    };
+    let values = match &a.values {
+        None => None,
+        Some(v) => Some(
+            v.iter()
+                .enumerate()
+                .map(|(i, q)| {
+                    one(format!("values[{i}]"), &Some(q.clone())).map(|x| x.unwrap_or(f64::NAN))
+                })
+                .collect::<Result<Vec<f64>, _>>()?,
+        ),
+    };
+    let n = Numbers {
+        values,
+        from: one("from".into(), &a.from)?,
+        to: one("to".into(), &a.to)?,
+        count: a.count,
+        step: one("step".into(), &a.step)?,
+    };
+    let deg = units.first().is_some_and(|u| u.1);
+    if let Some((field, _)) = units.iter().find(|u| u.1 != deg) {
+        return Err((
+            format!(".{field}"),
+            format!(
+                "mixes units: write every value of the `{}` axis in degrees (\"10 deg\") or every one in radians",
+                def.name
+            ),
+        ));
+    }
+    let values = grid_values(&n, def, limit, max_points)?;
+    let values = if deg {
+        values.iter().map(|v| v.to_radians()).collect()
+    } else {
+        values
+    };
+    check_values(&values, def)?;
+    Ok((values, deg))
+}
+
+fn grid_values(
+    a: &Numbers,
     def: &crate::model::ParamDef,
     limit: u64,
     max_points: u64,
@@ -683,7 +921,7 @@ fn axis_values(
     };
     let values = match (a, &a.values) {
         (
-            AxisSpec {
+            Numbers {
                 from: None,
                 to: None,
                 count: None,
@@ -704,7 +942,7 @@ fn axis_values(
             values.clone()
         }
         (
-            AxisSpec {
+            Numbers {
                 from: Some(from),
                 to: Some(to),
                 count: Some(count),
@@ -742,7 +980,7 @@ fn axis_values(
             }
         }
         (
-            AxisSpec {
+            Numbers {
                 from: Some(from),
                 to: Some(to),
                 count: None,
@@ -809,13 +1047,18 @@ fn axis_values(
             format!("the range produces {bad}: keep from, to and step within ±1e300"),
         ));
     }
+    Ok(values)
+}
+
+/// Checks an axis's final values: whole numbers where the parameter takes them, none repeated.
+fn check_values(values: &[f64], def: &crate::model::ParamDef) -> Result<(), (String, String)> {
     if def.kind == Kind::Integer && values.iter().any(|v| !def.admits(*v)) {
         return Err((
             String::new(),
             format!("{} takes {}", def.name, def.range_text()),
         ));
     }
-    let mut sorted = values.clone();
+    let mut sorted = values.to_vec();
     sorted.sort_by(f64::total_cmp);
     if sorted.windows(2).any(|w| w[0] == w[1]) {
         return Err((
@@ -823,7 +1066,7 @@ fn axis_values(
             "repeated value: each grid value may appear once".into(),
         ));
     }
-    Ok(values)
+    Ok(())
 }
 
 /// A grid value rounded to 12 significant digits, so that 2.6 + 2 × 0.1 is written 2.8, not

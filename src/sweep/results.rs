@@ -59,6 +59,8 @@ pub enum Column {
 #[derive(Debug, Clone)]
 pub struct Schema {
     columns: Vec<(String, Column)>,
+    /// The grid's axes (the first factors), which write their own fields (a motor's name).
+    axes: Vec<super::Axis>,
 }
 
 /// Parameters written beside the metrics: d1 follows d when the spec sets `cg_fraction`.
@@ -89,7 +91,10 @@ impl Schema {
         if both {
             columns.extend(METRICS.iter().filter(|m| m.needs_rigid).map(metric));
         }
-        Schema { columns }
+        Schema {
+            columns,
+            axes: plan.grid.axes.clone(),
+        }
     }
 
     /// The column names, in file order.
@@ -116,7 +121,10 @@ impl Schema {
     pub fn line(&self, row: &Row) -> String {
         let fields = self.columns.iter().map(|(_, c)| match c {
             Column::Index => row.index.to_string(),
-            Column::Factor(k) => row.coords[*k].to_string(),
+            Column::Factor(k) => match self.axes.get(*k) {
+                Some(a) => a.field(row.coords[*k]),
+                None => row.coords[*k].to_string(),
+            },
             Column::Status => row.status.name().to_string(),
             Column::Reason => row.reason.replace(['\n', '\r'], " "),
             Column::Metric(m) => row

@@ -58,8 +58,9 @@ pub struct SamplesSpec {
     pub seed: u64,
 }
 
-/// A parameter value as written: a number, or a string with a unit for an angle ("30 deg").
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+/// A parameter value as written: a number, or a string with a unit for an angle ("30 deg"),
+/// or a motor file on a motor axis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Quantity {
     /// A number in the parameter's unit.
@@ -68,25 +69,53 @@ pub enum Quantity {
     Text(String),
 }
 
-/// One axis as written: exactly one of `values`, `from`/`to`/`count`, `from`/`to`/`step`.
+// By hand rather than untagged, so that anything else (an array, an object) is refused where
+// it stands, with what was expected, instead of being buffered and searched.
+impl<'de> Deserialize<'de> for Quantity {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Quantity;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a number, or a string such as \"30 deg\"")
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v as f64))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Quantity, E> {
+                Ok(Quantity::Number(v as f64))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<Quantity, E> {
+                Ok(Quantity::Text(v.to_string()))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// One axis as written: exactly one of `values`, `from`/`to`/`count`, `from`/`to`/`step`. An
+/// angle's fields may carry a unit (`"from": "10 deg"`); a `motor` axis lists motor files.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisSpec {
     /// Explicit values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub values: Option<Vec<f64>>,
+    pub values: Option<Vec<Quantity>>,
     /// First value of a range.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub from: Option<f64>,
+    pub from: Option<Quantity>,
     /// Last value of a range (inclusive).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub to: Option<f64>,
+    pub to: Option<Quantity>,
     /// Number of evenly spaced values from `from` to `to`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub count: Option<u64>,
     /// Spacing of values from `from` to `to`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub step: Option<f64>,
+    pub step: Option<Quantity>,
 }
 
 pub use crate::evaluate::GuidewayChoice;

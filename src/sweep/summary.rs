@@ -149,7 +149,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
             let ci = bootstrap_intervals(&v, &[95.0, 99.0], &mut rng);
             let (p95, p99) = (ci[0], ci[1]);
             let mut rec: Vec<String> = vec![design.to_string()];
-            rec.extend(coords.iter().map(|c| c.to_string()));
+            rec.extend(plan.grid.axes.iter().zip(&coords).map(|(a, &c)| a.field(c)));
             rec.push(m.to_string());
             rec.extend(
                 [

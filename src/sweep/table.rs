@@ -152,7 +152,12 @@ impl ResultsTable {
                 index,
                 coords: factor_cols
                     .iter()
-                    .map(|&k| num(&rec[k]).unwrap_or(f64::NAN))
+                    .enumerate()
+                    .map(|(f, &k)| match plan.grid.axes.get(f) {
+                        Some(a) => a.parse_field(&rec[k]),
+                        None => num(&rec[k]),
+                    })
+                    .map(|v| v.unwrap_or(f64::NAN))
                     .collect(),
                 status,
                 reason: rec[reason_col].to_string(),
@@ -188,7 +193,13 @@ impl ResultsTable {
             .iter()
             .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
             .filter(|d| (d.get)(&p.base) != (d.get)(&table1))
-            .map(|d| format!("{}={}", d.name, short((d.get)(&p.base))))
+            .map(|d| {
+                format!(
+                    "{}={}",
+                    d.name,
+                    param_value_text(p, d.name, (d.get)(&p.base))
+                )
+            })
             .collect();
         if let Some(f) = p.cg_fraction {
             parts.push(format!("d1={f}·d"));
@@ -203,6 +214,50 @@ impl ResultsTable {
             crate::sweep::spec::GuidewayChoice::Rigid => "rigid guideway",
         };
         format!("{params}; {} convention, {guideway}", p.conventions)
+    }
+}
+
+/// An axis as charts and listings show it: an angle the spec wrote in degrees has its values in
+/// degrees (radians stay the stored unit).
+pub fn shown_axis(plan: &super::Plan, a: &super::Axis) -> super::Axis {
+    let mut a = a.clone();
+    if plan.degrees.contains(&a.name) {
+        a.values = a.values.iter().map(|v| v.to_degrees()).collect();
+    }
+    a
+}
+
+/// A factor's axis title in the unit it is shown in: "Inclination theta_E (deg)", "Motor".
+pub fn factor_title(plan: &super::Plan, name: &str) -> String {
+    match param(name) {
+        _ if name == super::plan::MOTOR_AXIS => "Motor".into(),
+        Some(d) if plan.degrees.iter().any(|n| n == name) => {
+            format!("{} {} (deg)", d.title, d.name)
+        }
+        _ => titled(name),
+    }
+}
+
+/// Value `i` of a shown axis as text: a motor's name, "30 deg", "12".
+pub fn axis_value_text(plan: &super::Plan, a: &super::Axis, i: usize) -> String {
+    match a.labels.get(i) {
+        Some(l) => l.clone(),
+        None if plan.degrees.contains(&a.name) => format!("{} deg", short(a.values[i])),
+        None => short(a.values[i]),
+    }
+}
+
+/// A value of parameter or factor `name` (stored unit) as text in the unit the spec used, or
+/// a category's name.
+pub fn param_value_text(plan: &super::Plan, name: &str, v: f64) -> String {
+    if let Some((_, a)) = plan.grid.axis(name)
+        && a.is_categorical()
+    {
+        return a.field(v);
+    }
+    match plan.degrees.iter().any(|n| n == name) {
+        true => format!("{}deg", short(v.to_degrees())),
+        false => short(v),
     }
 }
 
