@@ -58,6 +58,14 @@ pub enum InputError {
         /// The text given.
         text: String,
     },
+    /// `--set NAME=VALUE` whose value its parameter cannot read.
+    #[error("--set {text}: {message}")]
+    Value {
+        /// The text given.
+        text: String,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
 }
 
 /// Parses `NAME=VALUE`.
@@ -69,7 +77,12 @@ pub fn parse_assignment(text: &str) -> Result<(String, f64), InputError> {
     let name = name.trim();
     // Angles may carry a unit (theta_E=30deg); an unknown name is the setter's to report.
     let value = match crate::model::param(name) {
-        Some(def) => def.parse_value(value).map_err(|_| bad())?,
+        Some(def) => def
+            .parse_value(value)
+            .map_err(|message| InputError::Value {
+                text: text.to_string(),
+                message,
+            })?,
         None => value.trim().parse().map_err(|_| bad())?,
     };
     Ok((name.to_string(), value))
@@ -111,7 +124,7 @@ pub fn apply_value(
         let here = format!("{path}.{name}");
         // An angle may be written with its unit ("30 deg").
         let text_angle = match (v.as_str(), crate::model::param(name)) {
-            (Some(t), Some(def)) if def.unit == "rad" => {
+            (Some(t), Some(def)) if def.takes_text() => {
                 Some(def.parse_value(t).map_err(|m| field(here.clone(), m))?)
             }
             _ => None,

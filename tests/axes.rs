@@ -248,3 +248,62 @@ fn angles_written_in_degrees_are_stored_in_radians_and_shown_in_degrees() {
         stderr(&o)
     );
 }
+
+/// A parameter with named values (thrust_direction: rail or body) takes its names wherever it
+/// takes numbers — `--set`, a spec's base, an axis — and charts show the names.
+#[test]
+fn named_values_are_accepted_and_shown_by_name() {
+    let body = simulate_json(&["--set", "thrust_direction=body", "--set", "N=4"]);
+    let one = simulate_json(&["--set", "thrust_direction=1", "--set", "N=4"]);
+    assert_eq!(body["max_pitch_rate"], one["max_pitch_rate"]);
+    let o = run(&["simulate", "--set", "thrust_direction=sideways"]);
+    assert!(stderr(&o).contains("give rail or body"), "{}", stderr(&o));
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("s.json");
+    std::fs::write(
+        &spec,
+        r#"{"name": "dir", "base": {"N": 4, "dt": 4e-4},
+            "axes": {"thrust_direction": {"values": ["rail", "body"]}, "L": {"values": [8, 10]}}}"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = run(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows = rows(&out);
+    assert_eq!((&rows[0][1], &rows[2][1]), ("0", "1"));
+    let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();
+    let figs = tipoff::chart::figures::sweep_figures(&table, "max_pitch_rate").unwrap();
+    let labels: Vec<String> = figs
+        .iter()
+        .filter_map(|(_, f)| match f {
+            tipoff::chart::figures::SweepFigure::Line(l) => {
+                Some(l.series.iter().map(|s| s.label.clone()))
+            }
+            _ => None,
+        })
+        .flatten()
+        .collect();
+    assert!(
+        labels.contains(&"thrust_direction = body".to_string()),
+        "{labels:?}"
+    );
+    std::fs::write(
+        &spec,
+        r#"{"name": "dir", "base": {"thrust_direction": "up"}}"#,
+    )
+    .unwrap();
+    let o = run(&["plan", spec.to_str().unwrap()]);
+    assert!(
+        stderr(&o).contains(
+            "$.base.thrust_direction: `up` is not a value of thrust_direction: give rail or body"
+        ),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -248,7 +248,7 @@ fn angles_may_be_given_in_degrees() {
     );
     fails_with(
         &["simulate", "--set", "L=8m"],
-        "expected NAME=VALUE with a number",
+        "--set L=8m: `8m` is not a number (L is in m)",
     );
     let dir = tempfile::tempdir().unwrap();
     let spec = dir.path().join("deg.json");

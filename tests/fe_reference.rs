@@ -181,11 +181,12 @@ fn run(p: &Params, ne: usize) -> Reference {
     let beam = Beam::new(p, ne);
     let veh = NewtonEuler::new(p);
     let none = Excitation::default();
+    let body = p.thrust_direction == 1;
     let n = beam.dofs();
     // The shoes' accelerations are a_c = N_c·q̈ + b_c; the contact forces are affine in them;
     // the beam is M q̈ + C q̇ + K q = Σ N_cᵀ λ_c. Solved for q̈ by the push-through identity
     // (M + Nᵀ F N)⁻¹ = M⁻¹ − M⁻¹Nᵀ (I + F N M⁻¹Nᵀ)⁻¹ F N M⁻¹ with F = −∂λ/∂a (rank two).
-    let solve = |t: f64, q: &DVector<f64>, v: &DVector<f64>, two: bool| {
+    let solve = |t: f64, q: &DVector<f64>, v: &DVector<f64>, pitch: f64, two: bool| {
         let st = launch.kinematics.at(t);
         let xs: Vec<f64> = if two {
             vec![st.z, st.z + p.d]
@@ -204,7 +205,26 @@ fn run(p: &Params, ne: usize) -> Reference {
             })
             .collect();
         let ns = xs.len();
-        let (f0, fa) = veh.affine(ns);
+        // A misaligned thrust: normal force P sin δ and moment P e. Along the body, the normal
+        // part is P sin(δ + θ̄) (exact, no small-angle form here), with θ̄ from the shoes in the
+        // two-shoe phase and the integrated pitch after t_F.
+        let pitch = match (body, two) {
+            (false, _) => 0.0,
+            (true, true) => {
+                let u = |sh: &[(usize, f64, f64, f64)]| -> f64 {
+                    sh.iter().map(|&(i, nv, _, _)| nv * q[i]).sum()
+                };
+                (u(&shapes[1]) - u(&shapes[0])) / p.d
+            }
+            (true, false) => pitch,
+        };
+        let thrust = launch.thrust(t);
+        let ex = Excitation {
+            force: thrust * (p.thrust_angle + pitch).sin(),
+            moment: thrust * p.thrust_arm,
+            ..none
+        };
+        let (f0, fa) = veh.affine_under(ns, &ex);
         // The load with the inertia's known part: λ_c = f0_c + Σ_d fa_cd (b_d + N_d q̈).
         let mut rhs = -(&beam.c * v) - &beam.k * q;
         for c in 0..ns {
@@ -252,7 +272,7 @@ fn run(p: &Params, ne: usize) -> Reference {
         let pitch_acc = if two {
             0.0
         } else {
-            veh.pivot(shoe_acc[0], &none).0
+            veh.pivot(shoe_acc[0], &ex).0
         };
         // The shoes' rates ẏ_c = N q̇ + ẋ N′ q, for the pitch rate.
         let rates: Vec<f64> = shapes
@@ -280,6 +300,7 @@ fn run(p: &Params, ne: usize) -> Reference {
     let mut state = Motion {
         q,
         v: DVector::zeros(n),
+        pitch: 0.0,
         pitch_rate: 0.0,
     };
     let mut out = Reference {
@@ -297,7 +318,7 @@ fn run(p: &Params, ne: usize) -> Reference {
         let steps = ((t1 - t0) / h_max).ceil() as usize;
         let h = (t1 - t0) / steps as f64;
         let mut observe = |t: f64, s: &Motion| {
-            let (_, forces, _, rates) = solve(t, &s.q, &s.v, two);
+            let (_, forces, _, rates) = solve(t, &s.q, &s.v, s.pitch, two);
             out.min_rear_force = out.min_rear_force.min(forces[0]);
             let rate = if two {
                 out.min_front_force = out.min_front_force.min(forces[1]);
@@ -308,11 +329,22 @@ fn run(p: &Params, ne: usize) -> Reference {
             out.max_pitch_rate = out.max_pitch_rate.max(rate.abs());
             rate
         };
+        if !two {
+            // The pitch at t_F from the shoes, where tip-off integrates on from.
+            let st = launch.kinematics.at(t0);
+            let u = |x: f64| -> f64 {
+                beam.shape(x)
+                    .iter()
+                    .map(|&(i, nv, _, _)| nv * state.q[i])
+                    .sum()
+            };
+            state.pitch = (u(st.z + p.d) - u(st.z)) / p.d;
+        }
         state.pitch_rate = observe(t0, &state);
         for i in 0..steps {
             let t = t0 + i as f64 * h;
-            state = rk4(t, h, &state, |t, q, v| {
-                let (a, _, pa, _) = solve(t, q, v, two);
+            state = rk4(t, h, &state, |t, q, v, pitch| {
+                let (a, _, pa, _) = solve(t, q, v, pitch, two);
                 (a, pa)
             });
             state.pitch_rate = observe(t + h, &state);
@@ -428,6 +460,45 @@ fn the_fe_model_converges_as_elements_are_added() {
 
 /// As EI grows the FE guideway stops deflecting and the vehicle pivots about its rear shoe at
 /// the constant θ̈* = m ḡ d1/(J + m d1²): θ̄̇(t_R) = θ̈* (t_R − t_F).
+/// The thrust along the body (its normal part following the pitch) against the FE model, which
+/// carries it exactly (P sin(δ + θ̄), the pitch integrated in tip-off), alone and with a
+/// misaligned thrust line; and its effect at Table 1, about +5.6 %.
+#[test]
+fn thrust_along_the_body_agrees_with_the_fe_model() {
+    let body = Params {
+        thrust_direction: 1,
+        ..Params::default()
+    };
+    agrees("Table 1, thrust along the body", &body);
+    let tilted = Params {
+        thrust_angle: 0.2f64.to_radians(),
+        thrust_arm: 0.01,
+        l: 10.0,
+        ..body
+    };
+    agrees(
+        "L = 10, thrust along the body, 0.2 deg and 10 mm off",
+        &tilted,
+    );
+    // Where the body's thrust lowers the rate most on the design chart (-19 %).
+    let long = Params {
+        l: 18.25,
+        d: 4.6,
+        ..body
+    };
+    agrees("L = 18.25, d = 4.6, thrust along the body", &long);
+    let (plain, along) = (
+        run(&Params::default(), 24).max_pitch_rate,
+        run(&body, 24).max_pitch_rate,
+    );
+    let effect = along / plain - 1.0;
+    eprintln!(
+        "thrust along the body at Table 1: {:+.2} % (FE)",
+        100.0 * effect
+    );
+    assert!((effect - 0.056).abs() < 0.002, "{effect}");
+}
+
 #[test]
 fn a_stiffening_fe_guideway_tends_to_the_rigid_pivot() {
     let mut last = f64::INFINITY;

@@ -348,6 +348,101 @@ fn misaligned_thrust_on_the_rigid_guideway_has_its_closed_form() {
     }
 }
 
+/// Thrust along the body on the rigid guideway after the ramp: the normal thrust P (sin δ +
+/// cos δ θ̄*) makes θ̈* = α + β θ̄*, β = d1 P cos δ/(J + m d1²), a linear ODE. From rest at t_F
+/// (a straight rigid rail holds the vehicle level), θ̄̇* = (α/√β) sinh(√β τ) and θ̄* = (α/β)
+/// (cosh(√β τ) − 1) in the consistent convention (to the step's second order); the paper's
+/// eqs. (36)–(37) with the instantaneous θ̈* give θ̄* = ½ θ̈* τ², so θ̄* = ½ α τ²/(1 − ½ β τ²)
+/// exactly. Table 1: 0.42836 rad/s at t_R.
+#[test]
+fn thrust_along_the_body_on_the_rigid_guideway_has_its_closed_form() {
+    for (delta, e) in [(0.0, 0.0), (0.0035, 0.004)] {
+        let p = Params {
+            thrust_direction: 1,
+            thrust_angle: delta,
+            thrust_arm: e,
+            ..Params::default()
+        };
+        let dv = Derived::new(&p);
+        let pivot = dv.r1 / (dv.j2 * p.d);
+        let alpha = pivot * (dv.gbar + p.p_max * delta.sin() / p.m)
+            + p.p_max * e / (p.m * dv.j2 * p.d * p.d);
+        let beta = p.d1 * p.p_max * delta.cos() / (p.j + p.m * p.d1 * p.d1);
+        assert!((beta - pivot * p.p_max * delta.cos() / p.m).abs() < 1e-12 * beta);
+        for conventions in [Conventions::Paper, Conventions::Consistent] {
+            let o = Options {
+                conventions,
+                ..rigid()
+            };
+            let (s, h) = simulate_with_history(&p, o).unwrap();
+            for row in h.samples.iter().filter(|r| r.phase == Phase::TipOff) {
+                let tau = row.t - s.t_front_off;
+                let (pitch, rate) = match conventions {
+                    Conventions::Consistent => (
+                        alpha / beta * ((beta.sqrt() * tau).cosh() - 1.0),
+                        alpha / beta.sqrt() * (beta.sqrt() * tau).sinh(),
+                    ),
+                    Conventions::Paper => {
+                        let pitch = 0.5 * alpha * tau * tau / (1.0 - 0.5 * beta * tau * tau);
+                        (pitch, (alpha + beta * pitch) * tau)
+                    }
+                };
+                let tol = match conventions {
+                    Conventions::Consistent => 1e-7,
+                    Conventions::Paper => 1e-12,
+                };
+                assert!(
+                    (row.pitch - pitch).abs() <= tol * pitch.abs().max(1e-6),
+                    "{conventions:?} t={}: pitch {} vs {pitch}",
+                    row.t,
+                    row.pitch
+                );
+                assert!(
+                    (row.pitch_rate - rate).abs() <= tol * rate.abs().max(1e-6),
+                    "{conventions:?} t={}: rate {} vs {rate}",
+                    row.t,
+                    row.pitch_rate
+                );
+                let acc = row.pitch_acc.unwrap();
+                assert!((acc - (alpha + beta * row.pitch)).abs() <= 1e-12 * acc.abs());
+            }
+            if (delta, e, conventions) == (0.0, 0.0, Conventions::Consistent) {
+                assert!((s.pitch_rate_at_tipoff - 0.42836).abs() < 5e-6, "{s:?}");
+            }
+        }
+    }
+}
+
+/// The thrust along the rail (the default) is the paper's model bit for bit; along the body it
+/// changes the response on both guideways.
+#[test]
+fn thrust_along_the_rail_changes_no_bit() {
+    for guideway in [Guideway::Elastic, Guideway::Rigid] {
+        let o = Options {
+            guideway,
+            ..Options::default()
+        };
+        let base = simulate_with_history(&Params::default(), o.clone()).unwrap();
+        let rail = Params {
+            thrust_direction: 0,
+            ..Params::default()
+        };
+        assert_eq!(
+            simulate_with_history(&rail, o.clone()).unwrap().1.samples,
+            base.1.samples
+        );
+        let body = Params {
+            thrust_direction: 1,
+            ..Params::default()
+        };
+        let b = simulate(&body, o).unwrap();
+        assert!(
+            b.max_pitch_rate > 1.04 * base.0.max_pitch_rate,
+            "{guideway:?}"
+        );
+    }
+}
+
 /// An aligned thrust (δ = e = 0) is the paper's model bit for bit, on both guideways.
 #[test]
 fn zero_misalignment_changes_no_bit() {

@@ -329,6 +329,7 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
             }),
         ),
         v: DVector::zeros(n),
+        pitch: 0.0,
         pitch_rate: 0.0,
     };
     let (mut max_rate, mut min_rear, mut min_front) = (0.0f64, f64::INFINITY, f64::INFINITY);
@@ -351,7 +352,7 @@ fn dense_moving_mass(p: &Params, v: f64, t_f: f64, t_r: f64) -> [f64; 4] {
         state.pitch_rate = observe(p.zeta_r + v * t0, &state, front);
         for i in 0..steps {
             let t = t0 + i as f64 * h;
-            state = rk4(t, h, &state, |t, y, vel| {
+            state = rk4(t, h, &state, |t, y, vel, _| {
                 let (acc, _, pa) = solve(p.zeta_r + v * t, y, vel, front);
                 (acc, pa)
             });

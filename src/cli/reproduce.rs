@@ -25,6 +25,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "fig14-L-d",
         "fig14-L-d-consistent",
         "design-L-d",
+        "design-L-d-body",
+        "design-L-d-self-weight",
         "fig13-d",
         "fig13-d-consistent",
         "table1",
@@ -87,6 +89,20 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         metric: crate::response::OBJECTIVE.name.into(),
         out: Some(conventions),
     })?;
+    // The two effects the paper leaves out, each against the design chart.
+    for (other, out) in [
+        ("design-L-d-body", "design-body-thrust"),
+        ("design-L-d-self-weight", "design-self-weight"),
+    ] {
+        let out = args.results.join(out);
+        eprintln!("== {other} against design-L-d, into {}", out.display());
+        compare::run(compare::CompareArgs {
+            base: args.results.join("design-L-d"),
+            other: args.results.join(other),
+            metric: crate::response::OBJECTIVE.name.into(),
+            out: Some(out),
+        })?;
+    }
     let history: PathBuf = args.results.join("table1-history");
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {

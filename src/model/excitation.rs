@@ -29,6 +29,9 @@ pub struct Excitation {
     pub force: f64,
     /// Moment on the vehicle about its CG, M_T = P e, N·m.
     pub moment: f64,
+    /// With the thrust along the body, the normal thrust per radian of pitch, P cos δ, N/rad
+    /// (f_T = force + thrust_normal θ̄); 0 with the thrust along the rail.
+    pub thrust_normal: f64,
     /// The running surface under the rear (0) and front (1) shoe.
     pub rail: [RailOffset; 2],
 }
@@ -40,6 +43,7 @@ impl Excitation {
     pub const NONE: Excitation = Excitation {
         force: 0.0,
         moment: 0.0,
+        thrust_normal: 0.0,
         rail: [RailOffset {
             r: 0.0,
             rd: 0.0,
@@ -54,7 +58,17 @@ impl Launch {
     #[inline(always)]
     pub fn steady(&self) -> bool {
         let p = &self.params;
-        p.thrust_angle == 0.0 && p.thrust_arm == 0.0 && self.surface.is_flat()
+        p.thrust_angle == 0.0
+            && p.thrust_arm == 0.0
+            && p.thrust_direction == 0
+            && self.surface.is_flat()
+    }
+
+    /// Whether the thrust acts along the vehicle's axis, so that its normal component follows
+    /// the pitch (docs/model.md, "Thrust along the body").
+    #[inline(always)]
+    pub fn body_thrust(&self) -> bool {
+        self.params.thrust_direction == 1
     }
 
     /// The running surface at x: r, r′, r″ (every irregularity of the launch summed).
@@ -106,11 +120,28 @@ impl Launch {
         Excitation {
             force: thrust * self.derived.thrust_sin,
             moment: thrust * p.thrust_arm,
+            thrust_normal: if self.body_thrust() {
+                thrust * self.derived.thrust_cos
+            } else {
+                0.0
+            },
             rail: if self.surface.is_flat() {
                 [RailOffset::default(); 2]
             } else {
                 [under(st.z), under(st.z + p.d)]
             },
+        }
+    }
+
+    /// What a pitch θ̄ adds to the load weights of `phase` under excitation `x` per radian, when
+    /// the thrust is along the body: the normal thrust P cos δ θ̄ enters as a transverse force.
+    #[inline]
+    pub fn pitch_loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
+        let dv = &self.derived;
+        let f = x.thrust_normal / self.params.m;
+        match phase {
+            Phase::TwoShoe => [dv.rho_m * dv.r2 * f, dv.rho_m * dv.r1 * f],
+            Phase::TipOff => [dv.rho_m_star * f, 0.0],
         }
     }
 

@@ -60,6 +60,9 @@ pub struct Params {
     /// Multiplies any thrust, the ramp or a motor's curve (> 0; default 1): a motor's impulse
     /// spread, or a throttled test.
     pub thrust_scale: f64,
+    /// 0 (`rail`, the paper's): the thrust acts along the rail; 1 (`body`): along the vehicle's
+    /// axis, so its normal component follows the vehicle's pitch (default 0).
+    pub thrust_direction: u8,
     /// Rail irregularity: amplitude of a sinusoidal running surface r(x) = A sin(2πx/λ + φ), m,
     /// positive towards the rail (default 0, a straight rail).
     pub rail_amplitude: f64,
@@ -105,6 +108,7 @@ impl Default for Params {
             thrust_angle: 0.0,
             thrust_arm: 0.0,
             thrust_scale: 1.0,
+            thrust_direction: 0,
             rail_amplitude: 0.0,
             rail_wavelength: 1.0,
             rail_phase: 0.0,
@@ -166,6 +170,9 @@ pub struct ParamDef {
     pub relation: &'static str,
     /// Appended to a range error: why the range ends where it does.
     pub note: &'static str,
+    /// Names of a whole-number parameter's values, by value (`rail` = 0, `body` = 1); a name is
+    /// accepted wherever the number is. Empty for a plain number.
+    pub choices: &'static [&'static str],
     /// Reads it from a parameter set.
     pub get: fn(&Params) -> f64,
     /// Writes an already checked value into a parameter set.
@@ -196,6 +203,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.ei,
         set: |p, v| p.ei = v,
     },
@@ -209,6 +217,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rho_a,
         set: |p, v| p.rho_a = v,
     },
@@ -222,6 +231,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(1.0),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.xi,
         set: |p, v| p.xi = v,
     },
@@ -235,6 +245,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "zeta_R + d < L",
         note: "",
+        choices: &[],
         get: |p| p.l,
         set: |p, v| p.l = v,
     },
@@ -248,6 +259,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(std::f64::consts::FRAC_PI_2),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.theta_e,
         set: |p, v| p.theta_e = v,
     },
@@ -261,6 +273,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.m,
         set: |p, v| p.m = v,
     },
@@ -274,6 +287,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.j,
         set: |p, v| p.j = v,
     },
@@ -287,6 +301,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "zeta_R + d < L",
         note: "",
+        choices: &[],
         get: |p| p.d,
         set: |p, v| p.d = v,
     },
@@ -300,6 +315,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "d1 <= d",
         note: "",
+        choices: &[],
         get: |p| p.d1,
         set: |p, v| p.d1 = v,
     },
@@ -313,6 +329,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "zeta_R + d < L",
         note: "",
+        choices: &[],
         get: |p| p.zeta_r,
         set: |p, v| p.zeta_r = v,
     },
@@ -326,6 +343,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.t_b,
         set: |p, v| p.t_b = v,
     },
@@ -339,6 +357,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "P_max > m g sin(theta_E)",
         note: "",
+        choices: &[],
         get: |p| p.p_max,
         set: |p, v| p.p_max = v,
     },
@@ -352,6 +371,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.g,
         set: |p, v| p.g = v,
     },
@@ -365,6 +385,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.dt,
         set: |p, v| p.dt = v,
     },
@@ -379,6 +400,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Closed(MAX_MODES as f64),
         relation: "",
         note: MODES_LIMIT,
+        choices: &[],
         get: |p| p.n as f64,
         set: |p, v| p.n = v as usize,
     },
@@ -392,6 +414,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(std::f64::consts::FRAC_PI_2),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.thrust_angle,
         set: |p, v| p.thrust_angle = v,
     },
@@ -405,6 +428,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.thrust_arm,
         set: |p, v| p.thrust_arm = v,
     },
@@ -418,8 +442,23 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(f64::INFINITY),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.thrust_scale,
         set: |p, v| p.thrust_scale = v,
+    },
+    ParamDef {
+        name: "thrust_direction",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Thrust direction",
+        description: "rail (0, the paper's): the thrust acts along the rail; body (1): along the vehicle's axis, so its normal component is P sin(thrust_angle + pitch) and follows the vehicle's pitch",
+        min: Bound::Closed(0.0),
+        max: Bound::Closed(1.0),
+        relation: "",
+        note: "",
+        choices: &["rail", "body"],
+        get: |p| f64::from(p.thrust_direction),
+        set: |p, v| p.thrust_direction = v as u8,
     },
     ParamDef {
         name: "rail_amplitude",
@@ -431,6 +470,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_amplitude,
         set: |p, v| p.rail_amplitude = v,
     },
@@ -444,6 +484,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_wavelength,
         set: |p, v| p.rail_wavelength = v,
     },
@@ -457,6 +498,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: FREE,
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_phase,
         set: |p, v| p.rail_phase = v,
     },
@@ -470,6 +512,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(f64::INFINITY),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_psd,
         set: |p, v| p.rail_psd = v,
     },
@@ -483,6 +526,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Closed(10.0),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_psd_exponent,
         set: |p, v| p.rail_psd_exponent = v,
     },
@@ -496,6 +540,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(f64::INFINITY),
         relation: "rail_lambda_min < rail_lambda_max",
         note: "",
+        choices: &[],
         get: |p| p.rail_lambda_min,
         set: |p, v| p.rail_lambda_min = v,
     },
@@ -509,6 +554,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Open(f64::INFINITY),
         relation: "rail_lambda_min < rail_lambda_max",
         note: "",
+        choices: &[],
         get: |p| p.rail_lambda_max,
         set: |p, v| p.rail_lambda_max = v,
     },
@@ -522,6 +568,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Closed(4096.0),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_components as f64,
         set: |p, v| p.rail_components = v as usize,
     },
@@ -535,6 +582,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Closed(9007199254740992.0),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| p.rail_seed as f64,
         set: |p, v| p.rail_seed = v as u64,
     },
@@ -548,6 +596,7 @@ pub const PARAMS: &[ParamDef] = &[
         max: Bound::Closed(1.0),
         relation: "",
         note: "",
+        choices: &[],
         get: |p| f64::from(p.rail_self_weight),
         set: |p, v| p.rail_self_weight = v as u8,
     },
@@ -596,6 +645,15 @@ impl ParamDef {
 
     /// The valid range in words, e.g. `0 <= xi < 1` or `a finite number > 0`.
     pub fn range_text(&self) -> String {
+        if !self.choices.is_empty() {
+            let named: Vec<String> = self
+                .choices
+                .iter()
+                .enumerate()
+                .map(|(i, c)| format!("{c} ({i})"))
+                .collect();
+            return named.join(" or ");
+        }
         let unit = match self.unit {
             "1" => String::new(),
             u => format!(" {u}"),
@@ -642,6 +700,16 @@ impl ParamDef {
         if let Ok(v) = text.parse::<f64>() {
             return Ok(v);
         }
+        if let Some(i) = self.choices.iter().position(|c| *c == text) {
+            return Ok(i as f64);
+        }
+        if !self.choices.is_empty() {
+            return Err(format!(
+                "`{text}` is not a value of {}: give {}",
+                self.name,
+                self.choices.join(" or ")
+            ));
+        }
         let units: &[(&str, f64)] = &[
             ("deg", std::f64::consts::PI / 180.0),
             ("°", std::f64::consts::PI / 180.0),
@@ -668,6 +736,11 @@ impl ParamDef {
                 self.name, self.unit
             )
         })
+    }
+
+    /// Whether a value may be written as text: an angle with its unit, or a named value.
+    pub fn takes_text(&self) -> bool {
+        self.unit == "rad" || !self.choices.is_empty()
     }
 
     /// `title (unit)`, e.g. "Guideway length L (m)", for chart axes.

@@ -33,6 +33,8 @@ pub struct Derived {
     pub rho_f_star: f64,
     /// sin(thrust_angle): the transverse share of the thrust.
     pub thrust_sin: f64,
+    /// cos δ, the normal thrust per unit of pitch when the thrust is along the body.
+    pub thrust_cos: f64,
 }
 
 impl Derived {
@@ -59,6 +61,7 @@ impl Derived {
             rho_m_star,
             rho_f_star: rho_m_star * gbar,
             thrust_sin: p.thrust_angle.sin(),
+            thrust_cos: p.thrust_angle.cos(),
         }
     }
 
@@ -146,6 +149,11 @@ pub struct Tracker {
     start: (f64, f64),
     /// Last tip-off sample: t, pitch, pitch rate, pitch acceleration.
     last: (f64, f64, f64, f64),
+    /// Whether the thrust is along the body (its normal part follows the pitch).
+    body: bool,
+    /// With it, the last sample of either phase: t, pitch, pitch rate, pitch acceleration (what
+    /// the guideway's step extrapolates the pitch from).
+    recent: (f64, f64, f64, f64),
 }
 
 impl Tracker {
@@ -167,7 +175,23 @@ impl Tracker {
             t_f: t_front_off,
             start: (0.0, 0.0),
             last: (0.0, 0.0, 0.0, 0.0),
+            body: p.thrust_direction == 1,
+            recent: (0.0, 0.0, 0.0, 0.0),
         }
+    }
+
+    /// Sets the pitch the first step extrapolates from (the static pitch at t = 0).
+    pub fn seed(&mut self, t: f64, pitch: f64) {
+        self.recent = (t, pitch, 0.0, 0.0);
+    }
+
+    /// The pitch at time t extrapolated from the last sample, θ̄ + τ θ̄̇ + τ² θ̄̈ / 2: the pitch
+    /// a step's loads see when the thrust is along the body (its error is O(τ³) in the loads).
+    #[inline]
+    pub fn predict(&self, t: f64) -> f64 {
+        let (t0, p, w, a) = self.recent;
+        let tau = t - t0;
+        p + tau * (w + 0.5 * tau * a)
     }
 
     /// The shoe loads (R, F) with the truncated modes' quasi-static share of the shoe
@@ -210,6 +234,13 @@ impl Tracker {
             Phase::TwoShoe => {
                 let pitch = (uf - ur) * self.inv_d;
                 let pitch_rate = (duf - dur) * self.inv_d;
+                // Along the body, the thrust's normal part P cos δ θ̄ follows the pitch.
+                let g = if self.body {
+                    self.recent = (t, pitch, pitch_rate, (af - ar) * self.inv_d);
+                    g + x.thrust_normal * pitch * self.inv_m
+                } else {
+                    g
+                };
                 let mt = x.moment * self.inv_md;
                 self.start = (pitch, pitch_rate);
                 let rear = self.m * (g * dv.r2 - mt - dv.j3 * ar + dv.j1 * af);
@@ -232,15 +263,37 @@ impl Tracker {
             Phase::TipOff => {
                 // With the truncated modes, a_R = ar + flex R*, and R* = rear_star (ḡ − a_R) − …
                 // is solved for R*; θ̈* = R* d1/J follows from the same a_R.
-                let ar = if s.flex[0] == 0.0 {
-                    ar
-                } else {
-                    let lift = 1.0 / (1.0 + self.rear_star * s.flex[0]);
-                    let rear = self.rear_star * (g - ar) - x.moment * self.moment_rear;
-                    ar + s.flex[0] * rear * lift
+                let pitch_acc = |g: f64| {
+                    let ar = if s.flex[0] == 0.0 {
+                        ar
+                    } else {
+                        let lift = 1.0 / (1.0 + self.rear_star * s.flex[0]);
+                        let rear = self.rear_star * (g - ar) - x.moment * self.moment_rear;
+                        ar + s.flex[0] * rear * lift
+                    };
+                    (self.pivot * (g - ar) + x.moment * self.moment_pivot, ar)
                 };
-                let acc = self.pivot * (g - ar) + x.moment * self.moment_pivot;
                 let tau = t - self.t_f;
+                let g = if self.body {
+                    // Along the body, θ̈* depends on θ̄*(t), which depends on θ̈* through the
+                    // integrals below: both are affine, so solve θ̄* = b + s θ̈*, θ̈* = c + e θ̄*.
+                    let (b, s) = match self.conventions {
+                        Conventions::Paper => (self.start.0 + tau * self.start.1, 0.5 * tau * tau),
+                        Conventions::Consistent if tau <= 0.0 => (self.start.0, 0.0),
+                        Conventions::Consistent => {
+                            let (t0, p0, w0, a0) = self.last;
+                            let h = t - t0;
+                            (p0 + h * w0 + h * h * a0 / 3.0, h * h / 6.0)
+                        }
+                    };
+                    let k = x.thrust_normal * self.inv_m;
+                    let c = pitch_acc(g).0;
+                    let e = pitch_acc(g + k).0 - c;
+                    g + k * (b + s * c) / (1.0 - s * e)
+                } else {
+                    g
+                };
+                let (acc, ar) = pitch_acc(g);
                 let (pitch, pitch_rate) = match self.conventions {
                     // Eqs. (36)–(37), with the instantaneous θ̈*(t).
                     Conventions::Paper => (
@@ -262,6 +315,9 @@ impl Tracker {
                     }
                 };
                 self.last = (t, pitch, pitch_rate, acc);
+                if self.body {
+                    self.recent = self.last;
+                }
                 Sample {
                     t,
                     phase,

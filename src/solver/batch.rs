@@ -71,6 +71,9 @@ pub(super) struct Batch {
     /// Otherwise, per step: load weights at the intermediate time, excitation at the start.
     load: Vec<[f64; 2]>,
     excitation: Vec<Excitation>,
+    /// With the thrust along the body, per step: the load weights per radian of pitch at the
+    /// intermediate time (the pitch itself comes from the vehicle, step by step).
+    pitch_load: Vec<[f64; 2]>,
 }
 
 impl Batch {
@@ -90,6 +93,12 @@ impl Batch {
             sc_mid,
             load,
         }
+    }
+
+    /// The load weights per radian of pitch of step i (thrust along the body only).
+    #[inline(always)]
+    pub(super) fn pitch_load(&self, i: usize) -> [f64; 2] {
+        self.pitch_load[i - self.first]
     }
 
     /// The excitation at the start of step i (of the phase), for the vehicle's response there.
@@ -120,10 +129,14 @@ impl Batch {
             self.steady = None;
             self.load.clear();
             self.excitation.clear();
+            self.pitch_load.clear();
             for i in first..last {
                 let t = time(i);
-                self.load
-                    .push(launch.loads(phase, &launch.excitation(t + lead)));
+                let mid = launch.excitation(t + lead);
+                self.load.push(launch.loads(phase, &mid));
+                if launch.body_thrust() {
+                    self.pitch_load.push(launch.pitch_loads(phase, &mid));
+                }
                 self.excitation.push(launch.excitation(t));
             }
         }

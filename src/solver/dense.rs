@@ -8,11 +8,13 @@ use crate::model::{
 };
 use nalgebra::{DMatrix, DVector};
 
-/// (M, C, K, Q) at time t in `phase`, straight from the paper's element formulas.
+/// (M, C, K, Q) at time t in `phase`, the vehicle pitched by `pitch` (it matters with the thrust
+/// along the body), straight from the paper's element formulas.
 fn assemble(
     launch: &Launch,
     phase: Phase,
     t: f64,
+    pitch: f64,
 ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
     let p = &launch.params;
     let dv = &launch.derived;
@@ -65,7 +67,7 @@ fn assemble(
             c[(i, j)] += pc;
             kk[(i, j)] += pk;
         }
-        q[i] = dense_load(launch, phase, &launch.excitation(t), sr(i), sf(i));
+        q[i] = dense_load(launch, phase, &launch.excitation(t), pitch, sr(i), sf(i));
     }
     (m, c, kk, q)
 }
@@ -73,9 +75,10 @@ fn assemble(
 /// Q_i for mode shapes (s_R, s_F) = (`sr`, `sf`) under excitation `x`, straight from docs/model.md's
 /// formulas (eqs. 13 and 23 with the misalignment force and moment, and the rail's r̈ moved to
 /// the right-hand side), not from [`Launch::loads`].
-fn dense_load(launch: &Launch, phase: Phase, x: &Excitation, sr: f64, sf: f64) -> f64 {
+fn dense_load(launch: &Launch, phase: Phase, x: &Excitation, pitch: f64, sr: f64, sf: f64) -> f64 {
     let (p, dv) = (&launch.params, &launch.derived);
-    let g = dv.gbar + x.force / p.m;
+    // The transverse thrust: P sin δ, plus P cos δ θ̄ when it is along the body.
+    let g = dv.gbar + (x.force + x.thrust_normal * pitch) / p.m;
     let mt = x.moment / (p.m * p.d);
     let (rr, rf) = (x.rail[0].rdd, x.rail[1].rdd);
     match phase {
@@ -114,7 +117,7 @@ fn dense_step(
         DVector::from_column_slice(v),
         DVector::from_column_slice(a),
     );
-    let (m, c, k, q) = assemble(launch, phase, t + (1.0 - af) * h);
+    let (m, c, k, q) = assemble(launch, phase, t + (1.0 - af) * h, 0.0);
     let yt = &y + &v * h + &a * (h * h * (0.5 - beta));
     let vt = &v + &a * (h * (1.0 - gamma));
     let ya = &yt * (1.0 - af) + &y * af;
@@ -231,15 +234,23 @@ fn load_weights_match_the_dense_load_for_every_excitation_term() {
         Excitation {
             force: -300.0,
             moment: 90.0,
+            thrust_normal: 0.0,
+            rail: [rail(0.2), rail(0.5)],
+        },
+        Excitation {
+            force: -300.0,
+            moment: 90.0,
+            thrust_normal: 6.5e4,
             rail: [rail(0.2), rail(0.5)],
         },
     ];
     for x in terms {
         for phase in [Phase::TwoShoe, Phase::TipOff] {
-            let w = launch.loads(phase, &x);
+            let pitch = 0.03;
+            let (w, dw) = (launch.loads(phase, &x), launch.pitch_loads(phase, &x));
             for (sr, sf) in [(0.3, -0.8), (1.0, 0.0), (-0.45, 0.9)] {
-                let fast = w[0] * sr + w[1] * sf;
-                let dense = dense_load(&launch, phase, &x, sr, sf);
+                let fast = (w[0] + dw[0] * pitch) * sr + (w[1] + dw[1] * pitch) * sf;
+                let dense = dense_load(&launch, phase, &x, pitch, sr, sf);
                 assert!(
                     (fast - dense).abs() <= 1e-12 * dense.abs().max(1.0),
                     "{phase:?} {x:?}: {fast} vs {dense}"
@@ -254,6 +265,7 @@ fn initial_acceleration_solves_the_dense_system() {
     let p = Params {
         thrust_angle: 0.01,
         thrust_arm: 0.02,
+        thrust_direction: 1,
         ..Params::default()
     };
     for conventions in [Conventions::Paper, Conventions::Consistent] {
@@ -272,8 +284,8 @@ fn initial_acceleration_solves_the_dense_system() {
             st.state.set(i, (y, 1e-2 * (0.3 * i as f64).sin(), a));
         }
         for (phase, t) in [(Phase::TwoShoe, 0.2), (Phase::TipOff, 0.55)] {
-            st.restart(&launch, phase, t);
-            let (m, c, k, q) = assemble(&launch, phase, t);
+            st.restart(&launch, phase, t, 0.02);
+            let (m, c, k, q) = assemble(&launch, phase, t, 0.02);
             let (y, v, a) = unzip(&st.state, p.n);
             let rhs = q - &c * DVector::from_vec(v) - &k * DVector::from_vec(y);
             let want = m.lu().solve(&rhs).unwrap();

@@ -194,8 +194,16 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
             launch.rigid_shoe_motion(t)
         }
     };
+    let body = launch.body_thrust();
     if elastic {
         st.start(launch);
+    }
+    if body {
+        // The pitch the first step's loads see: the static one at t = 0.
+        let s = shoes(&st, 0.0);
+        let x = launch.excitation(0.0);
+        let (ur, uf) = (s.u[0] + x.rail[0].r, s.u[1] + x.rail[1].r);
+        tracker.seed(0.0, (uf - ur) / p.d);
     }
     let (mut steps, mut max_step) = (0, 0.0f64);
     let phases = [
@@ -210,7 +218,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
         let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
         if elastic {
             if phase == Phase::TipOff {
-                st.restart(launch, phase, t0);
+                st.restart(launch, phase, t0, tracker.predict(t0));
             }
             st.set_step(launch, phase, h);
         }
@@ -223,7 +231,15 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
             }
             for i in first..last {
                 if elastic {
-                    let motion = st.step_with::<V>(launch, &batch.motion(i));
+                    let mut step = batch.motion(i);
+                    if body {
+                        // The thrust's normal part at the pitch extrapolated to the step's
+                        // intermediate time (the vehicle's pitch is not a beam coordinate).
+                        let pitch = tracker.predict(time(i) + st.lead());
+                        let w = batch.pitch_load(i);
+                        step.load = [step.load[0] + w[0] * pitch, step.load[1] + w[1] * pitch];
+                    }
+                    let motion = st.step_with::<V>(launch, &step);
                     let x = batch.excitation(i);
                     emit((&mut tracker, obs), &st, phase, time(i), &motion, x)?;
                 } else {

@@ -132,12 +132,27 @@ impl Stepper {
             let w = launch.modes.omega[i];
             self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
         }
-        self.restart(launch, Phase::TwoShoe, 0.0);
+        // With the thrust along the body its normal part needs the pitch; P(0) is 0 on the
+        // paper's ramp, and a motor's first thrust sees the static pitch.
+        let pitch = if launch.body_thrust() {
+            let s = launch.rail_motion(&self.state, 0.0);
+            let x = launch.excitation(0.0);
+            (s.u[1] + x.rail[1].r - s.u[0] - x.rail[0].r) / launch.params.d
+        } else {
+            0.0
+        };
+        self.restart(launch, Phase::TwoShoe, 0.0, pitch);
     }
 
-    /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration).
-    pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64) {
-        let load = launch.loads(phase, &launch.excitation(t));
+    /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration),
+    /// the vehicle pitched by `pitch` (which matters only with the thrust along the body).
+    pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64, pitch: f64) {
+        let x = launch.excitation(t);
+        let mut load = launch.loads(phase, &x);
+        if launch.body_thrust() {
+            let w = launch.pitch_loads(phase, &x);
+            load = [load[0] + w[0] * pitch, load[1] + w[1] * pitch];
+        }
         self.ops.fill(launch, phase, launch.kinematics.at(t), load);
         let o = &self.ops;
         let groups = || {

@@ -215,7 +215,7 @@ impl Plan {
                 super::spec::Quantity::Number(v) => *v,
                 // Only angles take a unit ("30 deg"); any other string is not a value.
                 super::spec::Quantity::Text(t) => match param(name) {
-                    Some(def) if def.unit == "rad" => def
+                    Some(def) if def.takes_text() => def
                         .parse_value(t)
                         .map_err(|m| err(format!("$.base.{name}"), m))?,
                     Some(_) => {
@@ -807,7 +807,7 @@ fn in_degrees(text: &str) -> bool {
 fn written(q: &super::spec::Quantity, def: &crate::model::ParamDef) -> Result<(f64, bool), String> {
     match q {
         super::spec::Quantity::Number(v) => Ok((*v, false)),
-        super::spec::Quantity::Text(t) if def.unit != "rad" => Err(format!(
+        super::spec::Quantity::Text(t) if !def.takes_text() => Err(format!(
             "invalid type: string {t:?}, expected a number (only angles take a unit, e.g. \"30 deg\")"
         )),
         super::spec::Quantity::Text(t) => {

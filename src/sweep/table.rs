@@ -243,7 +243,7 @@ pub fn axis_value_text(plan: &super::Plan, a: &super::Axis, i: usize) -> String 
     match a.labels.get(i) {
         Some(l) => l.clone(),
         None if plan.degrees.contains(&a.name) => format!("{} deg", short(a.values[i])),
-        None => short(a.values[i]),
+        None => param_value_text(plan, &a.name, a.values[i]),
     }
 }
 
@@ -254,6 +254,11 @@ pub fn param_value_text(plan: &super::Plan, name: &str, v: f64) -> String {
         && a.is_categorical()
     {
         return a.field(v);
+    }
+    if let Some(choice) = param(name).and_then(|d| d.choices.get(v as usize))
+        && v.fract() == 0.0
+    {
+        return choice.to_string();
     }
     match plan.degrees.iter().any(|n| n == name) {
         true => format!("{}deg", short(v.to_degrees())),

@@ -57,11 +57,15 @@ impl NewtonEuler {
     /// The forces' affine dependence on the shoes' accelerations, λ = f0 + F a: two shoes give
     /// [R, F], one (pivoting) gives [R*].
     pub fn affine(&self, shoes: usize) -> (Vec<f64>, DMatrix<f64>) {
-        let none = Excitation::default();
+        self.affine_under(shoes, &Excitation::default())
+    }
+
+    /// [`NewtonEuler::affine`] under excitation `x`.
+    pub fn affine_under(&self, shoes: usize, x: &Excitation) -> (Vec<f64>, DMatrix<f64>) {
         let at = |a: &[f64]| -> Vec<f64> {
             match shoes {
-                2 => self.two_shoe([a[0], a[1]], &none).to_vec(),
-                _ => vec![self.pivot(a[0], &none).1],
+                2 => self.two_shoe([a[0], a[1]], x).to_vec(),
+                _ => vec![self.pivot(a[0], x).1],
             }
         };
         let f0 = at(&vec![0.0; shoes]);
@@ -78,41 +82,53 @@ impl NewtonEuler {
     }
 }
 
-/// A beam's generalised coordinates and velocities, and the vehicle's pitch rate.
+/// A beam's generalised coordinates and velocities, and the vehicle's pitch and pitch rate.
 #[derive(Clone)]
 pub struct Motion {
     pub q: DVector<f64>,
     pub v: DVector<f64>,
+    pub pitch: f64,
     pub pitch_rate: f64,
 }
 
-/// One classical Runge–Kutta step of length h from t, with `accel(t, q, v)` giving the beam's
-/// accelerations and the pitch acceleration.
+/// One classical Runge–Kutta step of length h from t, with `accel(t, q, v, pitch)` giving the
+/// beam's accelerations and the pitch acceleration (the pitch integrates the pitch rate).
 pub fn rk4(
     t: f64,
     h: f64,
     s: &Motion,
-    accel: impl Fn(f64, &DVector<f64>, &DVector<f64>) -> (DVector<f64>, f64),
+    accel: impl Fn(f64, &DVector<f64>, &DVector<f64>, f64) -> (DVector<f64>, f64),
 ) -> Motion {
-    let f = |t: f64, q: &DVector<f64>, v: &DVector<f64>| {
-        let (a, pa) = accel(t, q, v);
-        (v.clone(), a, pa)
+    let f = |t: f64, q: &DVector<f64>, v: &DVector<f64>, pitch: f64, rate: f64| {
+        let (a, pa) = accel(t, q, v, pitch);
+        (v.clone(), a, rate, pa)
     };
-    let (k1q, k1v, k1t) = f(t, &s.q, &s.v);
-    let (k2q, k2v, k2t) = f(
+    let (k1q, k1v, k1p, k1t) = f(t, &s.q, &s.v, s.pitch, s.pitch_rate);
+    let (k2q, k2v, k2p, k2t) = f(
         t + h / 2.0,
         &(&s.q + &k1q * (h / 2.0)),
         &(&s.v + &k1v * (h / 2.0)),
+        s.pitch + k1p * h / 2.0,
+        s.pitch_rate + k1t * h / 2.0,
     );
-    let (k3q, k3v, k3t) = f(
+    let (k3q, k3v, k3p, k3t) = f(
         t + h / 2.0,
         &(&s.q + &k2q * (h / 2.0)),
         &(&s.v + &k2v * (h / 2.0)),
+        s.pitch + k2p * h / 2.0,
+        s.pitch_rate + k2t * h / 2.0,
     );
-    let (k4q, k4v, k4t) = f(t + h, &(&s.q + &k3q * h), &(&s.v + &k3v * h));
+    let (k4q, k4v, k4p, k4t) = f(
+        t + h,
+        &(&s.q + &k3q * h),
+        &(&s.v + &k3v * h),
+        s.pitch + k3p * h,
+        s.pitch_rate + k3t * h,
+    );
     Motion {
         q: &s.q + (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0),
         v: &s.v + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0),
+        pitch: s.pitch + (k1p + 2.0 * k2p + 2.0 * k3p + k4p) * (h / 6.0),
         pitch_rate: s.pitch_rate + (k1t + 2.0 * k2t + 2.0 * k3t + k4t) * (h / 6.0),
     }
 }
