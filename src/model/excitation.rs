@@ -105,9 +105,15 @@ impl Launch {
     /// step loop it is called from must stay small).
     #[inline(never)]
     fn excitation_at(&self, t: f64) -> Excitation {
+        self.excitation_in(t, &self.kinematics.at(t))
+    }
+
+    /// The excitation at time t of a launch that has one, the vehicle's state `st` there given
+    /// (a batch of steps has it already).
+    #[inline(never)]
+    pub fn excitation_in(&self, t: f64, st: &super::State) -> Excitation {
         let p = &self.params;
         let thrust = self.thrust(t);
-        let st = self.kinematics.at(t);
         // The shoes ride the running surface: its exact total derivatives along them.
         let under = |x: f64| {
             let (r, r1, r2) = self.rail(x);

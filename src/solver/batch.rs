@@ -123,23 +123,6 @@ impl Batch {
         lead: f64,
         time: impl Fn(usize) -> f64,
     ) {
-        if launch.steady() {
-            self.steady = Some(launch.coupling(phase).1);
-        } else {
-            self.steady = None;
-            self.load.clear();
-            self.excitation.clear();
-            self.pitch_load.clear();
-            for i in first..last {
-                let t = time(i);
-                let mid = launch.excitation(t + lead);
-                self.load.push(launch.loads(phase, &mid));
-                if launch.body_thrust() {
-                    self.pitch_load.push(launch.pitch_loads(phase, &mid));
-                }
-                self.excitation.push(launch.excitation(t));
-            }
-        }
         let (modes, l) = (&launch.modes, V::splat);
         let x0 = launch.kinematics.at(time(first)).z;
         let (s0, c0) = modes.sin_cos(x0);
@@ -167,6 +150,25 @@ impl Batch {
                 zdd.put(&mut track.zdd[g]);
                 s.put(&mut track.s[g]);
                 c.put(&mut track.c[g]);
+            }
+        }
+        if launch.steady() {
+            self.steady = Some(launch.coupling(phase).1);
+        } else {
+            // From the states just planned (the same bits as the kinematics at those times).
+            self.steady = None;
+            self.load.clear();
+            self.excitation.clear();
+            self.pitch_load.clear();
+            for i in first..last {
+                let (t, j) = (time(i), i - first);
+                let mid = launch.excitation_in(t + lead, &self.mid.get(j).0);
+                self.load.push(launch.loads(phase, &mid));
+                if launch.body_thrust() {
+                    self.pitch_load.push(launch.pitch_loads(phase, &mid));
+                }
+                self.excitation
+                    .push(launch.excitation_in(t, &self.start.get(j).0));
             }
         }
     }
