@@ -471,6 +471,8 @@ fn reproduce_regenerates_the_shipped_results() {
         "imperfection-rail-wavelength/results.csv",
         "dispersion-table1/results.csv",
         "dispersion-table1/summary.csv",
+        "sobol-table1/results.csv",
+        "sobol-table1/sensitivity.json",
         "robust-L-d/summary.csv",
         "design-L-d/optimum-max_pitch_rate-where-min_rear_force-ge-0-where-min_front_force-ge-0.json",
         "table1-history/history-elastic.csv",
@@ -497,6 +499,8 @@ fn reproduce_regenerates_the_shipped_results() {
         "motors-L-d/max_pitch_rate-panels",
         "imperfection-rail-wavelength/max_pitch_rate-lines",
         "robust-L-d/max_pitch_rate-p99-contour",
+        "dispersion-table1/max_pitch_rate-histogram",
+        "sobol-table1/max_pitch_rate-sobol",
     ] {
         check_chart(&out.join(chart));
     }
@@ -640,6 +644,25 @@ fn no_chart_draws_text_outside_its_canvas() {
         ..line.clone()
     };
     assert!(off_canvas(&motors).is_empty(), "{:?}", off_canvas(&motors));
+    // A sampling study's histogram (a percentile at each end) and its Sobol indices with long
+    // parameter names.
+    let histogram = tipoff::chart::HistogramFigure {
+        title: format!("{long}: maximum pitch rate over the samples"),
+        subtitle: format!("500 samples; fixed: {}", tables[0].fixed_description()),
+        x_title: "Maximum pitch rate (rad/s)".into(),
+        sorted: (0..500).map(|i| 0.38 + 1e-4 * (i as f64).sqrt()).collect(),
+        marks: vec![("p1".into(), 0.3801), ("p50".into(), 0.382), ("p99".into(), 0.3822)],
+    };
+    assert!(off_canvas(&histogram).is_empty(), "{:?}", off_canvas(&histogram));
+    let indices = tipoff::chart::IndexFigure {
+        title: format!("{long}: what drives the maximum pitch rate"),
+        subtitle: "Sobol indices".into(),
+        bars: ["thrust_scale", "rail_lambda_min", "rail_psd_exponent", "thrust_direction"]
+            .iter()
+            .map(|n| (n.to_string(), (0.3, 0.05), (0.35, 0.04)))
+            .collect(),
+    };
+    assert!(off_canvas(&indices).is_empty(), "{:?}", off_canvas(&indices));
     assert!(drawn >= 7, "{drawn} sweep charts");
     // The audit is not blind: a one-word title too wide even at the smallest size is reported.
     let wide = tipoff::chart::LineFigure {

@@ -884,6 +884,18 @@ fn bad_sampling_specs_are_refused_with_their_path() {
             r#"{"name": "x", "base": {"m": 1500}, "uncertain": {"m": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
             "also in `base` or `axes`",
         ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"uniform": {"low": 1500, "high": 1700}}}, "samples": {"method": "sobol", "count": 1000}}"#,
+            "$.samples.count: 1000: a Sobol study's base sample count must be a power of two from 2 to 65536 (the scrambled sequence's balance needs it); nearest: 512 or 1024",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"uniform": {"low": 1500, "high": 1700}}}, "samples": {"method": "sobol", "count": 100000}}"#,
+            "nearest: 65536",
+        ),
+        (
+            r#"{"name": "x", "uncertain": {"m": {"uniform": {"low": 1500, "high": 1700}}}, "samples": {"method": "monte-carlo", "count": 8, "second_order": true}}"#,
+            "$.samples.second_order: second-order indices belong to a Sobol study",
+        ),
     ] {
         let spec = write_spec(tmp.path(), "bad.json", text);
         let out = tipoff()
@@ -896,4 +908,59 @@ fn bad_sampling_specs_are_refused_with_their_path() {
             "{text}: {err}"
         );
     }
+}
+
+/// A Sobol study on the tip-off model: N (D + 2) rows, sensitivity.json with every parameter's
+/// indices, a parameter without effect (a rail phase on a straight rail) at exactly zero total
+/// index and a first-order index within its interval of zero, the thrust's spread dominant;
+/// the histogram and the index chart drawn; and the same bytes on one thread and on two.
+#[test]
+fn a_sobol_study_finds_what_drives_the_rate_and_what_does_not() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "sobol.json",
+        r#"{"name": "sobol", "base": {"N": 4, "dt": 4e-4},
+            "uncertain": {"thrust_scale": {"uniform": {"low": 0.9, "high": 1.1}},
+                          "rail_phase": {"uniform": {"low": 0, "high": 3}},
+                          "d1": {"normal": {"mean": 2.5, "sd": 0.01}}},
+            "samples": {"method": "sobol", "count": 64, "seed": 9, "second_order": true}}"#,
+    );
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    for (out, threads) in [(&one, "1"), (&two, "2")] {
+        let o = sweep(&spec, out, &["--threads", threads]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert_eq!(rows(&one).len(), 64 * (2 * 3 + 2));
+    for f in ["results.csv", "summary.csv", "sensitivity.json"] {
+        assert_eq!(
+            std::fs::read(one.join(f)).unwrap(),
+            std::fs::read(two.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    for f in ["max_pitch_rate-histogram.png", "max_pitch_rate-sobol.svg"] {
+        assert!(one.join(f).exists(), "{f}");
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("sensitivity.json")).unwrap())
+            .unwrap();
+    let d = &s["designs"][0];
+    assert_eq!(
+        (d["used"].as_u64(), d["dropped"].as_u64()),
+        (Some(64), Some(0))
+    );
+    let ix = &d["metrics"]["max_pitch_rate"]["parameters"];
+    let get = |k: usize, f: &str| ix[k][f].as_f64().unwrap();
+    assert_eq!(ix[1]["name"], "rail_phase");
+    assert_eq!(get(1, "ST"), 0.0, "{ix}");
+    assert!(get(1, "S1").abs() <= get(1, "S1_conf"), "{ix}");
+    assert!(get(0, "ST") > 0.5 && get(0, "S1") > 0.5, "{ix}");
+    assert_eq!(
+        d["metrics"]["max_pitch_rate"]["S2"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
 }

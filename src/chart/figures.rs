@@ -89,13 +89,18 @@ pub fn draw_sweep_into(
     Ok(files)
 }
 
-/// A chart of a sweep: a line chart or a contour.
+/// A chart of a sweep: a line chart or a contour; a sampling study's histogram, or its Sobol
+/// indices.
 #[derive(Debug, Clone)]
 pub enum SweepFigure {
     /// A metric against one axis, or one line per value of a short axis.
     Line(LineFigure),
     /// A contour over two axes, or panels of them.
     Contour(ContourFigure),
+    /// A metric's distribution over one design's samples.
+    Histogram(super::HistogramFigure),
+    /// The Sobol indices of a metric.
+    Indices(super::IndexFigure),
 }
 
 impl Figure for SweepFigure {
@@ -103,6 +108,8 @@ impl Figure for SweepFigure {
         match self {
             SweepFigure::Line(f) => f.size(),
             SweepFigure::Contour(f) => f.size(),
+            SweepFigure::Histogram(f) => f.size(),
+            SweepFigure::Indices(f) => f.size(),
         }
     }
 
@@ -113,8 +120,95 @@ impl Figure for SweepFigure {
         match self {
             SweepFigure::Line(f) => f.draw(root),
             SweepFigure::Contour(f) => f.draw(root),
+            SweepFigure::Histogram(f) => f.draw(root),
+            SweepFigure::Indices(f) => f.draw(root),
         }
     }
+}
+
+/// A study around one design: the metric's histogram and empirical CDF with the summary's
+/// percentiles, and, for a Sobol study, its indices.
+fn one_design_figures(
+    table: &ResultsTable,
+    metric: &str,
+) -> Result<Vec<(String, SweepFigure)>, ChartError> {
+    let plan = &table.plan;
+    let mut sorted: Vec<f64> = table
+        .rows
+        .iter()
+        .filter(|r| r.status == Status::Ok)
+        .filter_map(|r| table.value(r, metric))
+        .collect();
+    sorted.sort_by(f64::total_cmp);
+    let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
+    let sampling = plan.sampling.as_ref().expect("a sampling study");
+    let method = match sampling.method {
+        crate::sweep::samples::Method::MonteCarlo => "Monte Carlo",
+        crate::sweep::samples::Method::LatinHypercube => "Latin hypercube",
+        crate::sweep::samples::Method::Sobol => "Sobol (Saltelli rows)",
+    };
+    let uncertain: Vec<&str> = sampling.uncertain.iter().map(|(n, _)| n.as_str()).collect();
+    let subtitle = format!(
+        "{} {method} samples of {}; fixed: {}",
+        sampling.count,
+        uncertain.join(", "),
+        table.fixed_description()
+    );
+    let marks = crate::sweep::summary::PERCENTILES
+        .iter()
+        .map(|(name, q)| {
+            (
+                name.to_string(),
+                crate::sweep::summary::percentile(&sorted, *q),
+            )
+        })
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    let mut out = vec![(
+        format!("{metric}-histogram"),
+        SweepFigure::Histogram(super::HistogramFigure {
+            title: format!("{}: {readable} over the samples", plan.name),
+            subtitle: subtitle.clone(),
+            x_title: crate::sweep::table::titled(metric),
+            sorted,
+            marks,
+        }),
+    )];
+    if sampling.method == crate::sweep::samples::Method::Sobol {
+        let s =
+            crate::sweep::sensitivity::read_sensitivity(&table.dir).map_err(|e| ChartError {
+                path: table.dir.join(crate::sweep::sensitivity::SENSITIVITY_JSON),
+                message: e.to_string(),
+            })?;
+        if let Some(ix) = s.designs.first().and_then(|d| d.metrics.get(metric)) {
+            let nan = f64::NAN;
+            let bars = ix
+                .parameters
+                .iter()
+                .map(|p| {
+                    (
+                        p.name.clone(),
+                        (p.s1.unwrap_or(nan), p.s1_conf.unwrap_or(0.0)),
+                        (p.st.unwrap_or(nan), p.st_conf.unwrap_or(0.0)),
+                    )
+                })
+                .collect();
+            out.push((
+                format!("{metric}-sobol"),
+                SweepFigure::Indices(super::IndexFigure {
+                    title: format!("{}: what drives the {}", plan.name, readable.to_lowercase()),
+                    subtitle: format!(
+                        "Sobol indices, N = {} base samples ({} runs), 95 % bootstrap intervals; fixed: {}",
+                        s.base_samples,
+                        sampling.count,
+                        table.fixed_description()
+                    ),
+                    bars,
+                }),
+            ));
+        }
+    }
+    Ok(out)
 }
 
 /// Every chart of the table's `metric`, each with the file stem it is saved under.
@@ -127,6 +221,9 @@ pub fn sweep_figures(
     // summary's p99 and p50 over the design grid (one design: nothing to draw over).
     if table.plan.sampling.is_some() {
         let mut out = Vec::new();
+        if table.plan.grid.axes.iter().all(|a| a.values.len() < 2) {
+            return one_design_figures(table, metric);
+        }
         if table.plan.grid.axes.iter().any(|a| a.values.len() >= 2) {
             for stat in ["p99", "p50"] {
                 let values = crate::sweep::summary::read_statistic(&table.dir, metric, stat)

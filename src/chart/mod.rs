@@ -3,6 +3,7 @@
 //! uses an embedded DejaVu Sans, so a machine without any font package draws the same PNG.
 
 mod backend;
+mod bars;
 mod contour;
 pub mod figures;
 mod geometry;
@@ -10,6 +11,7 @@ mod history;
 mod line;
 
 pub use backend::{GlyphText, TextBox, text_boxes};
+pub use bars::{HistogramFigure, IndexFigure};
 pub use contour::{Cell, ContourFigure, ContourPanel, Grid};
 pub use history::HistoryFigure;
 pub use line::{LineFigure, Series};

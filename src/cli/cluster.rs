@@ -20,6 +20,9 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     if table.plan.sampling.is_some() {
         let path = crate::sweep::summary::write_summary(&args.dir)?;
         println!("summary: {}", path.display());
+        if let Some(p) = crate::sweep::sensitivity::write_sensitivity(&args.dir)? {
+            println!("sensitivity: {}", p.display());
+        }
     }
     let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
     let t = &merged.tally;

@@ -34,6 +34,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "imperfection-thrust-line",
         "imperfection-rail-wavelength",
         "dispersion-table1",
+        "sobol-table1",
         "robust-L-d",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));

@@ -79,8 +79,12 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     // A sampling study's dispersion, design point by design point (a shard's by `merge`).
     if plan.sampling.is_some() && cfg.shard.is_none() {
         let path = crate::sweep::summary::write_summary(&cfg.dir)?;
+        let indices = crate::sweep::sensitivity::write_sensitivity(&cfg.dir)?;
         if !args.quiet {
             eprintln!("summary: {}", path.display());
+            if let Some(p) = indices {
+                eprintln!("sensitivity: {}", p.display());
+            }
         }
     }
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.

@@ -11,6 +11,7 @@ pub mod plan;
 pub mod results;
 pub mod runner;
 pub mod samples;
+pub mod sensitivity;
 pub mod slurm;
 pub mod spec;
 pub mod store;

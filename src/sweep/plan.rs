@@ -549,7 +549,9 @@ fn sampling(
     axes: &[Axis],
     err: &impl Fn(String, String) -> SpecError,
 ) -> Result<Option<super::samples::Sampling>, SpecError> {
-    use super::samples::{Distribution, MAX_SAMPLES, Method, Sampling};
+    use super::samples::{
+        Distribution, MAX_SAMPLES, MAX_SOBOL_BASE, MAX_SOBOL_PARAMETERS, Method, Sampling,
+    };
     let Some(samples) = &spec.samples else {
         return match spec.uncertain.0.first() {
             Some((name, _)) => Err(err(
@@ -562,19 +564,48 @@ fn sampling(
     let method = match samples.method.as_str() {
         "monte-carlo" => Method::MonteCarlo,
         "latin-hypercube" => Method::LatinHypercube,
-        "sobol" => {
-            return Err(err(
-                "$.samples.method".into(),
-                "sobol sensitivity studies are not available yet; valid: monte-carlo, latin-hypercube".into(),
-            ));
-        }
+        "sobol" => Method::Sobol,
         other => {
             return Err(err(
                 "$.samples.method".into(),
-                format!("unknown method `{other}`; valid: monte-carlo, latin-hypercube"),
+                format!("unknown method `{other}`; valid: monte-carlo, latin-hypercube, sobol"),
             ));
         }
     };
+    if method == Method::Sobol {
+        let n = samples.count;
+        if !(n.is_power_of_two() && (2..=MAX_SOBOL_BASE).contains(&n)) {
+            let lo = if n < 2 {
+                2
+            } else {
+                (n.next_power_of_two() / 2).max(2)
+            };
+            let hi = n.max(2).next_power_of_two().min(MAX_SOBOL_BASE);
+            let nearest = if lo == hi || n > MAX_SOBOL_BASE {
+                format!("{}", lo.min(MAX_SOBOL_BASE))
+            } else {
+                format!("{lo} or {hi}")
+            };
+            return Err(err(
+                "$.samples.count".into(),
+                format!(
+                    "{n}: a Sobol study's base sample count must be a power of two from 2 to \
+                     {MAX_SOBOL_BASE} (the scrambled sequence's balance needs it); nearest: {nearest}"
+                ),
+            ));
+        }
+        if spec.uncertain.0.len() > MAX_SOBOL_PARAMETERS {
+            return Err(err(
+                "$.uncertain".into(),
+                format!("a Sobol study takes at most {MAX_SOBOL_PARAMETERS} uncertain parameters"),
+            ));
+        }
+    } else if samples.second_order.is_some() {
+        return Err(err(
+            "$.samples.second_order".into(),
+            "second-order indices belong to a Sobol study (\"method\": \"sobol\")".into(),
+        ));
+    }
     if !(1..=MAX_SAMPLES).contains(&samples.count) {
         return Err(err(
             "$.samples.count".into(),
@@ -704,6 +735,14 @@ fn sampling(
             }
         };
         uncertain.push((name.clone(), dist));
+    }
+    if method == Method::Sobol {
+        return Ok(Some(Sampling::sobol(
+            samples.count,
+            samples.seed,
+            uncertain,
+            samples.second_order.unwrap_or(false),
+        )));
     }
     Ok(Some(Sampling::new(
         method,

@@ -3,7 +3,11 @@
 //! resume or the machine: its uniforms come from its own ChaCha8 stream (`seed_from_u64(seed)`,
 //! `set_stream(i)`), and Latin-hypercube strata from per-variable permutations drawn once from
 //! streams of their own. Values are the distributions' inverse CDFs (statrs) at those uniforms,
-//! so Monte Carlo and Latin-hypercube points map onto any distribution alike.
+//! so Monte Carlo and Latin-hypercube points map onto any distribution alike. A Sobol
+//! sensitivity study lays out Saltelli's scheme on an Owen-scrambled Sobol sequence
+//! (`sobol_burley`): base sample j gives the rows A_j, AB_j^(1..D) (A with column i from B),
+//! BA_j^(1..D) when second-order indices are asked for, and B_j, with A_j the sequence's
+//! dimensions 0..D at index j and B_j its dimensions D..2D.
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -135,7 +139,15 @@ pub enum Method {
     MonteCarlo,
     /// Each of `count` equal-probability strata of every variable holds exactly one sample.
     LatinHypercube,
+    /// Saltelli's scheme on a scrambled Sobol sequence, for variance-based sensitivity.
+    Sobol,
 }
+
+/// Most base samples of a Sobol study (the sequence's length in `sobol_burley`).
+pub const MAX_SOBOL_BASE: u64 = 1 << 16;
+/// Most uncertain parameters of a Sobol study (A and B take two of the sequence's 256
+/// dimensions each).
+pub const MAX_SOBOL_PARAMETERS: usize = 128;
 
 /// A sampling plan: the uncertain parameters and how many samples of them, from which seed.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -148,16 +160,52 @@ pub struct Sampling {
     pub seed: u64,
     /// The uncertain parameters, in spec order.
     pub uncertain: Vec<(String, Distribution)>,
+    /// A Sobol study's base samples N (its rows per design are N (D + 2), or N (2D + 2)).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub base: u64,
+    /// A Sobol study's second-order indices: the BA rows are run too.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub second_order: bool,
     /// Latin-hypercube strata: per variable, the stratum of each sample (drawn once).
     #[serde(skip)]
     strata: OnceLock<Vec<Vec<u32>>>,
 }
 
+fn is_zero(x: &u64) -> bool {
+    *x == 0
+}
+
 impl PartialEq for Sampling {
     fn eq(&self, o: &Self) -> bool {
-        (self.method, self.count, self.seed, &self.uncertain)
-            == (o.method, o.count, o.seed, &o.uncertain)
+        (
+            self.method,
+            self.count,
+            self.seed,
+            &self.uncertain,
+            self.base,
+            self.second_order,
+        ) == (
+            o.method,
+            o.count,
+            o.seed,
+            &o.uncertain,
+            o.base,
+            o.second_order,
+        )
     }
+}
+
+/// Which of Saltelli's matrices a row of a Sobol study comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Block {
+    /// A.
+    A,
+    /// A with column i from B.
+    AB(usize),
+    /// B with column i from A (second order only).
+    BA(usize),
+    /// B.
+    B,
 }
 
 /// Most samples per design point.
@@ -176,8 +224,56 @@ impl Sampling {
             count,
             seed,
             uncertain,
+            base: 0,
+            second_order: false,
             strata: OnceLock::new(),
         }
+    }
+
+    /// A Sobol study of `base` (N) base samples: N (D + 2) rows per design, N (2D + 2) with
+    /// second-order indices.
+    pub fn sobol(
+        base: u64,
+        seed: u64,
+        uncertain: Vec<(String, Distribution)>,
+        second_order: bool,
+    ) -> Self {
+        let d = uncertain.len() as u64;
+        let rows = if second_order { 2 * d + 2 } else { d + 2 };
+        Sampling {
+            base,
+            second_order,
+            ..Sampling::new(Method::Sobol, base * rows, seed, uncertain)
+        }
+    }
+
+    /// Rows per base sample of a Sobol study: D + 2, or 2D + 2 with second order.
+    pub fn block_len(&self) -> u64 {
+        let d = self.uncertain.len() as u64;
+        if self.second_order { 2 * d + 2 } else { d + 2 }
+    }
+
+    /// A Sobol study's row i: its base sample and its block (A, AB_i, BA_i or B).
+    pub fn block(&self, i: u64) -> (u64, Block) {
+        let (d, len) = (self.uncertain.len(), self.block_len());
+        let (j, k) = (i / len, (i % len) as usize);
+        let block = match k {
+            0 => Block::A,
+            k if k == len as usize - 1 => Block::B,
+            k if k <= d => Block::AB(k - 1),
+            k => Block::BA(k - 1 - d),
+        };
+        (j, block)
+    }
+
+    /// The uniform of dimension `dim` of the scrambled Sobol sequence at index j, centred in
+    /// its 2⁻²⁴ cell (so never 0 or 1), with the cell as the raw draw.
+    fn sobol_unit(&self, j: u64, dim: usize) -> (f64, u64) {
+        // sobol_burley scrambles with a 32-bit seed: the study's seed folded to 32 bits.
+        let seed = (self.seed ^ (self.seed >> 32)) as u32;
+        let x = sobol_burley::sample(j as u32, dim as u32, seed) as f64;
+        let cell = (x * (1u64 << 24) as f64).floor();
+        ((cell + 0.5) / (1u64 << 24) as f64, (cell as u64) << 11)
     }
 
     /// The uniform in (0, 1) of a 64-bit draw: its top 53 bits, centred in their cell.
@@ -207,6 +303,19 @@ impl Sampling {
     /// The uniforms of sample `i` (one per uncertain parameter) and the raw draws they came
     /// from (what a per-sample seed takes).
     pub fn uniforms(&self, i: u64) -> Vec<(f64, u64)> {
+        if self.method == Method::Sobol {
+            let (j, block) = self.block(i);
+            let d = self.uncertain.len();
+            let from_b = |v: usize| match block {
+                Block::A => false,
+                Block::B => true,
+                Block::AB(c) => v == c,
+                Block::BA(c) => v != c,
+            };
+            return (0..d)
+                .map(|v| self.sobol_unit(j, if from_b(v) { d + v } else { v }))
+                .collect();
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(i);
         (0..self.uncertain.len())
@@ -217,6 +326,7 @@ impl Sampling {
                     Method::LatinHypercube => {
                         (self.strata()[v][i as usize] as f64 + Self::unit(raw)) / self.count as f64
                     }
+                    Method::Sobol => unreachable!("drawn above"),
                 };
                 (u, raw)
             })

@@ -49,13 +49,16 @@ pub struct SpecFile {
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SamplesSpec {
-    /// `monte-carlo` or `latin-hypercube`.
+    /// `monte-carlo`, `latin-hypercube` or `sobol`.
     pub method: String,
     /// Samples at every design point.
     pub count: u64,
     /// The study's seed.
     #[serde(default)]
     pub seed: u64,
+    /// A Sobol study's second-order indices (N (2D + 2) runs instead of N (D + 2)).
+    #[serde(default)]
+    pub second_order: Option<bool>,
 }
 
 /// A parameter value as written: a number, or a string with a unit for an angle ("30 deg"),
