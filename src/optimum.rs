@@ -295,7 +295,7 @@ pub fn value_at(table: &ResultsTable, index: u64, name: &str) -> Option<f64> {
 
 /// The value of a parameter or column at a row.
 fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
-    if let Some(k) = table.plan.grid.axes.iter().position(|a| a.name == name) {
+    if let Some(k) = table.plan.design_factors().position(|a| a == name) {
         return Some(row.coords[k]);
     }
     table.value(row, name).or_else(|| table.plan.base.get(name))
@@ -304,11 +304,9 @@ fn lookup(table: &ResultsTable, row: &ResultRow, name: &str) -> Option<f64> {
 fn design(table: &ResultsTable, row: &ResultRow, metric: &str, value: f64) -> Design {
     let mut params: BTreeMap<String, f64> = table
         .plan
-        .grid
-        .axes
-        .iter()
+        .design_factors()
         .zip(&row.coords)
-        .map(|(a, &x)| (a.name.clone(), x))
+        .map(|(a, &x)| (a.to_string(), x))
         .collect();
     for name in table.plan.derived() {
         params.extend(table.value(row, name).map(|v| (name.to_string(), v)));

@@ -651,18 +651,35 @@ fn no_chart_draws_text_outside_its_canvas() {
         subtitle: format!("500 samples; fixed: {}", tables[0].fixed_description()),
         x_title: "Maximum pitch rate (rad/s)".into(),
         sorted: (0..500).map(|i| 0.38 + 1e-4 * (i as f64).sqrt()).collect(),
-        marks: vec![("p1".into(), 0.3801), ("p50".into(), 0.382), ("p99".into(), 0.3822)],
+        marks: vec![
+            ("p1".into(), 0.3801),
+            ("p50".into(), 0.382),
+            ("p99".into(), 0.3822),
+        ],
     };
-    assert!(off_canvas(&histogram).is_empty(), "{:?}", off_canvas(&histogram));
+    assert!(
+        off_canvas(&histogram).is_empty(),
+        "{:?}",
+        off_canvas(&histogram)
+    );
     let indices = tipoff::chart::IndexFigure {
         title: format!("{long}: what drives the maximum pitch rate"),
         subtitle: "Sobol indices".into(),
-        bars: ["thrust_scale", "rail_lambda_min", "rail_psd_exponent", "thrust_direction"]
-            .iter()
-            .map(|n| (n.to_string(), (0.3, 0.05), (0.35, 0.04)))
-            .collect(),
+        bars: [
+            "thrust_scale",
+            "rail_lambda_min",
+            "rail_psd_exponent",
+            "thrust_direction",
+        ]
+        .iter()
+        .map(|n| (n.to_string(), (0.3, 0.05), (0.35, 0.04)))
+        .collect(),
     };
-    assert!(off_canvas(&indices).is_empty(), "{:?}", off_canvas(&indices));
+    assert!(
+        off_canvas(&indices).is_empty(),
+        "{:?}",
+        off_canvas(&indices)
+    );
     assert!(drawn >= 7, "{drawn} sweep charts");
     // The audit is not blind: a one-word title too wide even at the smallest size is reported.
     let wide = tipoff::chart::LineFigure {

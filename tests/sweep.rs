@@ -964,3 +964,116 @@ fn a_sobol_study_finds_what_drives_the_rate_and_what_does_not() {
         3
     );
 }
+
+/// A list study runs exactly the points of its file (relative to the spec), each row reproduced
+/// by `simulate --set`, an out-of-range row invalid with its reason; samples run at every
+/// listed point; two shards merge into the unsharded bytes; bad files are refused with the line.
+#[test]
+fn a_list_study_runs_exactly_its_points() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::create_dir(tmp.path().join("p")).unwrap();
+    std::fs::write(
+        tmp.path().join("p/points.csv"),
+        "L,d,theta_E\n8,3.7,30 deg\n# a designer's note\n12,3.5,0.5\n8,9,0.5\n",
+    )
+    .unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "list.json",
+        r#"{"name": "list", "base": {"N": 4, "dt": 4e-4}, "points": "p/points.csv"}"#,
+    );
+    let out = tmp.path().join("out");
+    let o = sweep(&spec, &out, &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r = rows(&out);
+    assert_eq!(r.len(), 3);
+    assert_eq!(
+        (&r[0][1], &r[0][3]),
+        ("8", &*30f64.to_radians().to_string())
+    );
+    assert_eq!(
+        (&r[2][4], r[2][5].contains("zeta_R + d")),
+        ("invalid", true)
+    );
+    let sim = tipoff()
+        .args(["simulate", "--json", "--set", "N=4", "--set", "dt=4e-4"])
+        .args(["--set", "L=12", "--set", "d=3.5", "--set", "theta_E=0.5"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&sim.stdout).unwrap();
+    assert_eq!(v["max_pitch_rate"].as_f64().unwrap().to_string(), &r[1][6]);
+    // Samples at every listed point, sharded and merged like any study.
+    let spec = write_spec(
+        tmp.path(),
+        "list-samples.json",
+        r#"{"name": "ls", "base": {"N": 4, "dt": 4e-4}, "points": "p/points.csv",
+            "uncertain": {"thrust_scale": {"normal": {"mean": 1, "sd": 0.02}}},
+            "samples": {"method": "monte-carlo", "count": 6, "seed": 1}}"#,
+    );
+    let (whole, parts) = (tmp.path().join("whole"), tmp.path().join("parts"));
+    assert!(sweep(&spec, &whole, &[]).status.success());
+    for k in ["0/2", "1/2"] {
+        let o = sweep(&spec, &parts, &["--shard", k]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let m = tipoff()
+        .args(["merge", parts.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(m.status.success(), "{}", String::from_utf8_lossy(&m.stderr));
+    for f in ["results.csv", "summary.csv"] {
+        assert_eq!(
+            std::fs::read(whole.join(f)).unwrap(),
+            std::fs::read(parts.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    assert_eq!(rows(&whole).len(), 18);
+    let summary = std::fs::read_to_string(whole.join("summary.csv")).unwrap();
+    assert!(
+        summary.starts_with("design,L,d,theta_E,metric,"),
+        "{summary}"
+    );
+    // Bad files and specs, located.
+    for (csv, text, needle) in [
+        (
+            "L,dd\n8,3\n",
+            r#""points": "bad.csv""#,
+            "bad.csv:1: column 2: `dd` is not a parameter, did you mean `d`?",
+        ),
+        (
+            "L,d\n8,3\n9,x\n",
+            r#""points": "bad.csv""#,
+            "bad.csv:3: d: `x` is not a number",
+        ),
+        (
+            "L,d\n8,3\n",
+            r#""points": "bad.csv", "axes": {"xi": {"values": [0.01]}}"#,
+            "$.axes.xi: a list study runs the points of its file",
+        ),
+        (
+            "L,d\n8,3\n",
+            r#""points": "bad.csv", "base": {"L": 9}"#,
+            "column `L` is also set by `base`",
+        ),
+        (
+            "L,d\n8,3\n",
+            r#""points": "none.csv""#,
+            "none.csv: cannot read",
+        ),
+    ] {
+        std::fs::write(tmp.path().join("bad.csv"), csv).unwrap();
+        let spec = write_spec(
+            tmp.path(),
+            "bad.json",
+            &format!(r#"{{"name": "bad", {text}}}"#),
+        );
+        let o = tipoff()
+            .args(["plan", spec.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && e.contains(needle), "{text}: {e}");
+        assert!(e.contains("$."), "{e}");
+    }
+}

@@ -161,6 +161,8 @@ pub struct ContourPanel {
     pub title: String,
     /// The data.
     pub grid: Grid,
+    /// Further points to mark, with their labels (a sampling study's deterministic optimum).
+    pub marks: Vec<((f64, f64), String)>,
 }
 
 /// A contour chart of one or more panels sharing one colour scale.
@@ -178,6 +180,8 @@ pub struct ContourFigure {
     pub columns: usize,
     /// Mark each panel's minimum.
     pub mark_minimum: bool,
+    /// What the minimum's label calls it ("min", "robust optimum (least p99)").
+    pub minimum_name: String,
 }
 
 impl ContourFigure {
@@ -235,7 +239,7 @@ impl Figure for ContourFigure {
                 &levels,
                 lo,
                 hi,
-                self.mark_minimum,
+                self.mark_minimum.then_some(self.minimum_name.as_str()),
                 self.panels.len() == 1,
             )?;
         }
@@ -282,7 +286,7 @@ fn draw_panel<DB: DrawingBackend>(
     levels: &[f64],
     lo: f64,
     hi: f64,
-    mark_minimum: bool,
+    mark_minimum: Option<&str>,
     large: bool,
 ) -> DrawResult
 where
@@ -407,19 +411,49 @@ where
             )))?;
         }
     }
-    if mark_minimum && let Some((x, y, v)) = g.minimum() {
-        let label = format!(
-            "min {} at {}={}, {}={}",
+    let minimum = g.minimum().filter(|_| mark_minimum.is_some());
+    // A further mark on the minimum's own point is said in the minimum's label instead.
+    let (same, apart): (Vec<_>, Vec<_>) = panel
+        .marks
+        .iter()
+        .partition(|(at, _)| minimum.is_some_and(|(x, y, _)| *at == (x, y)));
+    if let Some((x, y, v)) = minimum {
+        let mut label = format!(
+            "{} {} at {}={}, {}={}",
+            mark_minimum.unwrap_or("min"),
             short(v),
             g.x.0,
             short(x),
             g.y.0,
             short(y)
         );
+        for (_, also) in &same {
+            label.push_str(&format!(
+                "; also the {}",
+                also.split(" at ").next().unwrap_or(also)
+            ));
+        }
         super::draw_marker(&mut chart, (x, y), label, font, RED, &[])?;
+    }
+    for (at, label) in apart {
+        // Kept clear of the minimum's marker and the label beside it.
+        let near: Vec<(i32, i32)> = g
+            .minimum()
+            .map(|(x, y, _)| chart.backend_coord(&(x, y)))
+            .map(|(px, py)| {
+                (-300..=300)
+                    .step_by(10)
+                    .flat_map(|dx| (-40..=40).step_by(10).map(move |dy| (px + dx, py + dy)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        super::draw_marker(&mut chart, *at, label.clone(), font, BLACK_MARK, &near)?;
     }
     Ok(())
 }
+
+/// The colour of a further mark: black, apart from the minimum's red.
+const BLACK_MARK: RGBColor = RGBColor(20, 20, 20);
 
 /// The contour crate's coordinate type.
 type GeoCoord = geo_types::Coord<f64>;

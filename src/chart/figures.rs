@@ -217,6 +217,11 @@ pub fn sweep_figures(
     metric: &str,
 ) -> Result<Vec<(String, SweepFigure)>, ChartError> {
     check_metric(table, metric)?;
+    // A list's points need not form a grid: no chart over them (a study around one listed
+    // point still gets its histogram).
+    if table.plan.list.is_some() && !(table.plan.designs() == 1 && table.plan.sampling.is_some()) {
+        return Ok(Vec::new());
+    }
     // A sampling study's rows are samples, not grid points: its design charts draw the
     // summary's p99 and p50 over the design grid (one design: nothing to draw over).
     if table.plan.sampling.is_some() {
@@ -361,6 +366,31 @@ fn grid_figures(
                     .map(|(i, j)| cell(&[i, j]))
                     .collect();
                 let grid = grid_of(ax, ay, cells);
+                // A study's p99 marks where the deterministic design (the central values, from
+                // nominal.csv) would put the optimum, beside the robust one (the minimum).
+                let marks = match stat {
+                    Some("p99") => crate::sweep::nominal::nominal_best(&table.dir, metric)
+                        .map(|(d, v)| {
+                            let idx = plan.grid.indices(d);
+                            let (x, y) = (
+                                ax.values[idx[varying[0]]],
+                                ay.values[idx[varying[1]]],
+                            );
+                            let p99 = value(cell(&[idx[varying[0]], idx[varying[1]]]))
+                                .map_or("-".into(), crate::sweep::table::short);
+                            let label = format!(
+                                "deterministic optimum at {}={}, {}={}: {} without tolerances, p99 {p99}",
+                                ax.name,
+                                crate::sweep::table::short(x),
+                                ay.name,
+                                crate::sweep::table::short(y),
+                                crate::sweep::table::short(v),
+                            );
+                            vec![((x, y), label)]
+                        })
+                        .unwrap_or_default(),
+                    _ => Vec::new(),
+                };
                 let fig = ContourFigure {
                     title: title.clone(),
                     subtitle: subtitle.clone(),
@@ -368,9 +398,15 @@ fn grid_figures(
                     panels: vec![ContourPanel {
                         title: String::new(),
                         grid,
+                        marks,
                     }],
                     columns: 1,
                     mark_minimum: true,
+                    minimum_name: match stat {
+                        Some("p99") => "robust optimum (least p99)".into(),
+                        Some(s) => format!("least {s}"),
+                        None => "min".into(),
+                    },
                 };
                 files.push((format!("{metric_stem}-contour"), SweepFigure::Contour(fig)));
             }
@@ -438,6 +474,7 @@ fn grid_figures(
                     ContourPanel {
                         title,
                         grid: grid_of(ax, ay, cells),
+                        marks: Vec::new(),
                     }
                 })
                 .collect();
@@ -448,6 +485,7 @@ fn grid_figures(
                 panels,
                 columns,
                 mark_minimum: true,
+                minimum_name: "min".into(),
             };
             files.push((format!("{metric_stem}-panels"), SweepFigure::Contour(fig)));
         }
@@ -513,6 +551,7 @@ pub fn comparison_figure(
         metric: "difference (%)".into(),
         panels: vec![ContourPanel {
             title: String::new(),
+            marks: Vec::new(),
             grid: Grid {
                 x: (ax.name.clone(), ax.values.clone()),
                 y: (ay.name.clone(), ay.values.clone()),
@@ -525,5 +564,6 @@ pub fn comparison_figure(
         }],
         columns: 1,
         mark_minimum: false,
+        minimum_name: "min".into(),
     })
 }

@@ -23,6 +23,11 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
         if let Some(p) = crate::sweep::sensitivity::write_sensitivity(&args.dir)? {
             println!("sensitivity: {}", p.display());
         }
+        let nominal =
+            crate::sweep::nominal::write_nominal(&args.dir, &table.plan, &crate::evaluate::Engine)?;
+        if let Some(p) = nominal {
+            println!("nominal designs: {}", p.display());
+        }
     }
     let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
     let t = &merged.tally;

@@ -125,13 +125,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         print!("{text}");
         return Ok(0);
     }
-    let axes: Vec<&str> = table
-        .plan
-        .grid
-        .axes
-        .iter()
-        .map(|a| a.name.as_str())
-        .collect();
+    let axes: Vec<&str> = table.plan.design_factors().collect();
     println!(
         "{} {} among ok points{}:",
         if args.maximize { "highest" } else { "lowest" },

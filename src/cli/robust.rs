@@ -7,7 +7,6 @@ use super::optimum::OptimumArgs;
 use crate::optimum::Constraint;
 use crate::response::METRICS;
 use crate::sweep::Plan;
-use crate::sweep::plan::Design;
 use crate::sweep::summary::{PERCENTILES, read_statistic};
 
 /// The statistics a query may name after `metric:`.
@@ -70,16 +69,16 @@ pub fn run(args: &OptimumArgs, plan: &Plan) -> anyhow::Result<i32> {
         if args.maximize { o.reverse() } else { o }.then(a.0.cmp(&b.0))
     });
     ranked.truncate(args.top.max(1));
-    let axes: Vec<&str> = plan.grid.factors().collect();
+    let axes: Vec<&str> = plan.design_factors().collect();
     let rows: Vec<serde_json::Value> = ranked
         .iter()
         .map(|&(d, v)| {
             let mut o = serde_json::Map::new();
             o.insert("design".into(), d.into());
-            for (a, x) in plan.grid.axes.iter().zip(plan.grid.coordinates(d)) {
-                o.insert(a.name.clone(), x.into());
-                if a.is_categorical() {
-                    o.insert(format!("{}_name", a.name), a.field(x).into());
+            for (a, x) in axes.iter().zip(plan.design_coordinates(d)) {
+                o.insert(a.to_string(), x.into());
+                if let Some((_, axis)) = plan.grid.axis(a).filter(|(_, x)| x.is_categorical()) {
+                    o.insert(format!("{a}_name"), axis.field(x).into());
                 }
             }
             o.insert(format!("{metric}:{stat}"), v.into());
@@ -111,7 +110,7 @@ pub fn run(args: &OptimumArgs, plan: &Plan) -> anyhow::Result<i32> {
     println!(" {title:>width$}");
     for (k, &(d, v)) in ranked.iter().enumerate() {
         print!("  {:>6} {d:>8}", k + 1);
-        for (a, x) in axes.iter().zip(plan.grid.coordinates(d)) {
+        for (a, x) in axes.iter().zip(plan.design_coordinates(d)) {
             print!(" {:>10}", crate::sweep::table::param_value_text(plan, a, x));
         }
         println!(" {v:>width$.6}");

@@ -80,6 +80,10 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     if plan.sampling.is_some() && cfg.shard.is_none() {
         let path = crate::sweep::summary::write_summary(&cfg.dir)?;
         let indices = crate::sweep::sensitivity::write_sensitivity(&cfg.dir)?;
+        let nominal = crate::sweep::nominal::write_nominal(&cfg.dir, &plan, &Engine)?;
+        if let (Some(p), false) = (nominal, args.quiet) {
+            eprintln!("nominal designs: {}", p.display());
+        }
         if !args.quiet {
             eprintln!("summary: {}", path.display());
             if let Some(p) = indices {
@@ -167,6 +171,14 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
             "  {:<8} {:>6} values from {lo} to {hi}",
             a.name,
             a.values.len()
+        );
+    }
+    if let Some(l) = &plan.list {
+        println!(
+            "  {} points listed in {} ({})",
+            l.rows.len(),
+            l.file,
+            l.names.join(", ")
         );
     }
     println!(

@@ -6,7 +6,9 @@
 pub mod compare;
 pub mod estimate;
 pub mod exec;
+pub mod list;
 pub mod merge;
+pub mod nominal;
 pub mod plan;
 pub mod results;
 pub mod runner;

@@ -151,6 +151,9 @@ pub struct Plan {
     /// The measured rail profile when the spec names one (kept whole, like the motor).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rail_profile: Option<std::sync::Arc<crate::model::MeasuredRail>>,
+    /// A list study's points, when the spec names a points file (kept whole, like `motor`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub list: Option<std::sync::Arc<super::list::PointList>>,
     /// The motors of a motor axis, in its order (kept whole, like `motor`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub motors: Vec<std::sync::Arc<crate::model::ThrustCurve>>,
@@ -351,7 +354,52 @@ impl Plan {
                 Some(std::sync::Arc::new(profile))
             }
         };
+        let list = match &spec.points {
+            None => None,
+            Some(f) => {
+                if let Some((name, _)) = spec.axes.0.first() {
+                    return Err(err(
+                        format!("$.axes.{name}"),
+                        "a list study runs the points of its file; give \"points\" or \"axes\", not both".into(),
+                    ));
+                }
+                let path = crate::input::relative_to(Path::new(file), f);
+                let text = std::fs::read_to_string(&path).map_err(|e| {
+                    err(
+                        "$.points".into(),
+                        format!("{}: cannot read: {e}", path.display()),
+                    )
+                })?;
+                let list = super::list::parse(&text, f).map_err(|(line, m)| {
+                    let at = line.map_or(String::new(), |l| format!(":{l}"));
+                    err("$.points".into(), format!("{}{at}: {m}", path.display()))
+                })?;
+                for name in &list.names {
+                    let clash = spec.base.0.iter().any(|(b, _)| b == name)
+                        || spec.uncertain.0.iter().any(|(u, _)| u == name)
+                        || (spec.cg_fraction.is_some()
+                            && CG_FRACTION_SETS.contains(&name.as_str()))
+                        || ((spec.motor.is_some())
+                            && crate::motor::RAMP_ONLY.contains(&name.as_str()));
+                    if clash {
+                        return Err(err(
+                            "$.points".into(),
+                            format!(
+                                "{}: column `{name}` is also set by `base`, `uncertain`, \
+                                 `cg_fraction` or the motor; give it in one place",
+                                path.display()
+                            ),
+                        ));
+                    }
+                }
+                Some(std::sync::Arc::new(list))
+            }
+        };
         let sampling = sampling(&spec, &axes, &err)?;
+        let points = match &list {
+            Some(l) => Some(l.rows.len() as u64),
+            None => points,
+        };
         let points = points.unwrap_or(1);
         let points = match &sampling {
             None => points,
@@ -378,6 +426,7 @@ impl Plan {
             guideway: spec.guideway,
             cg_fraction: spec.cg_fraction,
             motor,
+            list,
             motors,
             rail_profile,
             sampling,
@@ -392,16 +441,50 @@ impl Plan {
         let sampled = self.sampling.iter().flat_map(|s| {
             std::iter::once(SAMPLE).chain(s.uncertain.iter().map(|(n, _)| n.as_str()))
         });
-        self.grid.factors().chain(sampled)
+        self.design_factors().chain(sampled)
+    }
+
+    /// The design's factors: the grid's axes, or a list study's columns.
+    pub fn design_factors(&self) -> impl Iterator<Item = &str> {
+        let list = self.list.iter().flat_map(|l| l.factors());
+        self.grid.factors().chain(list)
+    }
+
+    /// Number of design points (grid points, or a list's rows).
+    pub fn designs(&self) -> u64 {
+        self.list.as_ref().map_or(self.grid.len(), |l| l.len())
+    }
+
+    /// The design factors' values at design point `design`.
+    pub fn design_coordinates(&self, design: u64) -> Vec<f64> {
+        match &self.list {
+            Some(l) => l.coordinates(design),
+            None => self.grid.coordinates(design),
+        }
+    }
+
+    /// The design factors' values at design point `design` as results fields (a motor by name).
+    pub fn design_fields(&self, design: u64) -> Vec<String> {
+        let c = self.design_coordinates(design);
+        match &self.list {
+            Some(_) => c.iter().map(|v| v.to_string()).collect(),
+            None => self
+                .grid
+                .axes
+                .iter()
+                .zip(&c)
+                .map(|(a, &v)| a.field(v))
+                .collect(),
+        }
     }
 
     /// The factors' values at point `index` (point = design point × samples + sample).
     pub fn coordinates(&self, index: u64) -> Vec<f64> {
         match &self.sampling {
-            None => self.grid.coordinates(index),
+            None => self.design_coordinates(index),
             Some(s) => {
                 let (design, sample) = (index / s.count, index % s.count);
-                let mut c = self.grid.coordinates(design);
+                let mut c = self.design_coordinates(design);
                 c.push(sample as f64);
                 c.extend(s.values(sample));
                 c
@@ -503,8 +586,14 @@ impl Plan {
                 p.set(&a.name, x).ok()?;
             }
         }
+        if let Some(l) = &self.list {
+            for (name, &x) in l.names.iter().zip(coords) {
+                p.set(name, x).ok()?;
+            }
+        }
         if let Some(s) = &self.sampling {
-            let values = coords.get(self.grid.axes.len() + 1..).unwrap_or(&[]);
+            let design = self.design_factors().count();
+            let values = coords.get(design + 1..).unwrap_or(&[]);
             for ((name, _), &x) in s.uncertain.iter().zip(values) {
                 // A value the parameter cannot take (out of range) is caught by validation
                 // and makes the sample invalid with its reason.

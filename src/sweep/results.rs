@@ -200,6 +200,42 @@ pub struct SweepMeta {
     pub wall_time_s: f64,
     /// Points per second of the last run (timing).
     pub points_per_second: f64,
+    /// A sampling study's dispersion of the objective per design point (the whole of it, every
+    /// metric, is summary.csv).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub summary: Option<StudySummary>,
+}
+
+/// The objective's dispersion over a sampling study's designs, as sweep.json carries it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StudySummary {
+    /// Where every metric's summary is.
+    pub file: String,
+    /// The metric summarised here.
+    pub metric: String,
+    /// Per design point.
+    pub designs: Vec<DesignSummary>,
+}
+
+/// One design point's dispersion of the objective (None where no sample was ok).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignSummary {
+    /// The design point's index and its factors' values.
+    pub design: u64,
+    pub coordinates: std::collections::BTreeMap<String, f64>,
+    /// Samples ok, invalid, failed.
+    pub ok: u64,
+    pub invalid: u64,
+    pub failed: u64,
+    /// Mean, sd and percentiles of the objective, with the p99's 95 % bootstrap interval.
+    pub mean: Option<f64>,
+    pub sd: Option<f64>,
+    pub p50: Option<f64>,
+    pub p95: Option<f64>,
+    pub p99: Option<f64>,
+    pub p99_interval: [Option<f64>; 2],
+    /// Fraction of ok samples in which a shoe would pull off the rail.
+    pub pull_off_fraction: Option<f64>,
 }
 
 impl SweepMeta {
@@ -226,6 +262,7 @@ impl SweepMeta {
             } else {
                 0.0
             },
+            summary: None,
         }
     }
 

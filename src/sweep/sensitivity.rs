@@ -257,11 +257,9 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
         designs.push(DesignIndices {
             design,
             coordinates: plan
-                .grid
-                .axes
-                .iter()
-                .map(|a| a.name.clone())
-                .zip(super::plan::Design::coordinates(&plan.grid, design))
+                .design_factors()
+                .map(String::from)
+                .zip(plan.design_coordinates(design))
                 .collect(),
             used: complete.len() as u64,
             dropped,

@@ -33,6 +33,10 @@ pub struct SpecFile {
     /// relative to the spec's directory; it replaces the paper's ramp (P_max, t_b).
     #[serde(default)]
     pub motor: Option<String>,
+    /// A list study: a CSV of points (a header of parameter names, one row per point), relative
+    /// to the spec's directory; instead of `axes`.
+    #[serde(default)]
+    pub points: Option<String>,
     /// A measured rail profile (CSV of x and r, m), relative to the spec's directory.
     #[serde(default)]
     pub rail_profile: Option<String>,

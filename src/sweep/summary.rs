@@ -5,10 +5,10 @@
 //! off the rail. It is computed from results.csv after the samples have run, one design point at
 //! a time (rows are sorted by index, a design's samples consecutive).
 
-use super::plan::Design;
+use super::results::{DesignSummary, StudySummary, SweepMeta};
 use super::table::{ResultsTable, TableError};
 use crate::evaluate::Status;
-use crate::response::METRICS;
+use crate::response::{METRICS, OBJECTIVE};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::path::{Path, PathBuf};
@@ -95,7 +95,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         .map(|m| m.name)
         .filter(|m| table.loaded.iter().any(|c| c == m))
         .collect();
-    let axes: Vec<&str> = plan.grid.axes.iter().map(|a| a.name.as_str()).collect();
+    let axes: Vec<&str> = plan.design_factors().collect();
     let path = dir.join(SUMMARY_CSV);
     let err = |e: &dyn std::fmt::Display| TableError::Read {
         path: path.clone(),
@@ -119,6 +119,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
     );
     w.write_record(&header).map_err(|e| err(&e))?;
     let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+    let mut objective = Vec::new();
     let mut start = 0;
     while start < table.rows.len() {
         let design = table.rows[start].index / per;
@@ -139,7 +140,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
             })
             .count() as f64
             / ok.len().max(1) as f64;
-        let coords = plan.grid.coordinates(design);
+        let fields = plan.design_fields(design);
         for m in &metrics {
             let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
             v.sort_by(f64::total_cmp);
@@ -149,7 +150,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
             let ci = bootstrap_intervals(&v, &[95.0, 99.0], &mut rng);
             let (p95, p99) = (ci[0], ci[1]);
             let mut rec: Vec<String> = vec![design.to_string()];
-            rec.extend(plan.grid.axes.iter().zip(&coords).map(|(a, &c)| a.field(c)));
+            rec.extend(fields.iter().cloned());
             rec.push(m.to_string());
             rec.extend(
                 [
@@ -180,10 +181,44 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
                 .map(num),
             );
             w.write_record(&rec).map_err(|e| err(&e))?;
+            if *m == OBJECTIVE.name {
+                let some = |x: f64| x.is_finite().then_some(x);
+                objective.push(DesignSummary {
+                    design,
+                    coordinates: axes
+                        .iter()
+                        .map(|a| a.to_string())
+                        .zip(plan.design_coordinates(design))
+                        .collect(),
+                    ok: count(Status::Ok) as u64,
+                    invalid: count(Status::Invalid) as u64,
+                    failed: count(Status::Failed) as u64,
+                    mean: some(mean),
+                    sd: some(sd),
+                    p50: some(percentile(&v, 50.0)),
+                    p95: some(percentile(&v, 95.0)),
+                    p99: some(percentile(&v, 99.0)),
+                    p99_interval: [some(p99.0), some(p99.1)],
+                    pull_off_fraction: some(pull_off),
+                });
+            }
         }
         start = end;
     }
     w.flush().map_err(|e| err(&e))?;
+    // sweep.json carries the objective's dispersion too.
+    let store = |e: super::store::StoreError| TableError::Read {
+        path: dir.join(super::results::SWEEP_JSON),
+        message: e.to_string(),
+    };
+    if let Some(mut meta) = SweepMeta::read(dir).map_err(store)? {
+        meta.summary = Some(StudySummary {
+            file: SUMMARY_CSV.into(),
+            metric: OBJECTIVE.name.into(),
+            designs: objective,
+        });
+        meta.write(dir).map_err(store)?;
+    }
     Ok(path)
 }
 
