@@ -72,7 +72,7 @@ impl Launch {
     }
 
     /// The running surface at x: r, r′, r″ (every irregularity of the launch summed).
-    #[inline]
+    #[inline(always)]
     pub fn rail(&self, x: f64) -> (f64, f64, f64) {
         self.surface.at(x)
     }
@@ -149,6 +149,44 @@ impl Launch {
             Phase::TwoShoe => [dv.rho_m * dv.r2 * f, dv.rho_m * dv.r1 * f],
             Phase::TipOff => [dv.rho_m_star * f, 0.0],
         }
+    }
+
+    /// [`Launch::excitation_in`] at [`super::LANES`] times at once, the running surface on
+    /// vectors `V`, with the same bits.
+    #[inline(always)]
+    pub fn excitation_lanes<V: super::Vector>(
+        &self,
+        t: [f64; super::LANES],
+        st: [super::State; super::LANES],
+    ) -> [Excitation; super::LANES] {
+        let p = &self.params;
+        let rail = if self.surface.is_flat() {
+            [[RailOffset::default(); 2]; super::LANES]
+        } else {
+            let under = |x: [f64; super::LANES]| {
+                let [r, r1, r2] = self.surface.at_lanes::<V>(x);
+                std::array::from_fn::<_, { super::LANES }, _>(|l| RailOffset {
+                    r: r[l],
+                    rd: st[l].zd * r1[l],
+                    rdd: st[l].zdd * r1[l] + st[l].zd * st[l].zd * r2[l],
+                })
+            };
+            let (rear, front) = (under(st.map(|s| s.z)), under(st.map(|s| s.z + p.d)));
+            std::array::from_fn(|l| [rear[l], front[l]])
+        };
+        std::array::from_fn(|l| {
+            let thrust = self.thrust(t[l]);
+            Excitation {
+                force: thrust * self.derived.thrust_sin,
+                moment: thrust * p.thrust_arm,
+                thrust_normal: if self.body_thrust() {
+                    thrust * self.derived.thrust_cos
+                } else {
+                    0.0
+                },
+                rail: rail[l],
+            }
+        })
     }
 
     /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.

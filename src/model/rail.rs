@@ -7,7 +7,7 @@
 //! cosine's phasor from knot to knot), and read back by quintic Hermite interpolation of r, r′
 //! and r″ — C², and within about 1e-6 of the sum on r″ (tested).
 
-use super::Params;
+use super::{LANES, Params, Vector};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::f64::consts::TAU;
@@ -148,19 +148,29 @@ impl Table {
         let n = ((x1 - x0) / h).ceil() as usize + 1;
         let mut knots = vec![[0.0; 3]; n];
         // Each cosine's phasor a e^{i(Ωx + φ)} turned knot to knot by e^{iΩh}, restarted
-        // exactly every 64 knots so rounding cannot drift.
-        for ((a, w), f) in c.amplitude.iter().zip(&c.omega).zip(&c.phase) {
-            let (ts, tc) = (w * h).sin_cos();
-            let (mut re, mut im) = (0.0, 0.0);
-            for (j, k) in knots.iter_mut().enumerate() {
-                if j % 64 == 0 {
+        // exactly every 64 knots so rounding cannot drift. Knot by knot, the cosines' turns are
+        // independent of one another (so they overlap) and each knot sums them in component
+        // order.
+        let turn: Vec<(f64, f64)> = c.omega.iter().map(|w| (w * h).sin_cos()).collect();
+        let mut phasor = vec![(0.0, 0.0); c.omega.len()];
+        for (j, k) in knots.iter_mut().enumerate() {
+            if j % 64 == 0 {
+                for (((p, a), w), f) in phasor
+                    .iter_mut()
+                    .zip(&c.amplitude)
+                    .zip(&c.omega)
+                    .zip(&c.phase)
+                {
                     let (s, cs) = (w * (x0 + j as f64 * h) + f).sin_cos();
-                    (re, im) = (a * cs, a * s);
+                    *p = (a * cs, a * s);
                 }
+            }
+            for ((p, w), &(ts, tc)) in phasor.iter_mut().zip(&c.omega).zip(&turn) {
+                let (re, im) = *p;
                 k[0] += re;
                 k[1] -= w * im;
                 k[2] -= w * w * re;
-                (re, im) = (re * tc - im * ts, re * ts + im * tc);
+                *p = (re * tc - im * ts, re * ts + im * tc);
             }
         }
         // The quintic matching value, slope and curvature at both ends of each interval.
@@ -188,7 +198,7 @@ impl Table {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn at(&self, x: f64) -> (f64, f64, f64) {
         let u = (x - self.x0) * self.inv_h;
         // Off the rail (the front shoe after it has left): no surface. (A cast, not floor():
@@ -202,6 +212,35 @@ impl Table {
         let r1 = c[1] + t * (2.0 * c[2] + t * (3.0 * c[3] + t * (4.0 * c[4] + t * 5.0 * c[5])));
         let r2 = 2.0 * c[2] + t * (6.0 * c[3] + t * (12.0 * c[4] + t * 20.0 * c[5]));
         (r, r1 * self.inv_h, r2 * self.inv_h * self.inv_h)
+    }
+}
+
+impl Table {
+    /// [`Table::at`] at [`LANES`] points at once, with the same bits: the coefficients gathered
+    /// lane by lane, the quintics evaluated on vectors.
+    #[inline(always)]
+    fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {
+        let mut c = [[0.0; LANES]; 6];
+        let mut t = [0.0; LANES];
+        for (l, &x) in x.iter().enumerate() {
+            let u = (x - self.x0) * self.inv_h;
+            // Off the table: zero coefficients give the scalar path's zeros.
+            if u >= 0.0 && u < self.coef.len() as f64 {
+                let j = u as usize;
+                t[l] = u - j as f64;
+                for (k, ck) in c.iter_mut().enumerate() {
+                    ck[l] = self.coef[j][k];
+                }
+            }
+        }
+        let c = c.map(V::from_array);
+        let t = V::from_array(t);
+        let s = V::splat;
+        let r = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+        let r1 = c[1]
+            + t * (s(2.0) * c[2] + t * (s(3.0) * c[3] + t * (s(4.0) * c[4] + t * s(5.0) * c[5])));
+        let r2 = s(2.0) * c[2] + t * (s(6.0) * c[3] + t * (s(12.0) * c[4] + t * s(20.0) * c[5]));
+        [r, r1 * s(self.inv_h), r2 * s(self.inv_h) * s(self.inv_h)]
     }
 }
 
@@ -243,8 +282,55 @@ impl Surface {
             && self.sag.is_none()
     }
 
-    /// r, r′, r″ at x: every irregularity summed.
-    #[inline]
+    /// [`Surface::at`] at [`LANES`] points at once with the same bits, on vectors when the
+    /// surface is a random profile and the sag (the dispersion studies' rails); otherwise lane
+    /// by lane.
+    #[inline(always)]
+    pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [[f64; LANES]; 3] {
+        if self.sine.is_some() || self.measured.is_some() {
+            let p = x.map(|x| self.at(x));
+            return [p.map(|p| p.0), p.map(|p| p.1), p.map(|p| p.2)];
+        }
+        let z = V::zero();
+        // Added to zeros, as the scalar path adds each part to zero.
+        let mut out = match &self.random {
+            Some(t) => t.at_lanes::<V>(x).map(|r| z + r),
+            None => [z, z, z],
+        };
+        if let Some((c, l)) = self.sag {
+            // As the scalar path: terms added only where 0 <= x <= L.
+            let inside = x.map(|x| (0.0..=l).contains(&x));
+            let v = V::from_array(x);
+            let (cv, lv) = (V::splat(c), V::splat(l));
+            let x2 = v * v;
+            let terms = [
+                cv * v * (lv * lv * lv - V::splat(2.0) * lv * x2 + x2 * v),
+                cv * (lv * lv * lv - V::splat(6.0) * lv * x2 + V::splat(4.0) * x2 * v),
+                cv * V::splat(12.0) * v * (v - lv),
+            ];
+            if inside.iter().all(|&i| i) {
+                for (o, t) in out.iter_mut().zip(terms) {
+                    *o += t;
+                }
+            } else {
+                let mut o = out.map(|o| *o.store().as_array());
+                for (ok, tk) in o.iter_mut().zip(terms) {
+                    let tk = *tk.store().as_array();
+                    for l in 0..LANES {
+                        if inside[l] {
+                            ok[l] += tk[l];
+                        }
+                    }
+                }
+                return o;
+            }
+        }
+        out.map(|o| *o.store().as_array())
+    }
+
+    /// r, r′, r″ at x: every irregularity summed (inlined into the excitation, which is out of
+    /// the step loop's line).
+    #[inline(always)]
     pub fn at(&self, x: f64) -> (f64, f64, f64) {
         let mut out = (0.0, 0.0, 0.0);
         let mut add = |(a, b, c): (f64, f64, f64)| {

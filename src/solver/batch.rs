@@ -160,15 +160,21 @@ impl Batch {
             self.load.clear();
             self.excitation.clear();
             self.pitch_load.clear();
-            for i in first..last {
-                let (t, j) = (time(i), i - first);
-                let mid = launch.excitation_in(t + lead, &self.mid.get(j).0);
-                self.load.push(launch.loads(phase, &mid));
-                if launch.body_thrust() {
-                    self.pitch_load.push(launch.pitch_loads(phase, &mid));
+            for g in 0..(last - first).div_ceil(LANES) {
+                // Lanes past the batch's end repeat its last step, and are not kept.
+                let j: [usize; LANES] =
+                    std::array::from_fn(|l| (g * LANES + l).min(last - first - 1));
+                let t = j.map(|j| time(first + j));
+                let start = launch.excitation_lanes::<V>(t, j.map(|j| self.start.get(j).0));
+                let mid =
+                    launch.excitation_lanes::<V>(t.map(|t| t + lead), j.map(|j| self.mid.get(j).0));
+                for l in 0..LANES.min(last - first - g * LANES) {
+                    self.load.push(launch.loads(phase, &mid[l]));
+                    if launch.body_thrust() {
+                        self.pitch_load.push(launch.pitch_loads(phase, &mid[l]));
+                    }
+                    self.excitation.push(start[l]);
                 }
-                self.excitation
-                    .push(launch.excitation_in(t, &self.start.get(j).0));
             }
         }
     }
