@@ -16,7 +16,7 @@ pub struct MergeArgs {
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     let merged = merge(&args.dir)?;
     let columns = crate::chart::figures::chart_columns(crate::response::OBJECTIVE.name);
-    let table = crate::sweep::table::ResultsTable::read_columns(&args.dir, Some(&columns))?;
+    let table = crate::sweep::table::ResultsTable::for_charts(&args.dir, &columns)?;
     if table.plan.sampling.is_some() {
         let path = crate::sweep::summary::write_summary(&args.dir)?;
         println!("summary: {}", path.display());

@@ -22,7 +22,7 @@ pub struct PlotArgs {
 
 pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
     let columns = crate::chart::figures::chart_columns(&args.metric);
-    let table = ResultsTable::read_columns(&args.dir, Some(&columns))?;
+    let table = ResultsTable::for_charts(&args.dir, &columns)?;
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out)?;
         for f in draw_sweep_into(&table, &args.metric, out)? {

@@ -94,7 +94,7 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.
     let charts = if cfg.shard.is_none() {
         let columns = crate::chart::figures::chart_columns(OBJECTIVE.name);
-        let table = crate::sweep::table::ResultsTable::read_columns(&cfg.dir, Some(&columns))?;
+        let table = crate::sweep::table::ResultsTable::for_charts(&cfg.dir, &columns)?;
         crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?
     } else {
         Vec::new()

@@ -193,8 +193,9 @@ pub struct Sensitivity {
 /// Computes the indices of the Sobol study in DIR from its results.csv and writes
 /// DIR/sensitivity.json; returns its path, or None for a study of another kind.
 pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
-    let table = ResultsTable::read(dir)?;
-    let plan = &table.plan;
+    // The header first (a study of another kind reads no rows); then one design at a time.
+    let (plan, columns) = ResultsTable::header(dir)?;
+    let plan = &plan;
     let Some(s) = plan.sampling.as_ref().filter(|s| s.method == Method::Sobol) else {
         return Ok(None);
     };
@@ -203,20 +204,13 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
     let metrics: Vec<&str> = METRICS
         .iter()
         .map(|m| m.name)
-        .filter(|m| table.loaded.iter().any(|c| c == m))
+        .filter(|m| columns.iter().any(|c| c == m))
         .collect();
     let (per, len) = (s.count, s.block_len() as usize);
     let mut designs = Vec::new();
-    let mut start = 0;
-    while start < table.rows.len() {
-        let design = table.rows[start].index / per;
-        let end = start
-            + table.rows[start..]
-                .iter()
-                .take_while(|r| r.index / per == design)
-                .count();
-        let rows = &table.rows[start..end];
-        start = end;
+    ResultsTable::for_each_design(dir, per, &mut |table| {
+        let rows = &table.rows;
+        let design = rows[0].index / per;
         // Base samples with every row present and ok.
         let complete: Vec<&[super::table::ResultRow]> = rows
             .chunks(len)
@@ -265,7 +259,8 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
             dropped,
             metrics: by_metric,
         });
-    }
+        Ok(())
+    })?;
     let out = Sensitivity {
         base_samples: s.base,
         rows_per_base: s.block_len(),

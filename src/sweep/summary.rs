@@ -87,13 +87,14 @@ pub fn bootstrap_intervals(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> 
 
 /// Writes DIR/summary.csv for a sampling study's results; returns its path.
 pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
-    let table = ResultsTable::read(dir)?;
-    let plan = &table.plan;
+    // The header first; then the rows, one design point's at a time.
+    let (plan, columns) = ResultsTable::header(dir)?;
+    let plan = &plan;
     let per = plan.samples_per_design();
     let metrics: Vec<&str> = METRICS
         .iter()
         .map(|m| m.name)
-        .filter(|m| table.loaded.iter().any(|c| c == m))
+        .filter(|m| columns.iter().any(|c| c == m))
         .collect();
     let axes: Vec<&str> = plan.design_factors().collect();
     let path = dir.join(SUMMARY_CSV);
@@ -120,15 +121,9 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
     w.write_record(&header).map_err(|e| err(&e))?;
     let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
     let mut objective = Vec::new();
-    let mut start = 0;
-    while start < table.rows.len() {
-        let design = table.rows[start].index / per;
-        let end = start
-            + table.rows[start..]
-                .iter()
-                .take_while(|r| r.index / per == design)
-                .count();
-        let rows = &table.rows[start..end];
+    ResultsTable::for_each_design(dir, per, &mut |table| {
+        let rows = &table.rows;
+        let design = rows[0].index / per;
         let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
         let ok: Vec<_> = rows.iter().filter(|r| r.status == Status::Ok).collect();
         let pull_off = ok
@@ -203,8 +198,8 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
                 });
             }
         }
-        start = end;
-    }
+        Ok(())
+    })?;
     w.flush().map_err(|e| err(&e))?;
     // sweep.json carries the objective's dispersion too.
     let store = |e: super::store::StoreError| TableError::Read {

@@ -96,6 +96,22 @@ impl ResultsTable {
         Ok((plan, columns))
     }
 
+    /// The table a chart needs when it reads summaries, not rows: a sampling study over a
+    /// design grid draws its statistics from summary.csv, so none of its rows is held.
+    pub fn for_charts(dir: &Path, wanted: &[&str]) -> Result<Self, TableError> {
+        let (plan, columns) = Self::header(dir)?;
+        if plan.sampling.is_some() && plan.designs() > 1 {
+            return Ok(ResultsTable {
+                dir: dir.to_path_buf(),
+                loaded: Vec::new(),
+                rows: Vec::new(),
+                columns,
+                plan,
+            });
+        }
+        Self::read_columns(dir, Some(wanted))
+    }
+
     /// Reads DIR/sweep.json and DIR/results.csv, every numeric column.
     pub fn read(dir: &Path) -> Result<Self, TableError> {
         Self::read_columns(dir, None)
@@ -106,6 +122,28 @@ impl ResultsTable {
     /// 10⁵ numbers, not every field of every row. Columns are found by name: the plan's factors,
     /// `index`, `status` and `reason` must be there.
     pub fn read_columns(dir: &Path, wanted: Option<&[&str]>) -> Result<Self, TableError> {
+        Self::scan(dir, wanted, None)
+    }
+
+    /// Streams DIR/results.csv design point by design point (`per` consecutive rows each, a
+    /// sampling study's samples): `each` sees a table holding one design's rows at a time, so a
+    /// summary of 10⁶ rows holds one design's in memory, not all of them.
+    pub fn for_each_design(
+        dir: &Path,
+        per: u64,
+        each: &mut dyn FnMut(&ResultsTable) -> Result<(), TableError>,
+    ) -> Result<(), TableError> {
+        Self::scan(dir, None, Some((per.max(1), each))).map(|_| ())
+    }
+
+    /// Reads DIR/results.csv; with `group`, hands each group of rows to its callback and keeps
+    /// none.
+    #[allow(clippy::type_complexity)]
+    fn scan(
+        dir: &Path,
+        wanted: Option<&[&str]>,
+        mut group: Option<(u64, &mut dyn FnMut(&ResultsTable) -> Result<(), TableError>)>,
+    ) -> Result<Self, TableError> {
         let (plan, mut reader, header) = Self::open(dir)?;
         let csv_path = dir.join(RESULTS_CSV);
         let err = |path: &Path, message: String| TableError::Read {
@@ -135,7 +173,13 @@ impl ResultsTable {
             .filter(|&k| wanted.is_none_or(|w| w.contains(&header[k].as_str())))
             .collect();
         let loaded: Vec<String> = kept.iter().map(|&k| header[k].clone()).collect();
-        let mut rows = Vec::new();
+        let mut table = ResultsTable {
+            dir: dir.to_path_buf(),
+            columns,
+            loaded,
+            rows: Vec::new(),
+            plan,
+        };
         for rec in reader.records() {
             // A torn last line of a killed sweep is not a row.
             let Ok(rec) = rec else { break };
@@ -148,12 +192,12 @@ impl ResultsTable {
             else {
                 break;
             };
-            rows.push(ResultRow {
+            let row = ResultRow {
                 index,
                 coords: factor_cols
                     .iter()
                     .enumerate()
-                    .map(|(f, &k)| match plan.grid.axes.get(f) {
+                    .map(|(f, &k)| match table.plan.grid.axes.get(f) {
                         Some(a) => a.parse_field(&rec[k]),
                         None => num(&rec[k]),
                     })
@@ -165,15 +209,25 @@ impl ResultsTable {
                     .iter()
                     .map(|&k| num(&rec[k]).unwrap_or(f64::NAN))
                     .collect(),
-            });
+            };
+            if let Some((per, each)) = group.as_mut()
+                && table
+                    .rows
+                    .first()
+                    .is_some_and(|r| r.index / *per != index / *per)
+            {
+                each(&table)?;
+                table.rows.clear();
+            }
+            table.rows.push(row);
         }
-        Ok(ResultsTable {
-            dir: dir.to_path_buf(),
-            columns,
-            loaded,
-            rows,
-            plan,
-        })
+        if let Some((_, each)) = group.as_mut()
+            && !table.rows.is_empty()
+        {
+            each(&table)?;
+            table.rows.clear();
+        }
+        Ok(table)
     }
 
     /// The value of `column` at a row, if the row has one (and the column was loaded).
