@@ -27,6 +27,18 @@ fn rows(out: &Path) -> Vec<csv::StringRecord> {
     r.records().map(|r| r.unwrap()).collect()
 }
 
+/// Runs `tipoff sweep SPEC --out OUT --quiet`, which must succeed.
+fn sweep_ok(spec: &Path, out: &Path) {
+    let o = run(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
 fn simulate_json(args: &[&str]) -> serde_json::Value {
     let mut all = vec!["simulate", "--json"];
     all.extend_from_slice(args);
@@ -54,14 +66,7 @@ fn a_motor_axis_runs_each_motor_and_labels_it_by_name() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    let o = run(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&spec, &out);
     let rows = rows(&out);
     assert_eq!(rows.len(), 12);
     let names: Vec<&str> = rows.iter().map(|r| &r[1]).collect();
@@ -120,14 +125,7 @@ fn a_motor_axis_runs_each_motor_and_labels_it_by_name() {
         .0
         + 1;
     std::fs::write(out.join("results.csv"), &full[..cut]).unwrap();
-    let o = run(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&spec, &out);
     assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), full);
 }
 
@@ -184,14 +182,7 @@ fn angles_written_in_degrees_are_stored_in_radians_and_shown_in_degrees() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    let o = run(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&spec, &out);
     let rows = rows(&out);
     assert_eq!(rows.len(), 5);
     for (k, r) in rows.iter().enumerate() {
@@ -267,14 +258,7 @@ fn named_values_are_accepted_and_shown_by_name() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    let o = run(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
+    sweep_ok(&spec, &out);
     let rows = rows(&out);
     assert_eq!((&rows[0][1], &rows[2][1]), ("0", "1"));
     let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();

@@ -123,19 +123,27 @@ impl Launch {
                 rdd: st.zdd * r1 + st.zd * st.zd * r2,
             }
         };
+        let rail = if self.surface.is_flat() {
+            [RailOffset::default(); 2]
+        } else {
+            [under(st.z), under(st.z + p.d)]
+        };
+        self.record(thrust, rail)
+    }
+
+    /// The record of a thrust P and the running surface under the shoes: f_T = P sin δ (and
+    /// P cos δ per radian of pitch along the body), M_T = P e.
+    #[inline(always)]
+    fn record(&self, thrust: f64, rail: [RailOffset; 2]) -> Excitation {
         Excitation {
             force: thrust * self.derived.thrust_sin,
-            moment: thrust * p.thrust_arm,
+            moment: thrust * self.params.thrust_arm,
             thrust_normal: if self.body_thrust() {
                 thrust * self.derived.thrust_cos
             } else {
                 0.0
             },
-            rail: if self.surface.is_flat() {
-                [RailOffset::default(); 2]
-            } else {
-                [under(st.z), under(st.z + p.d)]
-            },
+            rail,
         }
     }
 
@@ -174,19 +182,7 @@ impl Launch {
             let (rear, front) = (under(st.map(|s| s.z)), under(st.map(|s| s.z + p.d)));
             std::array::from_fn(|l| [rear[l], front[l]])
         };
-        std::array::from_fn(|l| {
-            let thrust = self.thrust(t[l]);
-            Excitation {
-                force: thrust * self.derived.thrust_sin,
-                moment: thrust * p.thrust_arm,
-                thrust_normal: if self.body_thrust() {
-                    thrust * self.derived.thrust_cos
-                } else {
-                    0.0
-                },
-                rail: rail[l],
-            }
-        })
+        std::array::from_fn(|l| self.record(self.thrust(t[l]), rail[l]))
     }
 
     /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
