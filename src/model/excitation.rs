@@ -168,21 +168,29 @@ impl Launch {
         st: [super::State; super::LANES],
     ) -> [Excitation; super::LANES] {
         let p = &self.params;
-        let rail = if self.surface.is_flat() {
-            [[RailOffset::default(); 2]; super::LANES]
-        } else {
-            let under = |x: [f64; super::LANES]| {
+        // Plain loops over the lanes: closures through array::from_fn were left out of line.
+        let mut rail = [[RailOffset::default(); 2]; super::LANES];
+        if !self.surface.is_flat() {
+            for (shoe, offset) in [0.0, p.d].into_iter().enumerate() {
+                let mut x = [0.0; super::LANES];
+                for (x, s) in x.iter_mut().zip(&st) {
+                    *x = s.z + offset;
+                }
                 let [r, r1, r2] = self.surface.at_lanes::<V>(x);
-                std::array::from_fn::<_, { super::LANES }, _>(|l| RailOffset {
-                    r: r[l],
-                    rd: st[l].zd * r1[l],
-                    rdd: st[l].zdd * r1[l] + st[l].zd * st[l].zd * r2[l],
-                })
-            };
-            let (rear, front) = (under(st.map(|s| s.z)), under(st.map(|s| s.z + p.d)));
-            std::array::from_fn(|l| [rear[l], front[l]])
-        };
-        std::array::from_fn(|l| self.record(self.thrust(t[l]), rail[l]))
+                for l in 0..super::LANES {
+                    rail[l][shoe] = RailOffset {
+                        r: r[l],
+                        rd: st[l].zd * r1[l],
+                        rdd: st[l].zdd * r1[l] + st[l].zd * st[l].zd * r2[l],
+                    };
+                }
+            }
+        }
+        let mut out = [Excitation::NONE; super::LANES];
+        for l in 0..super::LANES {
+            out[l] = self.record(self.thrust(t[l]), rail[l]);
+        }
+        out
     }
 
     /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
