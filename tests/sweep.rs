@@ -821,6 +821,33 @@ fn a_sampling_study_is_reproducible_and_summarised() {
         .collect();
     let least = p99.iter().copied().fold(f64::INFINITY, f64::min);
     assert_eq!(best["top"][0]["max_pitch_rate:p99"].as_f64(), Some(least));
+    // sweep.json carries the objective's dispersion per design, as summary.csv has it.
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("sweep.json")).unwrap()).unwrap();
+    let designs = meta["summary"]["designs"].as_array().unwrap();
+    assert_eq!(designs.len(), 2);
+    assert_eq!(meta["summary"]["metric"], "max_pitch_rate");
+    for (d, want) in designs.iter().zip(&p99) {
+        assert_eq!(d["p99"].as_f64(), Some(*want), "{d}");
+    }
+    assert_eq!(designs[1]["coordinates"]["L"].as_f64(), Some(9.0));
+    // nominal.csv: each design at the base values, as simulate gives it.
+    let mut n = csv::Reader::from_path(one.join("nominal.csv")).unwrap();
+    let nh = n.headers().unwrap().clone();
+    let nominal: Vec<csv::StringRecord> = n.records().map(|r| r.unwrap()).collect();
+    assert_eq!(nominal.len(), 2);
+    let plain = tipoff()
+        .args([
+            "simulate", "--json", "--set", "N=4", "--set", "dt=5e-4", "--set", "L=9",
+        ])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&plain.stdout).unwrap();
+    let k = nh.iter().position(|h| h == "max_pitch_rate").unwrap();
+    assert_eq!(
+        nominal[1][k],
+        v["max_pitch_rate"].as_f64().unwrap().to_string()
+    );
     // Sample i's row is reproduced bit for bit by simulate --set with its values.
     let mut args: Vec<String> = vec!["simulate".into(), "--json".into()];
     for (name, value) in [("N", "4"), ("dt", "5e-4"), ("L", &r[0][col("L")])]
@@ -962,6 +989,71 @@ fn a_sobol_study_finds_what_drives_the_rate_and_what_does_not() {
             .unwrap()
             .len(),
         3
+    );
+    // Two shards merge into the unsharded study, indices included.
+    let parts = tmp.path().join("parts");
+    for k in ["0/2", "1/2"] {
+        assert!(sweep(&spec, &parts, &["--shard", k]).status.success());
+    }
+    let m = tipoff()
+        .args(["merge", parts.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(m.status.success(), "{}", String::from_utf8_lossy(&m.stderr));
+    assert_eq!(
+        std::fs::read(one.join("sensitivity.json")).unwrap(),
+        std::fs::read(parts.join("sensitivity.json")).unwrap()
+    );
+}
+
+/// A sampling study over a two-axis grid: its p99 contour marks the robust optimum (least p99)
+/// and, from nominal.csv, the deterministic one (least at the base values), with its p99.
+#[test]
+fn the_p99_contour_marks_the_deterministic_and_the_robust_optimum() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "grid.json",
+        r#"{"name": "robust", "base": {"N": 4, "dt": 5e-4},
+            "axes": {"L": {"values": [8, 10, 12]}, "d": {"values": [3.0, 3.5]}},
+            "uncertain": {"thrust_scale": {"normal": {"mean": 1.0, "sd": 0.05}}},
+            "samples": {"method": "latin-hypercube", "count": 8, "seed": 3}}"#,
+    );
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let mut n = csv::Reader::from_path(out.join("nominal.csv")).unwrap();
+    let nh = n.headers().unwrap().clone();
+    let k = nh.iter().position(|h| h == "max_pitch_rate").unwrap();
+    let rates: Vec<f64> = n
+        .records()
+        .map(|r| r.unwrap()[k].parse().unwrap())
+        .collect();
+    assert_eq!(rates.len(), 6);
+    let best = (0..6)
+        .min_by(|&a, &b| rates[a].total_cmp(&rates[b]))
+        .unwrap();
+    let (l, d) = ([8.0, 10.0, 12.0][best / 2], [3.0, 3.5][best % 2]);
+    let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();
+    let figs = tipoff::chart::figures::sweep_figures(&table, "max_pitch_rate").unwrap();
+    let contour = |stem: &str| match figs.iter().find(|(s, _)| s == stem) {
+        Some((_, tipoff::chart::figures::SweepFigure::Contour(c))) => c.clone(),
+        _ => panic!("no contour {stem}"),
+    };
+    let p99 = contour("max_pitch_rate-p99-contour");
+    assert_eq!(p99.minimum_name, "robust optimum (least p99)");
+    let marks = &p99.panels[0].marks;
+    assert_eq!(marks.len(), 1);
+    assert_eq!(marks[0].0, (l, d));
+    assert!(
+        marks[0].1.starts_with("deterministic optimum at L="),
+        "{}",
+        marks[0].1
+    );
+    assert!(marks[0].1.contains(" p99 "), "{}", marks[0].1);
+    assert!(
+        contour("max_pitch_rate-p50-contour").panels[0]
+            .marks
+            .is_empty()
     );
 }
 
