@@ -147,6 +147,14 @@ impl Launch {
         }
     }
 
+    /// The pitch θ̄ = (y_F − y_R)/d at time t of shoes on rail motion `s`, riding the running
+    /// surface (y = u + r): what the thrust along the body sees at a phase's start.
+    pub fn pitch_of(&self, s: &super::ShoeMotion, t: f64) -> f64 {
+        let x = self.excitation(t);
+        let (ur, uf) = (s.u[0] + x.rail[0].r, s.u[1] + x.rail[1].r);
+        (uf - ur) / self.params.d
+    }
+
     /// What a pitch θ̄ adds to the load weights of `phase` under excitation `x` per radian, when
     /// the thrust is along the body: the normal thrust P cos δ θ̄ enters as a transverse force.
     #[inline]

@@ -200,10 +200,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
     }
     if body {
         // The pitch the first step's loads see: the static one at t = 0.
-        let s = shoes(&st, 0.0);
-        let x = launch.excitation(0.0);
-        let (ur, uf) = (s.u[0] + x.rail[0].r, s.u[1] + x.rail[1].r);
-        tracker.seed(0.0, (uf - ur) / p.d);
+        tracker.seed(0.0, launch.pitch_of(&shoes(&st, 0.0), 0.0));
     }
     let (mut steps, mut max_step) = (0, 0.0f64);
     let phases = [

@@ -135,9 +135,7 @@ impl Stepper {
         // With the thrust along the body its normal part needs the pitch; P(0) is 0 on the
         // paper's ramp, and a motor's first thrust sees the static pitch.
         let pitch = if launch.body_thrust() {
-            let s = launch.rail_motion(&self.state, 0.0);
-            let x = launch.excitation(0.0);
-            (s.u[1] + x.rail[1].r - s.u[0] - x.rail[0].r) / launch.params.d
+            launch.pitch_of(&launch.rail_motion(&self.state, 0.0), 0.0)
         } else {
             0.0
         };

@@ -31,9 +31,7 @@ pub fn write_nominal<E: Evaluator + Sync>(
         .map(|design| {
             let coords = plan.design_coordinates(design);
             // The design's coordinates alone: every uncertain parameter keeps its base value.
-            let p = plan
-                .params_at(&coords)
-                .unwrap_or(crate::model::Params { n: 0, ..plan.base });
+            let p = plan.params_or_invalid(&coords);
             let e = plan.setup_at(&coords).evaluate(&p, eval);
             let mut fields = vec![design.to_string()];
             fields.extend(plan.design_fields(design));
@@ -43,7 +41,7 @@ pub fn write_nominal<E: Evaluator + Sync>(
                 let v = e.measured.as_ref().and_then(|x| (m.get)(x));
                 fields.push(v.map_or(String::new(), |v| v.to_string()));
             }
-            line(&fields)
+            super::results::csv_line(&fields)
         })
         .collect();
     let mut header = vec!["design".to_string()];
@@ -51,20 +49,12 @@ pub fn write_nominal<E: Evaluator + Sync>(
     header.extend(["status".to_string(), "reason".to_string()]);
     header.extend(metrics.iter().map(|m| m.name.to_string()));
     let path = dir.join(NOMINAL_CSV);
-    let text = line(&header) + &rows.concat();
+    let text = super::results::csv_line(&header) + &rows.concat();
     std::fs::write(&path, text).map_err(|e| TableError::Read {
         path: path.clone(),
         message: format!("cannot write: {e}"),
     })?;
     Ok(Some(path))
-}
-
-fn line(fields: &[String]) -> String {
-    let mut w = csv::WriterBuilder::new()
-        .terminator(csv::Terminator::Any(b'\n'))
-        .from_writer(Vec::new());
-    w.write_record(fields).expect("writing to memory");
-    String::from_utf8(w.into_inner().expect("a memory writer")).expect("UTF-8 fields")
 }
 
 /// The design point with the least `metric` at the base values, from DIR/nominal.csv: its

@@ -505,11 +505,15 @@ impl Plan {
     /// The factors' values and the parameters of point `index`, the coordinates computed once.
     pub fn point(&self, index: u64) -> (Vec<f64>, Params) {
         let coords = self.coordinates(index);
-        // Names and N values were checked when the plan was built.
-        let params = self
-            .params_at(&coords)
-            .unwrap_or(Params { n: 0, ..self.base });
+        let params = self.params_or_invalid(&coords);
         (coords, params)
+    }
+
+    /// The parameters at factor values `coords`; where a value cannot be set (a whole-number
+    /// parameter out of its range, from a list), a set that validation refuses (N = 0).
+    pub fn params_or_invalid(&self, coords: &[f64]) -> Params {
+        self.params_at(coords)
+            .unwrap_or(Params { n: 0, ..self.base })
     }
 
     /// How the point at factor values `coords` runs besides its parameters (its motor, on a

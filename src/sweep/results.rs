@@ -161,7 +161,7 @@ impl Schema {
 }
 
 /// Fields as one CSV line with a `\n` terminator.
-fn csv_line<S: AsRef<[u8]>>(fields: impl IntoIterator<Item = S>) -> String {
+pub(crate) fn csv_line<S: AsRef<[u8]>>(fields: impl IntoIterator<Item = S>) -> String {
     let mut w = csv::WriterBuilder::new()
         .terminator(csv::Terminator::Any(b'\n'))
         .from_writer(Vec::new());

@@ -163,7 +163,8 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
                 }
             };
             rec.extend([mean, sd, v.first().copied().unwrap_or(f64::NAN)].map(num));
-            rec.extend(PERCENTILES.iter().map(|p| num(percentile(&v, p.1))));
+            let pct: Vec<f64> = PERCENTILES.iter().map(|p| percentile(&v, p.1)).collect();
+            rec.extend(pct.iter().map(|&x| num(x)));
             rec.extend(
                 [
                     v.last().copied().unwrap_or(f64::NAN),
@@ -178,6 +179,12 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
             w.write_record(&rec).map_err(|e| err(&e))?;
             if *m == OBJECTIVE.name {
                 let some = |x: f64| x.is_finite().then_some(x);
+                let at = |name: &str| {
+                    PERCENTILES
+                        .iter()
+                        .position(|p| p.0 == name)
+                        .map_or(f64::NAN, |k| pct[k])
+                };
                 objective.push(DesignSummary {
                     design,
                     coordinates: axes
@@ -190,9 +197,9 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
                     failed: count(Status::Failed) as u64,
                     mean: some(mean),
                     sd: some(sd),
-                    p50: some(percentile(&v, 50.0)),
-                    p95: some(percentile(&v, 95.0)),
-                    p99: some(percentile(&v, 99.0)),
+                    p50: some(at("p50")),
+                    p95: some(at("p95")),
+                    p99: some(at("p99")),
                     p99_interval: [some(p99.0), some(p99.1)],
                     pull_off_fraction: some(pull_off),
                 });
