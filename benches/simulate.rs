@@ -1,11 +1,14 @@
 //! One Table 1 simulation (default N = 24, dt = 1e-4, about 6 900 steps), in the default
 //! (consistent) convention unless named: elastic on the copy of the solver this CPU runs (AVX2
 //! where it has it) and on the portable copy, with the paper's ten modes, the paper convention
-//! (at its ten modes), a misaligned thrust, and rigid.
+//! (at its ten modes), rigid, and with imperfections: a misaligned thrust, every imperfection at
+//! once (with and without a sinusoid besides), and each form of running surface alone.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use tipoff::model::{Guideway, Launch, Options, Params};
+
+mod common;
 use tipoff::response::SummaryObserver;
 use tipoff::solver::{Isa, simulate_on};
 
@@ -63,6 +66,26 @@ fn bench(c: &mut Criterion) {
     };
     c.bench_function("simulate/table1-imperfect-sine", |b| {
         b.iter(|| tipoff::simulate(black_box(&wavy), Options::default()).unwrap())
+    });
+    // Each form of running surface alone: a sinusoid, a random profile, a measured profile.
+    let sine = Params {
+        rail_amplitude: 0.001,
+        ..p
+    };
+    c.bench_function("simulate/table1-rail-sine", |b| {
+        b.iter(|| tipoff::simulate(black_box(&sine), Options::default()).unwrap())
+    });
+    let random = Params {
+        rail_psd: 1e-7,
+        ..p
+    };
+    c.bench_function("simulate/table1-rail-random", |b| {
+        b.iter(|| tipoff::simulate(black_box(&random), Options::default()).unwrap())
+    });
+    // A profile measured every 2 cm (401 points) over Table 1's 8 m.
+    let measured = common::measured_profile(&p);
+    c.bench_function("simulate/table1-rail-measured", |b| {
+        b.iter(|| tipoff::simulate(black_box(&p), measured.clone()).unwrap())
     });
     c.bench_function("simulate/table1-N10", |b| {
         b.iter(|| tipoff::simulate(black_box(&p10), Options::default()).unwrap())

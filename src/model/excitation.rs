@@ -8,7 +8,7 @@
 //! Signs (docs/model.md): transverse forces and offsets are positive towards the rail (the direction
 //! of gravity's normal component), moments positive nose-down.
 
-use super::{Drive, Launch, Phase};
+use super::{Drive, LANES, Lanes, Launch, Phase, Vector};
 
 /// The running surface under one shoe: offset r from straight, and its total rate and
 /// acceleration along the moving shoe (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″).
@@ -90,139 +90,228 @@ impl Launch {
             }
     }
 
-    /// The excitation at time t: zero for a steady launch, checked inline so that the paper's
-    /// model pays nothing for it.
+    /// The excitation at time t in `phase`: zero for a steady launch, checked inline so that
+    /// the paper's model pays nothing for it.
     #[inline(always)]
-    pub fn excitation(&self, t: f64) -> Excitation {
+    pub fn excitation(&self, phase: Phase, t: f64) -> Excitation {
         if self.steady() {
             Excitation::default()
         } else {
-            self.excitation_at(t)
+            self.excitation_at(phase, t)
         }
     }
 
     /// The excitation at time t of a launch that has one (kept out of line: it is big, and the
     /// step loop it is called from must stay small).
     #[inline(never)]
-    fn excitation_at(&self, t: f64) -> Excitation {
-        self.excitation_in(t, &self.kinematics.at(t))
+    fn excitation_at(&self, phase: Phase, t: f64) -> Excitation {
+        self.excitation_in(phase, t, &self.kinematics.at(t))
     }
 
-    /// The excitation at time t of a launch that has one, the vehicle's state `st` there given
-    /// (a batch of steps has it already).
+    /// The excitation at time t of a launch that has one, the vehicle's state `st` there given:
+    /// [`Launch::excitation_lanes`] in every lane, so an instant has the bits a batch gives it.
     #[inline(never)]
-    pub fn excitation_in(&self, t: f64, st: &super::State) -> Excitation {
-        let p = &self.params;
-        let thrust = self.thrust(t);
-        // The shoes ride the running surface: its exact total derivatives along them.
-        let under = |x: f64| {
-            let (r, r1, r2) = self.rail(x);
-            RailOffset {
-                r,
-                rd: st.zd * r1,
-                rdd: st.zdd * r1 + st.zd * st.zd * r2,
-            }
-        };
-        let rail = if self.surface.is_flat() {
-            [RailOffset::default(); 2]
-        } else {
-            [under(st.z), under(st.z + p.d)]
-        };
-        self.record(thrust, rail)
-    }
-
-    /// The record of a thrust P and the running surface under the shoes: f_T = P sin δ (and
-    /// P cos δ per radian of pitch along the body), M_T = P e.
-    #[inline(always)]
-    fn record(&self, thrust: f64, rail: [RailOffset; 2]) -> Excitation {
-        Excitation {
-            force: thrust * self.derived.thrust_sin,
-            moment: thrust * self.params.thrust_arm,
-            thrust_normal: if self.body_thrust() {
-                thrust * self.derived.thrust_cos
-            } else {
-                0.0
-            },
-            rail,
-        }
+    pub fn excitation_in(&self, phase: Phase, t: f64, st: &super::State) -> Excitation {
+        let l = Lanes::splat;
+        self.excitation_lanes::<Lanes>(phase, [t; LANES], [l(st.z), l(st.zd), l(st.zdd)])
+            .store()
+            .get(0)
     }
 
     /// The pitch θ̄ = (y_F − y_R)/d at time t of shoes on rail motion `s`, riding the running
-    /// surface (y = u + r): what the thrust along the body sees at a phase's start.
+    /// surface (y = u + r): what the thrust along the body sees at the two-shoe phase's start.
     pub fn pitch_of(&self, s: &super::ShoeMotion, t: f64) -> f64 {
-        let x = self.excitation(t);
+        let x = self.excitation(Phase::TwoShoe, t);
         let (ur, uf) = (s.u[0] + x.rail[0].r, s.u[1] + x.rail[1].r);
         (uf - ur) / self.params.d
     }
 
     /// What a pitch θ̄ adds to the load weights of `phase` under excitation `x` per radian, when
     /// the thrust is along the body: the normal thrust P cos δ θ̄ enters as a transverse force.
-    #[inline]
     pub fn pitch_loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
-        let dv = &self.derived;
-        let f = x.thrust_normal / self.params.m;
+        lane0(self.pitch_loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x)))
+    }
+
+    /// [`Launch::pitch_loads`] of [`LANES`] instants at once.
+    #[inline(always)]
+    pub fn pitch_loads_lanes<V: Vector>(&self, phase: Phase, x: &ExcitationLanes<V>) -> [V; 2] {
+        let (dv, s) = (&self.derived, V::splat);
+        let f = x.thrust_normal / s(self.params.m);
         match phase {
-            Phase::TwoShoe => [dv.rho_m * dv.r2 * f, dv.rho_m * dv.r1 * f],
-            Phase::TipOff => [dv.rho_m_star * f, 0.0],
+            Phase::TwoShoe => [s(dv.rho_m * dv.r2) * f, s(dv.rho_m * dv.r1) * f],
+            Phase::TipOff => [s(dv.rho_m_star) * f, V::zero()],
         }
     }
 
-    /// [`Launch::excitation_in`] at [`super::LANES`] times at once, the running surface on
-    /// vectors `V`, with the same bits.
+    /// The excitation at [`LANES`] instants t of `phase` at once, the vehicle's state there
+    /// (ζ, ζ̇, ζ̈) given, on vectors `V`: f_T = P sin δ (and P cos δ per radian of pitch along
+    /// the body), M_T = P e, and the running surface under the shoes on the rail with its exact
+    /// total derivatives along them (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″). In the tip-off phase the
+    /// front shoe has left the rail: nothing reads a surface under it, and it has none.
     #[inline(always)]
-    pub fn excitation_lanes<V: super::Vector>(
+    pub fn excitation_lanes<V: Vector>(
         &self,
-        t: [f64; super::LANES],
-        st: [super::State; super::LANES],
-    ) -> [Excitation; super::LANES] {
-        let p = &self.params;
-        // Plain loops over the lanes: closures through array::from_fn were left out of line.
-        let mut rail = [[RailOffset::default(); 2]; super::LANES];
+        phase: Phase,
+        t: [f64; LANES],
+        [z, zd, zdd]: [V; 3],
+    ) -> ExcitationLanes<V> {
+        let (p, s) = (&self.params, V::splat);
+        // A plain loop: array::map with this closure was left out of line.
+        let mut thrust = [0.0; LANES];
+        for (p, &t) in thrust.iter_mut().zip(&t) {
+            *p = self.thrust(t);
+        }
+        let thrust = V::from_array(thrust);
+        let mut x = ExcitationLanes {
+            force: thrust * s(self.derived.thrust_sin),
+            moment: thrust * s(p.thrust_arm),
+            thrust_normal: if self.body_thrust() {
+                thrust * s(self.derived.thrust_cos)
+            } else {
+                V::zero()
+            },
+            ..ExcitationLanes::zero()
+        };
         if !self.surface.is_flat() {
-            for (shoe, offset) in [0.0, p.d].into_iter().enumerate() {
-                let mut x = [0.0; super::LANES];
-                for (x, s) in x.iter_mut().zip(&st) {
-                    *x = s.z + offset;
-                }
-                let [r, r1, r2] = self.surface.at_lanes::<V>(x);
-                for l in 0..super::LANES {
-                    rail[l][shoe] = RailOffset {
-                        r: r[l],
-                        rd: st[l].zd * r1[l],
-                        rdd: st[l].zdd * r1[l] + st[l].zd * st[l].zd * r2[l],
-                    };
-                }
+            let on = match phase {
+                Phase::TwoShoe => 2,
+                Phase::TipOff => 1,
+            };
+            for (shoe, offset) in [0.0, p.d].into_iter().enumerate().take(on) {
+                let [r, r1, r2] = self
+                    .surface
+                    .at_lanes::<V>(*(z + s(offset)).store().as_array());
+                x.r[shoe] = r;
+                x.rd[shoe] = zd * r1;
+                x.rdd[shoe] = zdd * r1 + zd * zd * r2;
             }
         }
-        let mut out = [Excitation::NONE; super::LANES];
-        for l in 0..super::LANES {
-            out[l] = self.record(self.thrust(t[l]), rail[l]);
-        }
-        out
+        x
     }
 
     /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
     /// They are the weight's per-phase constants plus what the excitation adds (docs/model.md,
     /// "Launch imperfections"), in that order, so a zero excitation leaves their bits alone.
-    #[inline]
     pub fn loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
+        lane0(self.loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x)))
+    }
+
+    /// [`Launch::loads`] of [`LANES`] instants at once.
+    #[inline(always)]
+    pub fn loads_lanes<V: Vector>(&self, phase: Phase, x: &ExcitationLanes<V>) -> [V; 2] {
         let (b, base) = self.coupling(phase);
-        let dv = &self.derived;
+        let (dv, s) = (&self.derived, V::splat);
         let (m, d) = (self.params.m, self.params.d);
-        let f = x.force / m;
-        let [rr, rf] = [x.rail[0].rdd, x.rail[1].rdd];
+        let f = x.force / s(m);
+        let [rr, rf] = x.rdd;
         match phase {
             Phase::TwoShoe => {
-                let mt = x.moment / (m * d);
+                let mt = x.moment / s(m * d);
                 [
-                    base[0] + dv.rho_m * (dv.r2 * f - mt) - (b[0][0] * rr + b[0][1] * rf),
-                    base[1] + dv.rho_m * (dv.r1 * f + mt) - (b[1][0] * rr + b[1][1] * rf),
+                    s(base[0]) + s(dv.rho_m) * (s(dv.r2) * f - mt)
+                        - (s(b[0][0]) * rr + s(b[0][1]) * rf),
+                    s(base[1]) + s(dv.rho_m) * (s(dv.r1) * f + mt)
+                        - (s(b[1][0]) * rr + s(b[1][1]) * rf),
                 ]
             }
             Phase::TipOff => {
-                let mt = 2.0 / (self.params.rho_a * self.params.l) * dv.r1 * x.moment / (dv.j2 * d);
-                [base[0] + dv.rho_m_star * f - mt - b[0][0] * rr, 0.0]
+                let k = 2.0 / (self.params.rho_a * self.params.l) * dv.r1;
+                let mt = s(k) * x.moment / s(dv.j2 * d);
+                [
+                    s(base[0]) + s(dv.rho_m_star) * f - mt - s(b[0][0]) * rr,
+                    V::zero(),
+                ]
             }
+        }
+    }
+}
+
+/// Lane 0 of a pair of groups.
+fn lane0([a, b]: [Lanes; 2]) -> [f64; 2] {
+    [a.as_array()[0], b.as_array()[0]]
+}
+
+/// The excitation at [`LANES`] instants, each field a group of them: how a batch of steps
+/// computes and keeps it.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ExcitationLanes<V = Lanes> {
+    /// f_T, N.
+    pub force: V,
+    /// M_T, N·m.
+    pub moment: V,
+    /// P cos δ along the body, N/rad (else 0).
+    pub thrust_normal: V,
+    /// r, ṙ and r̈ under the rear (0) and front (1) shoe.
+    pub r: [V; 2],
+    pub rd: [V; 2],
+    pub rdd: [V; 2],
+}
+
+impl<V: Vector> ExcitationLanes<V> {
+    /// Every field zero.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let z = V::zero();
+        ExcitationLanes {
+            force: z,
+            moment: z,
+            thrust_normal: z,
+            r: [z; 2],
+            rd: [z; 2],
+            rdd: [z; 2],
+        }
+    }
+
+    /// The groups as stored.
+    #[inline(always)]
+    pub fn store(self) -> ExcitationLanes<Lanes> {
+        let mut out = ExcitationLanes::default();
+        self.put(&mut out);
+        out
+    }
+
+    /// Stores the groups in `dst` (directly, field by field: see [`Vector::put`]).
+    #[inline(always)]
+    pub fn put(self, dst: &mut ExcitationLanes<Lanes>) {
+        self.force.put(&mut dst.force);
+        self.moment.put(&mut dst.moment);
+        self.thrust_normal.put(&mut dst.thrust_normal);
+        for k in 0..2 {
+            self.r[k].put(&mut dst.r[k]);
+            self.rd[k].put(&mut dst.rd[k]);
+            self.rdd[k].put(&mut dst.rdd[k]);
+        }
+    }
+}
+
+impl ExcitationLanes<Lanes> {
+    /// `x` in every lane.
+    pub fn splat(x: &Excitation) -> Self {
+        let (l, [rr, rf]) = (Lanes::splat, x.rail);
+        ExcitationLanes {
+            force: l(x.force),
+            moment: l(x.moment),
+            thrust_normal: l(x.thrust_normal),
+            r: [l(rr.r), l(rf.r)],
+            rd: [l(rr.rd), l(rf.rd)],
+            rdd: [l(rr.rdd), l(rf.rdd)],
+        }
+    }
+
+    /// The excitation in lane `l`.
+    #[inline(always)]
+    pub fn get(&self, l: usize) -> Excitation {
+        let at = |v: &Lanes| v.as_array()[l];
+        let rail = |k: usize| RailOffset {
+            r: at(&self.r[k]),
+            rd: at(&self.rd[k]),
+            rdd: at(&self.rdd[k]),
+        };
+        Excitation {
+            force: at(&self.force),
+            moment: at(&self.moment),
+            thrust_normal: at(&self.thrust_normal),
+            rail: [rail(0), rail(1)],
         }
     }
 }

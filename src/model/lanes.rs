@@ -41,6 +41,17 @@ pub trait Vector:
     fn mul_add(self, b: Self, c: Self) -> Self;
     /// c − self × b, rounded once.
     fn neg_mul_add(self, b: Self, c: Self) -> Self;
+    /// |self| lane by lane (the sign bit cleared).
+    fn abs(self) -> Self;
+    /// Per lane with 0 ≤ u < end: ⌊u⌋ and u − ⌊u⌋ (exact); per other lane: `end` and 0. How a
+    /// table finds the intervals its points lie in (end past its last one).
+    fn floor_within(self, end: u32) -> ([u32; LANES], Self);
+    /// Six groups from [`LANES`] rows of six: group k holds every row's k-th value (how a
+    /// table's coefficients are gathered for the points its lanes read).
+    #[inline(always)]
+    fn gather6(rows: [&[f64; 6]; LANES]) -> [Self; 6] {
+        std::array::from_fn(|k| Self::from_array(rows.map(|r| r[k])))
+    }
     /// The sums of four groups at once, each in [`Vector::sum`]'s order.
     #[inline(always)]
     fn sum4(v: [Self; 4]) -> [f64; 4] {
@@ -115,6 +126,22 @@ impl Vector for Lanes {
         let (x, y, z) = (self.0.to_array(), b.0.to_array(), c.0.to_array());
         Lanes::new(std::array::from_fn(|l| (-x[l]).mul_add(y[l], z[l])))
     }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Lanes(self.0.abs())
+    }
+    #[inline(always)]
+    fn floor_within(self, end: u32) -> ([u32; LANES], Self) {
+        let (mut j, mut t) = ([end; LANES], [0.0; LANES]);
+        for (l, &u) in self.as_array().iter().enumerate() {
+            if u >= 0.0 && u < end as f64 {
+                // The truncation of u ≥ 0 is its floor; through i32, one instruction each way.
+                let k = u as i32;
+                (j[l], t[l]) = (k as u32, u - k as f64);
+            }
+        }
+        (j, Lanes::new(t))
+    }
 }
 
 macro_rules! lane_ops {
@@ -168,6 +195,12 @@ lane_ops!(
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx::Avx;
 
+/// Whether this CPU can run the copies compiled for [`Avx`] (AVX2 and FMA).
+#[cfg(target_arch = "x86_64")]
+pub(crate) fn avx2_fma() -> bool {
+    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::{Lanes, Vector};
@@ -199,6 +232,54 @@ mod avx {
         #[inline(always)]
         fn neg_mul_add(self, b: Self, c: Self) -> Self {
             Avx(unsafe { _mm256_fnmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            Avx(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+        }
+        #[inline(always)]
+        fn gather6(rows: [&[f64; 6]; 4]) -> [Self; 6] {
+            unsafe {
+                // Each row's first four as one vector, its last two as a half; then the 4×4
+                // and the two 2×2 transposes.
+                let a = rows.map(|r| _mm256_loadu_pd(r.as_ptr()));
+                let b = rows.map(|r| _mm_loadu_pd(r.as_ptr().add(4)));
+                let (t0, t1) = (
+                    _mm256_unpacklo_pd(a[0], a[1]),
+                    _mm256_unpackhi_pd(a[0], a[1]),
+                );
+                let (t2, t3) = (
+                    _mm256_unpacklo_pd(a[2], a[3]),
+                    _mm256_unpackhi_pd(a[2], a[3]),
+                );
+                let u = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(b[0]), b[2]);
+                let v = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(b[1]), b[3]);
+                [
+                    Avx(_mm256_permute2f128_pd::<0x20>(t0, t2)),
+                    Avx(_mm256_permute2f128_pd::<0x20>(t1, t3)),
+                    Avx(_mm256_permute2f128_pd::<0x31>(t0, t2)),
+                    Avx(_mm256_permute2f128_pd::<0x31>(t1, t3)),
+                    Avx(_mm256_unpacklo_pd(u, v)),
+                    Avx(_mm256_unpackhi_pd(u, v)),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn floor_within(self, end: u32) -> ([u32; 4], Self) {
+            unsafe {
+                let e = _mm256_set1_pd(end as f64);
+                let inside = _mm256_and_pd(
+                    _mm256_cmp_pd::<_CMP_GE_OQ>(self.0, _mm256_setzero_pd()),
+                    _mm256_cmp_pd::<_CMP_LT_OQ>(self.0, e),
+                );
+                let floor =
+                    _mm256_round_pd::<{ _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC }>(self.0);
+                let t = _mm256_and_pd(_mm256_sub_pd(self.0, floor), inside);
+                let j = _mm256_cvttpd_epi32(_mm256_blendv_pd(e, floor, inside));
+                let mut out = [0u32; 4];
+                _mm_storeu_si128(out.as_mut_ptr().cast(), j);
+                (out, Avx(t))
+            }
         }
         #[inline(always)]
         fn sum4([a, b, c, d]: [Self; 4]) -> [f64; 4] {
@@ -256,31 +337,65 @@ mod avx {
 mod tests {
     use super::*;
 
-    fn arithmetic<V: Vector>() -> (Lanes, Lanes, f64) {
+    type Results = (
+        Lanes,
+        Lanes,
+        f64,
+        Lanes,
+        [([u32; LANES], Lanes); 2],
+        [Lanes; 6],
+    );
+
+    fn arithmetic<V: Vector>() -> Results {
         let a = V::load(&Lanes::new([1.0, 2.0, 3.0, 4.0]));
         let b = V::splat(0.5);
         let c = V::load(&Lanes::new([1e16, 1.0, -1e16, 1.0]));
+        let within = |u: [f64; LANES]| {
+            let (j, t) = V::from_array(u).floor_within(7);
+            (j, t.store())
+        };
         (
             (a * b + a - b).store(),
             (a / V::splat(2.0)).store(),
             c.sum(),
+            V::load(&Lanes::new([-0.0, -2.5, 3.0, f64::NEG_INFINITY]))
+                .abs()
+                .store(),
+            [
+                within([0.0, 6.75, 3.5, 1e-300]),
+                within([-1e-300, 7.0, f64::NAN, 1e300]),
+            ],
+            V::gather6(ROWS.each_ref()).map(V::store),
         )
     }
 
+    const ROWS: [[f64; 6]; LANES] = [
+        [0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+        [10.0, 11.0, 12.0, 13.0, 14.0, 15.0],
+        [20.0, 21.0, 22.0, 23.0, 24.0, 25.0],
+        [30.0, 31.0, 32.0, 33.0, 34.0, 35.0],
+    ];
+
     #[test]
     fn lane_wise_arithmetic_and_fixed_order_sum() {
-        let (x, y, s) = arithmetic::<Lanes>();
+        let (x, y, s, a, [inside, outside], g) = arithmetic::<Lanes>();
+        for (k, g) in g.iter().enumerate() {
+            assert_eq!(g.as_array(), &ROWS.map(|r| r[k]));
+        }
         assert_eq!(x.as_array(), &[1.0, 2.5, 4.0, 5.5]);
         assert_eq!(y.as_array(), &[0.5, 1.0, 1.5, 2.0]);
         // (1e16 + 1) + (−1e16 + 1) in that order rounds to 0; other orders give 2.
         assert_eq!(s, 0.0);
+        assert_eq!(a.as_array(), &[0.0, 2.5, 3.0, f64::INFINITY]);
+        assert_eq!(inside, ([0, 6, 3, 0], Lanes::new([0.0, 0.75, 0.5, 1e-300])));
+        assert_eq!(outside, ([7; LANES], Lanes::ZERO));
     }
 
     #[cfg(target_arch = "x86_64")]
     #[test]
     fn avx_computes_the_same_bits() {
         #[target_feature(enable = "avx2,fma")]
-        fn on_avx() -> (Lanes, Lanes, f64) {
+        fn on_avx() -> Results {
             arithmetic::<Avx>()
         }
         if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")

@@ -12,12 +12,14 @@ mod modes;
 pub mod motion;
 mod params;
 mod rail;
+mod table;
 mod thrust;
+mod trig;
 mod vehicle;
 
-pub use excitation::{Excitation, RailOffset};
+pub use excitation::{Excitation, ExcitationLanes, RailOffset};
 #[cfg(target_arch = "x86_64")]
-pub(crate) use lanes::Avx;
+pub(crate) use lanes::{Avx, avx2_fma};
 pub use modes::{
     LANES, Lanes, ModeGroup, Modes, Residual, ShapeGroup, ShoeShapes, Vector, Walk, near, turn,
 };

@@ -3,11 +3,12 @@
 //! The shoes ride on u + r, so only r and its first two derivatives along x matter.
 //!
 //! A random profile is a sum of K cosines; summing them at every step would cost more than the
-//! step itself, so they are summed once, exactly, at knots h = λ_min/32 apart (by rotating each
-//! cosine's phasor from knot to knot), and read back by quintic Hermite interpolation of r, r′
-//! and r″ — C², and within about 1e-6 of the sum on r″ (tested).
+//! step itself, so they are summed once at knots and read back from a table
+//! ([`super::table`]).
 
-use super::{LANES, Params, Vector};
+use super::table::{Table, horner};
+use super::trig::{sin_cos, sin_cos_lanes};
+use super::{LANES, Lanes, Params, Vector};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::f64::consts::TAU;
@@ -15,7 +16,12 @@ use std::sync::Arc;
 
 /// A measured running surface: a C² interpolant of (x, r) points (natural cubic spline),
 /// built by the input side from a profile file.
+///
+/// Read at every step and shoe, it keeps each interval's cubic as coefficients in the
+/// interval's own coordinate and finds the interval in O(1) (cells of the mean knot spacing,
+/// each knowing its first knot), not by a binary search.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(from = "Profile", into = "Profile")]
 pub struct MeasuredRail {
     /// Where it came from (a file name).
     pub name: String,
@@ -24,10 +30,42 @@ pub struct MeasuredRail {
     pub r: Vec<f64>,
     /// Second derivatives at the knots (the spline's moments), 1/m.
     pub m: Vec<f64>,
+    /// Per interval k (from x_k to x_{k+1}): x_k, 1/h and r = Σ c_i t^i for t = (x − x_k)/h.
+    pieces: Vec<[f64; 6]>,
+    /// The knots' cells: the first knot at or after x_0 + i w, and 1/w.
+    cells: Vec<u32>,
+    inv_w: f64,
+}
+
+/// A measured rail as stored (the pieces and cells follow from it).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Profile {
+    name: String,
+    x: Vec<f64>,
+    r: Vec<f64>,
+    m: Vec<f64>,
+}
+
+impl From<Profile> for MeasuredRail {
+    fn from(p: Profile) -> Self {
+        MeasuredRail::with_moments(p.name, p.x, p.r, p.m)
+    }
+}
+
+impl From<MeasuredRail> for Profile {
+    fn from(m: MeasuredRail) -> Self {
+        Profile {
+            name: m.name,
+            x: m.x,
+            r: m.r,
+            m: m.m,
+        }
+    }
 }
 
 impl MeasuredRail {
-    /// The natural cubic spline through (x, r); x must increase (checked by the caller).
+    /// The natural cubic spline through (x, r); x must increase and have at least two points
+    /// (checked by the caller).
     pub fn new(name: &str, x: Vec<f64>, r: Vec<f64>) -> Self {
         let n = x.len();
         let mut m = vec![0.0; n];
@@ -46,11 +84,54 @@ impl MeasuredRail {
                 m[i] = d[i] - c[i] * m[i + 1];
             }
         }
+        MeasuredRail::with_moments(name.to_string(), x, r, m)
+    }
+
+    /// The spline of knots (x, r) with moments m: its pieces and cells.
+    fn with_moments(name: String, x: Vec<f64>, r: Vec<f64>, m: Vec<f64>) -> Self {
+        // r = (1 − t) r0 + t r1 + h²/6 ((a³ − a) m0 + (t³ − t) m1), a = 1 − t, in powers of t.
+        let pieces = (1..x.len())
+            .map(|k| {
+                let (x0, h, (r0, r1), (m0, m1)) = (
+                    x[k - 1],
+                    x[k] - x[k - 1],
+                    (r[k - 1], r[k]),
+                    (m[k - 1], m[k]),
+                );
+                let h26 = h * h / 6.0;
+                [
+                    x0,
+                    1.0 / h,
+                    r0,
+                    (r1 - r0) - h26 * (2.0 * m0 + m1),
+                    3.0 * h26 * m0,
+                    h26 * (m1 - m0),
+                ]
+            })
+            .collect();
+        // Cells no wider than the closest knots (so that each holds at most one), but no more
+        // than 16 per knot (a profile with a few close knots among far ones scans instead).
+        let (first, last, n) = (x[0], x[x.len() - 1], x.len());
+        let gap = x
+            .windows(2)
+            .map(|k| k[1] - k[0])
+            .fold(f64::INFINITY, f64::min);
+        let count = ((last - first) / gap).ceil().clamp(1.0, 16.0 * n as f64) as usize;
+        let inv_w = count as f64 / (last - first);
+        // Past the last cell (beyond either end), the last knot; the check below sends a
+        // point before the first knot to the search.
+        let cells = (0..count)
+            .map(|i| x.partition_point(|&q| q < first + i as f64 / inv_w) as u32)
+            .chain([n as u32 - 1])
+            .collect();
         MeasuredRail {
-            name: name.to_string(),
+            name,
             x,
             r,
             m,
+            pieces,
+            cells,
+            inv_w,
         }
     }
 
@@ -59,20 +140,45 @@ impl MeasuredRail {
         (self.x[0], self.x[self.x.len() - 1])
     }
 
-    /// r, r′, r″ at x (the end pieces continue beyond the ends).
+    /// The interval x is read in, x lying in `cell`: the last that starts at or before x, the
+    /// end pieces continuing beyond the ends.
+    #[inline(always)]
+    fn piece(&self, x: f64, cell: u32) -> &[f64; 6] {
+        let n = self.x.len();
+        // The cell's first knot, and the one after it if x has passed it: then k knots lie at
+        // or before x, unless the cell held more than one, x is before the first knot, or
+        // rounding put x in the next cell, which the check finds (and then a search).
+        let mut k = self.cells[cell as usize] as usize;
+        k += usize::from(k < n && self.x[k] <= x);
+        if !((k == 0 || self.x[k - 1] <= x) && (k == n || self.x[k] > x)) {
+            k = self.x.partition_point(|&q| q <= x);
+        }
+        &self.pieces[k.clamp(1, n - 1) - 1]
+    }
+
+    /// r, r′, r″ at x: [`MeasuredRail::at_lanes`] in every lane.
+    #[inline(always)]
     pub fn at(&self, x: f64) -> (f64, f64, f64) {
-        let k = self
-            .x
-            .partition_point(|&q| q <= x)
-            .clamp(1, self.x.len() - 1);
-        let (x0, x1) = (self.x[k - 1], self.x[k]);
-        let (r0, r1, m0, m1) = (self.r[k - 1], self.r[k], self.m[k - 1], self.m[k]);
-        let h = x1 - x0;
-        let (a, b) = ((x1 - x) / h, (x - x0) / h);
-        let r = a * r0 + b * r1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
-        let r1d = (r1 - r0) / h + ((1.0 - 3.0 * a * a) * m0 + (3.0 * b * b - 1.0) * m1) * h / 6.0;
-        let r2d = a * m0 + b * m1;
-        (r, r1d, r2d)
+        let [r, r1, r2] = self.at_lanes::<Lanes>([x; LANES]).map(|v| v.as_array()[0]);
+        (r, r1, r2)
+    }
+
+    /// r, r′, r″ at [`LANES`] points at once: the pieces found and gathered lane by lane, the
+    /// cubics evaluated on vectors.
+    #[inline(always)]
+    pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {
+        let s = V::splat;
+        let u = (V::from_array(x) - s(self.x[0])) * s(self.inv_w);
+        let (cell, _) = u.floor_within(self.cells.len() as u32 - 1);
+        // A plain loop: array::map with this closure was left out of line.
+        let mut rows = [&self.pieces[0]; LANES];
+        for l in 0..LANES {
+            rows[l] = self.piece(x[l], cell[l]);
+        }
+        let [x0, ih, c0, c1, c2, c3] = V::gather6(rows);
+        let t = (V::from_array(x) - x0) * ih;
+        let [r, r1, r2] = horner(&[c0, c1, c2, c3], t);
+        [r, r1 * ih, V::splat(2.0) * r2 * ih * ih]
     }
 }
 
@@ -131,119 +237,6 @@ impl Components {
     }
 }
 
-/// r, r′, r″ tabulated at equal knots over the rail, read back by quintic Hermite
-/// interpolation (each interval's quintic kept as its six coefficients); zero off the table
-/// (off the rail).
-#[derive(Debug, Clone, PartialEq)]
-struct Table {
-    x0: f64,
-    h: f64,
-    inv_h: f64,
-    /// Per interval, r(t) = Σ c_i t^i for t = (x − x_j)/h in [0, 1].
-    coef: Vec<[f64; 6]>,
-}
-
-impl Table {
-    fn new(c: Components, x0: f64, x1: f64, h: f64) -> Self {
-        let n = ((x1 - x0) / h).ceil() as usize + 1;
-        let mut knots = vec![[0.0; 3]; n];
-        // Each cosine's phasor a e^{i(Ωx + φ)} turned knot to knot by e^{iΩh}, restarted
-        // exactly every 64 knots so rounding cannot drift. Knot by knot, the cosines' turns are
-        // independent of one another (so they overlap) and each knot sums them in component
-        // order.
-        let turn: Vec<(f64, f64)> = c.omega.iter().map(|w| (w * h).sin_cos()).collect();
-        let mut phasor = vec![(0.0, 0.0); c.omega.len()];
-        for (j, k) in knots.iter_mut().enumerate() {
-            if j % 64 == 0 {
-                for (((p, a), w), f) in phasor
-                    .iter_mut()
-                    .zip(&c.amplitude)
-                    .zip(&c.omega)
-                    .zip(&c.phase)
-                {
-                    let (s, cs) = (w * (x0 + j as f64 * h) + f).sin_cos();
-                    *p = (a * cs, a * s);
-                }
-            }
-            for ((p, w), &(ts, tc)) in phasor.iter_mut().zip(&c.omega).zip(&turn) {
-                let (re, im) = *p;
-                k[0] += re;
-                k[1] -= w * im;
-                k[2] -= w * w * re;
-                *p = (re * tc - im * ts, re * ts + im * tc);
-            }
-        }
-        // The quintic matching value, slope and curvature at both ends of each interval.
-        let coef = knots
-            .windows(2)
-            .map(|k| {
-                let (p, q) = (k[0], k[1]);
-                let (d, p1, q1, p2, q2) =
-                    (q[0] - p[0], h * p[1], h * q[1], h * h * p[2], h * h * q[2]);
-                [
-                    p[0],
-                    p1,
-                    0.5 * p2,
-                    10.0 * d - 6.0 * p1 - 4.0 * q1 - 1.5 * p2 + 0.5 * q2,
-                    -15.0 * d + 8.0 * p1 + 7.0 * q1 + 1.5 * p2 - q2,
-                    6.0 * d - 3.0 * p1 - 3.0 * q1 - 0.5 * p2 + 0.5 * q2,
-                ]
-            })
-            .collect();
-        Table {
-            x0,
-            h,
-            inv_h: 1.0 / h,
-            coef,
-        }
-    }
-
-    #[inline(always)]
-    fn at(&self, x: f64) -> (f64, f64, f64) {
-        let u = (x - self.x0) * self.inv_h;
-        // Off the rail (the front shoe after it has left): no surface. (A cast, not floor():
-        // u ≥ 0 here, and floor is a library call on baseline x86-64.)
-        if !(u >= 0.0 && u < self.coef.len() as f64) {
-            return (0.0, 0.0, 0.0);
-        }
-        let j = u as usize;
-        let (c, t) = (&self.coef[j], u - j as f64);
-        let r = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
-        let r1 = c[1] + t * (2.0 * c[2] + t * (3.0 * c[3] + t * (4.0 * c[4] + t * 5.0 * c[5])));
-        let r2 = 2.0 * c[2] + t * (6.0 * c[3] + t * (12.0 * c[4] + t * 20.0 * c[5]));
-        (r, r1 * self.inv_h, r2 * self.inv_h * self.inv_h)
-    }
-}
-
-impl Table {
-    /// [`Table::at`] at [`LANES`] points at once, with the same bits: the coefficients gathered
-    /// lane by lane, the quintics evaluated on vectors.
-    #[inline(always)]
-    fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {
-        let mut c = [[0.0; LANES]; 6];
-        let mut t = [0.0; LANES];
-        for (l, &x) in x.iter().enumerate() {
-            let u = (x - self.x0) * self.inv_h;
-            // Off the table: zero coefficients give the scalar path's zeros.
-            if u >= 0.0 && u < self.coef.len() as f64 {
-                let j = u as usize;
-                t[l] = u - j as f64;
-                for (k, ck) in c.iter_mut().enumerate() {
-                    ck[l] = self.coef[j][k];
-                }
-            }
-        }
-        let c = c.map(V::from_array);
-        let t = V::from_array(t);
-        let s = V::splat;
-        let r = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
-        let r1 = c[1]
-            + t * (s(2.0) * c[2] + t * (s(3.0) * c[3] + t * (s(4.0) * c[4] + t * s(5.0) * c[5])));
-        let r2 = s(2.0) * c[2] + t * (s(6.0) * c[3] + t * (s(12.0) * c[4] + t * s(20.0) * c[5]));
-        [r, r1 * s(self.inv_h), r2 * s(self.inv_h) * s(self.inv_h)]
-    }
-}
-
 /// The running surface of a launch.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Surface {
@@ -262,7 +255,7 @@ impl Surface {
             .then(|| (p.rail_amplitude, TAU / p.rail_wavelength, p.rail_phase));
         let random = (p.rail_psd > 0.0).then(|| {
             let h = p.rail_lambda_min / 32.0;
-            Table::new(Components::new(p), -2.0 * h, p.l + 2.0 * h, h)
+            Table::new(&Components::new(p), -2.0 * h, p.l + 2.0 * h, h)
         });
         let sag = (p.rail_self_weight == 1)
             .then(|| (p.rho_a * p.g * p.theta_e.cos() / (24.0 * p.ei), p.l));
@@ -282,25 +275,36 @@ impl Surface {
             && self.sag.is_none()
     }
 
-    /// [`Surface::at`] at [`LANES`] points at once with the same bits, on vectors when the
-    /// surface is a random profile and the sag (the dispersion studies' rails); otherwise lane
-    /// by lane.
+    /// [`Surface::at`] at [`LANES`] points at once with the same bits, on vectors.
     #[inline(always)]
-    pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [[f64; LANES]; 3] {
-        if self.sine.is_some() || self.measured.is_some() {
-            let p = x.map(|x| self.at(x));
-            return [p.map(|p| p.0), p.map(|p| p.1), p.map(|p| p.2)];
-        }
+    pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {
         let z = V::zero();
-        // Added to zeros, as the scalar path adds each part to zero.
-        let mut out = match &self.random {
-            Some(t) => t.at_lanes::<V>(x).map(|r| z + r),
-            None => [z, z, z],
+        // Each part added to zeros in the scalar path's order, with its operations in its order.
+        let mut out = [z, z, z];
+        let v = V::from_array(x);
+        let add = |out: &mut [V; 3], part: [V; 3]| {
+            for (o, p) in out.iter_mut().zip(part) {
+                *o += p;
+            }
         };
+        if let Some((a, k, f)) = self.sine {
+            let (s, c) = sin_cos_lanes(V::splat(k) * v + V::splat(f));
+            let part = [
+                V::splat(a) * s,
+                V::splat(a * k) * c,
+                V::splat(-a * k * k) * s,
+            ];
+            add(&mut out, part);
+        }
+        if let Some(t) = &self.random {
+            add(&mut out, t.at_lanes::<V>(x));
+        }
+        if let Some(m) = &self.measured {
+            add(&mut out, m.at_lanes::<V>(x));
+        }
         if let Some((c, l)) = self.sag {
             // As the scalar path: terms added only where 0 <= x <= L.
             let inside = x.map(|x| (0.0..=l).contains(&x));
-            let v = V::from_array(x);
             let (cv, lv) = (V::splat(c), V::splat(l));
             let x2 = v * v;
             let terms = [
@@ -309,9 +313,7 @@ impl Surface {
                 cv * V::splat(12.0) * v * (v - lv),
             ];
             if inside.iter().all(|&i| i) {
-                for (o, t) in out.iter_mut().zip(terms) {
-                    *o += t;
-                }
+                add(&mut out, terms);
             } else {
                 let mut o = out.map(|o| *o.store().as_array());
                 for (ok, tk) in o.iter_mut().zip(terms) {
@@ -322,10 +324,10 @@ impl Surface {
                         }
                     }
                 }
-                return o;
+                return o.map(V::from_array);
             }
         }
-        out.map(|o| *o.store().as_array())
+        out
     }
 
     /// r, r′, r″ at x: every irregularity summed (inlined into the excitation, which is out of
@@ -339,7 +341,7 @@ impl Surface {
             out.2 += c;
         };
         if let Some((a, k, f)) = self.sine {
-            let (s, c) = (k * x + f).sin_cos();
+            let (s, c) = sin_cos(k * x + f);
             add((a * s, a * k * c, -a * k * k * s));
         }
         if let Some(t) = &self.random {
@@ -442,5 +444,29 @@ mod tests {
         // Continuous second derivative across a knot.
         let (a, b) = (m.at(3.0 - 1e-12).2, m.at(3.0 + 1e-12).2);
         assert!((a - b).abs() < 1e-9);
+    }
+
+    /// The cells find the interval a binary search finds, for even knots and for knots so
+    /// uneven that the cells hold several (ten close ones among far ones), at the knots, between
+    /// them and beyond the ends.
+    #[test]
+    fn a_measured_profile_finds_its_intervals_as_a_search_does() {
+        let even: Vec<f64> = (0..=50).map(|i| i as f64 * 0.2).collect();
+        let mut uneven: Vec<f64> = (0..=20).map(|i| i as f64).collect();
+        uneven.extend((1..=10).map(|i| 20.0 + i as f64 * 1e-4));
+        uneven.extend((21..=40).map(|i| i as f64 + 0.5));
+        for x in [even, uneven] {
+            let r = x.iter().map(|x| (0.3 * x).sin()).collect();
+            let m = MeasuredRail::new("t", x.clone(), r);
+            let (lo, hi) = m.span();
+            let probes = (0..20_000).map(|i| lo - 1.0 + (hi - lo + 2.0) * i as f64 / 20_000.0);
+            for p in probes.chain(x.iter().copied()) {
+                let k = x.partition_point(|&q| q <= p).clamp(1, x.len() - 1) - 1;
+                // The cell as `at_lanes` finds it.
+                let u = Lanes::splat((p - m.x[0]) * m.inv_w);
+                let (cell, _) = u.floor_within(m.cells.len() as u32 - 1);
+                assert!(std::ptr::eq(m.piece(p, cell[0]), &m.pieces[k]), "at {p}");
+            }
+        }
     }
 }

@@ -4,7 +4,9 @@
 //! [`LANES`] steps at a time on vectors instead, and turns every angle from one exact sin/cos
 //! at the batch's start by a small rotation.
 
-use crate::model::{Excitation, LANES, Lanes, Launch, Phase, State, Vector, near, turn};
+use crate::model::{
+    Excitation, ExcitationLanes, LANES, Lanes, Launch, Phase, State, Vector, near, turn,
+};
 
 /// What a step needs that does not depend on the guideway's state: the vehicle's state at the
 /// step's start and intermediate times, (sin, cos) of πζ/L there, the beam's load weights at the
@@ -28,7 +30,7 @@ impl StepMotion {
             mid,
             sc_start: launch.modes.sin_cos(start.z),
             sc_mid: launch.modes.sin_cos(mid.z),
-            load: launch.loads(phase, &launch.excitation(t + lead)),
+            load: launch.loads(phase, &launch.excitation(phase, t + lead)),
         }
     }
 }
@@ -68,12 +70,20 @@ pub(super) struct Batch {
     mid: Track,
     /// The phase's constant load weights, when the launch is steady (no excitation).
     steady: Option<[f64; 2]>,
-    /// Otherwise, per step: load weights at the intermediate time, excitation at the start.
-    load: Vec<[f64; 2]>,
-    excitation: Vec<Excitation>,
+    /// Otherwise, per step (laid out as the tracks): load weights at the intermediate time, and
+    /// the excitation at the start.
+    load: [[Lanes; 2]; GROUPS],
+    excitation: [ExcitationLanes; GROUPS],
     /// With the thrust along the body, per step: the load weights per radian of pitch at the
     /// intermediate time (the pitch itself comes from the vehicle, step by step).
-    pitch_load: Vec<[f64; 2]>,
+    pitch_load: [[Lanes; 2]; GROUPS],
+}
+
+/// Step j of a batch's groups `v`.
+#[inline(always)]
+fn lane(v: &[[Lanes; 2]; GROUPS], j: usize) -> [f64; 2] {
+    let [a, b] = &v[j / LANES];
+    [a.as_array()[j % LANES], b.as_array()[j % LANES]]
 }
 
 impl Batch {
@@ -84,7 +94,7 @@ impl Batch {
         let ((start, sc_start), (mid, sc_mid)) = (self.start.get(j), self.mid.get(j));
         let load = match self.steady {
             Some(load) => load,
-            None => self.load[j],
+            None => lane(&self.load, j),
         };
         StepMotion {
             start,
@@ -98,16 +108,15 @@ impl Batch {
     /// The load weights per radian of pitch of step i (thrust along the body only).
     #[inline(always)]
     pub(super) fn pitch_load(&self, i: usize) -> [f64; 2] {
-        self.pitch_load[i - self.first]
+        lane(&self.pitch_load, i - self.first)
     }
 
-    /// The excitation at the start of step i (of the phase), for the vehicle's response there.
+    /// The excitation at the start of step i (of the phase), for the vehicle's response there,
+    /// of a launch that is not steady.
     #[inline(always)]
-    pub(super) fn excitation(&self, i: usize) -> &Excitation {
-        match self.steady {
-            Some(_) => &Excitation::NONE,
-            None => &self.excitation[i - self.first],
-        }
+    pub(super) fn excitation(&self, i: usize) -> Excitation {
+        let j = i - self.first;
+        self.excitation[j / LANES].get(j % LANES)
     }
 
     /// Plans the steps of `phase` from `time(first)` to `time(last)`, [`LANES`] at a time:
@@ -123,59 +132,72 @@ impl Batch {
         lead: f64,
         time: impl Fn(usize) -> f64,
     ) {
-        let (modes, l) = (&launch.modes, V::splat);
         let x0 = launch.kinematics.at(time(first)).z;
-        let (s0, c0) = modes.sin_cos(x0);
+        let anchor = (x0, launch.modes.sin_cos(x0));
         self.first = first;
+        self.steady = launch.steady().then(|| launch.coupling(phase).1);
         for g in 0..(last - first).div_ceil(LANES) {
-            // Lanes past the batch's end repeat its last step.
-            let i: [usize; LANES] = std::array::from_fn(|l| (first + g * LANES + l).min(last - 1));
-            let t_start = i.map(&time);
-            let t_mid = t_start.map(|t| t + lead);
-            for (track, t) in [(&mut self.start, t_start), (&mut self.mid, t_mid)] {
-                let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
-                let delta = l(modes.k1()) * (z - l(x0));
-                let (s, c) = if delta.store().as_array().iter().all(|d| near(*d)) {
-                    turn(delta, (l(s0), l(c0)), V::splat)
-                } else {
-                    let z = z.store();
-                    let sc = z.as_array().map(|z| modes.sin_cos_near(z, x0, (s0, c0)));
-                    (
-                        V::from_array(sc.map(|p| p.0)),
-                        V::from_array(sc.map(|p| p.1)),
-                    )
-                };
-                z.put(&mut track.z[g]);
-                zd.put(&mut track.zd[g]);
-                zdd.put(&mut track.zdd[g]);
-                s.put(&mut track.s[g]);
-                c.put(&mut track.c[g]);
-            }
+            self.plan_group::<V>(launch, phase, (g, last), anchor, lead, &time);
         }
-        if launch.steady() {
-            self.steady = Some(launch.coupling(phase).1);
-        } else {
-            // From the states just planned (the same bits as the kinematics at those times).
-            self.steady = None;
-            self.load.clear();
-            self.excitation.clear();
-            self.pitch_load.clear();
-            for g in 0..(last - first).div_ceil(LANES) {
-                // Lanes past the batch's end repeat its last step, and are not kept.
-                let j: [usize; LANES] =
-                    std::array::from_fn(|l| (g * LANES + l).min(last - first - 1));
-                let t = j.map(|j| time(first + j));
-                let start = launch.excitation_lanes::<V>(t, j.map(|j| self.start.get(j).0));
-                let mid =
-                    launch.excitation_lanes::<V>(t.map(|t| t + lead), j.map(|j| self.mid.get(j).0));
-                for l in 0..LANES.min(last - first - g * LANES) {
-                    self.load.push(launch.loads(phase, &mid[l]));
+    }
+
+    /// Plans group g of the steps up to `last` (see [`Batch::plan`]).
+    #[inline(always)]
+    fn plan_group<V: Vector>(
+        &mut self,
+        launch: &Launch,
+        phase: Phase,
+        (g, last): (usize, usize),
+        (x0, (s0, c0)): (f64, (f64, f64)),
+        lead: f64,
+        time: impl Fn(usize) -> f64,
+    ) {
+        let (modes, l) = (&launch.modes, V::splat);
+        let first = self.first;
+        // Lanes past the batch's end repeat its last step. (Plain loops: array::map with the
+        // time closure was left out of line.)
+        let (mut t_start, mut t_mid) = ([0.0; LANES], [0.0; LANES]);
+        for l in 0..LANES {
+            t_start[l] = time((first + g * LANES + l).min(last - 1));
+            t_mid[l] = t_start[l] + lead;
+        }
+        for (k, (track, t)) in [(&mut self.start, t_start), (&mut self.mid, t_mid)]
+            .into_iter()
+            .enumerate()
+        {
+            let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
+            if self.steady.is_none() {
+                // The excitation at the start, and the loads at the intermediate time.
+                let x = launch.excitation_lanes::<V>(phase, t, [z, zd, zdd]);
+                if k == 0 {
+                    x.put(&mut self.excitation[g]);
+                } else {
+                    let put = |[a, b]: [V; 2], dst: &mut [Lanes; 2]| {
+                        a.put(&mut dst[0]);
+                        b.put(&mut dst[1]);
+                    };
+                    put(launch.loads_lanes(phase, &x), &mut self.load[g]);
                     if launch.body_thrust() {
-                        self.pitch_load.push(launch.pitch_loads(phase, &mid[l]));
+                        put(launch.pitch_loads_lanes(phase, &x), &mut self.pitch_load[g]);
                     }
-                    self.excitation.push(start[l]);
                 }
             }
+            let delta = l(modes.k1()) * (z - l(x0));
+            let (s, c) = if delta.store().as_array().iter().all(|d| near(*d)) {
+                turn(delta, (l(s0), l(c0)), V::splat)
+            } else {
+                let z = z.store();
+                let sc = z.as_array().map(|z| modes.sin_cos_near(z, x0, (s0, c0)));
+                (
+                    V::from_array(sc.map(|p| p.0)),
+                    V::from_array(sc.map(|p| p.1)),
+                )
+            };
+            z.put(&mut track.z[g]);
+            zd.put(&mut track.zd[g]);
+            zdd.put(&mut track.zdd[g]);
+            s.put(&mut track.s[g]);
+            c.put(&mut track.c[g]);
         }
     }
 }
@@ -189,23 +211,60 @@ mod tests {
     use super::*;
     use crate::model::{Options, Params};
 
+    /// With and without every excitation (a misaligned thrust along the body, a sinusoid, a
+    /// random profile, a measured one and the sag), in both phases.
     #[test]
     fn a_batch_plans_what_each_step_would_compute_alone() {
-        let launch = Launch::new(&Params::default(), Options::default()).unwrap();
+        let x: Vec<f64> = (0..=60).map(|i| -0.5 + i as f64 * 0.2).collect();
+        let r = x.iter().map(|x| 1e-3 * (1.3 * x).sin()).collect();
+        let measured = crate::model::MeasuredRail::new("m", x, r);
+        let imperfect = Params {
+            thrust_angle: 0.01,
+            thrust_arm: 0.003,
+            thrust_direction: 1,
+            rail_amplitude: 1e-3,
+            rail_psd: 1e-7,
+            rail_self_weight: 1,
+            ..Params::default()
+        };
+        let options = Options {
+            rail_profile: Some(std::sync::Arc::new(measured)),
+            ..Options::default()
+        };
+        for (p, o) in [
+            (Params::default(), Options::default()),
+            (imperfect, options),
+        ] {
+            let launch = Launch::new(&p, o).unwrap();
+            for phase in [Phase::TwoShoe, Phase::TipOff] {
+                plans_alone(&launch, phase);
+            }
+        }
+    }
+
+    fn plans_alone(launch: &Launch, phase: Phase) {
         let (t0, h, n) = (0.09, 1e-4, 70);
         let lead = (1.0 - crate::solver::Alpha::new(crate::solver::RHO_INF).af) * h;
         let time = |i: usize| t0 + i as f64 * h;
         let mut batch = Batch::default();
         // A whole batch across the end of the thrust ramp (t_b = 0.1 s), then a partial one.
         for (first, last) in [(0, BATCH), (64, n)] {
-            batch.plan::<Lanes>(&launch, Phase::TwoShoe, (first, last), lead, time);
+            batch.plan::<Lanes>(launch, phase, (first, last), lead, time);
             for i in first..last {
                 let (got, want) = (
                     batch.motion(i),
-                    StepMotion::new(&launch, Phase::TwoShoe, time(i), lead),
+                    StepMotion::new(launch, phase, time(i), lead),
                 );
                 assert_eq!(got.load, want.load, "{i}");
-                assert_eq!(*batch.excitation(i), launch.excitation(time(i)), "{i}");
+                if !launch.steady() {
+                    assert_eq!(
+                        batch.excitation(i),
+                        launch.excitation(phase, time(i)),
+                        "{i}"
+                    );
+                    let mid = launch.excitation(phase, time(i) + lead);
+                    assert_eq!(batch.pitch_load(i), launch.pitch_loads(phase, &mid), "{i}");
+                }
                 assert_eq!((got.start, got.mid), (want.start, want.mid), "{i}");
                 for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {
                     assert!(

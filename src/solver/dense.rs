@@ -67,7 +67,14 @@ fn assemble(
             c[(i, j)] += pc;
             kk[(i, j)] += pk;
         }
-        q[i] = dense_load(launch, phase, &launch.excitation(t), pitch, sr(i), sf(i));
+        q[i] = dense_load(
+            launch,
+            phase,
+            &launch.excitation(phase, t),
+            pitch,
+            sr(i),
+            sf(i),
+        );
     }
     (m, c, kk, q)
 }

@@ -15,7 +15,7 @@ pub use batch::StepMotion;
 pub use stepper::Stepper;
 
 #[cfg(target_arch = "x86_64")]
-use crate::model::Avx;
+use crate::model::{Avx, avx2_fma};
 use crate::model::{
     Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
 };
@@ -149,11 +149,6 @@ pub fn simulate_on<O: Observer>(
 }
 
 #[cfg(target_arch = "x86_64")]
-fn avx2_fma() -> bool {
-    std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-}
-
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn run_avx2<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
     run::<Avx, O>(launch, obs)
@@ -237,7 +232,13 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                         step.load = [step.load[0] + w[0] * pitch, step.load[1] + w[1] * pitch];
                     }
                     let motion = st.step_with::<V>(launch, &step);
-                    let x = batch.excitation(i);
+                    let live;
+                    let x = if steady {
+                        &Excitation::NONE
+                    } else {
+                        live = batch.excitation(i);
+                        &live
+                    };
                     emit((&mut tracker, obs), &st, phase, time(i), &motion, x)?;
                 } else {
                     let t = time(i);
@@ -245,7 +246,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                     let x = if steady {
                         &Excitation::NONE
                     } else {
-                        live = launch.excitation(t);
+                        live = launch.excitation(phase, t);
                         &live
                     };
                     emit(
@@ -259,7 +260,7 @@ fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, S
                 }
             }
         }
-        let x = launch.excitation(t1);
+        let x = launch.excitation(phase, t1);
         emit((&mut tracker, obs), &st, phase, t1, &shoes(&st, t1), &x)?;
         steps += n;
         max_step = max_step.max(h);

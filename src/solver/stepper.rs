@@ -145,7 +145,7 @@ impl Stepper {
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration),
     /// the vehicle pitched by `pitch` (which matters only with the thrust along the body).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64, pitch: f64) {
-        let x = launch.excitation(t);
+        let x = launch.excitation(phase, t);
         let mut load = launch.loads(phase, &x);
         if launch.body_thrust() {
             let w = launch.pitch_loads(phase, &x);

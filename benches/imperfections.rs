@@ -1,0 +1,121 @@
+//! What each launch imperfection costs a Table 1 simulation, as a ratio to the plain run: the
+//! speed target is at most 1.3× with imperfections on. Criterion (`benches/simulate.rs`) times
+//! each run on its own, minutes apart on this shared machine, where a neighbour's load moves a
+//! median by ±10 %; a ratio of two such medians can be off by more than the margin it is checked
+//! against. This bench pairs them instead: every round runs each case in turn, a ratio is taken
+//! within the round, and the median over rounds is reported (with the range), so drift during
+//! the call cancels.
+//!
+//! `cargo bench --bench imperfections` (about 10 s). Exits non-zero when a case with
+//! imperfections on exceeds 1.3× the plain run.
+
+use std::hint::black_box;
+use std::time::Instant;
+use tipoff::model::{Options, Params};
+
+mod common;
+
+/// The cost target: a run with imperfections on costs at most this much the plain one.
+const TARGET: f64 = 1.3;
+const ROUNDS: usize = 15;
+const RUNS: usize = 40;
+
+fn main() {
+    let p = Params::default();
+    let o = Options::default();
+    // A profile measured every 2 cm (401 points) over Table 1's 8 m.
+    let measured = common::measured_profile(&p);
+    let tilt = Params {
+        thrust_angle: 0.003,
+        thrust_arm: 0.002,
+        ..p
+    };
+    let every = Params {
+        rail_psd: 1e-7,
+        rail_self_weight: 1,
+        ..tilt
+    };
+    let cases: Vec<(&str, Params, Options)> = vec![
+        ("plain", p, o.clone()),
+        ("misaligned thrust", tilt, o.clone()),
+        (
+            "thrust along the body",
+            Params {
+                thrust_direction: 1,
+                ..p
+            },
+            o.clone(),
+        ),
+        (
+            "rail: sinusoid",
+            Params {
+                rail_amplitude: 1e-3,
+                ..p
+            },
+            o.clone(),
+        ),
+        (
+            "rail: random profile",
+            Params {
+                rail_psd: 1e-7,
+                ..p
+            },
+            o.clone(),
+        ),
+        ("rail: measured profile", p, measured),
+        (
+            "rail: own weight",
+            Params {
+                rail_self_weight: 1,
+                ..p
+            },
+            o.clone(),
+        ),
+        ("misaligned + random + weight", every, o.clone()),
+        (
+            "the same + sinusoid",
+            Params {
+                rail_amplitude: 1e-3,
+                ..every
+            },
+            o.clone(),
+        ),
+    ];
+    let mut times = vec![Vec::with_capacity(ROUNDS); cases.len()];
+    for _ in 0..ROUNDS {
+        for (k, (_, params, options)) in cases.iter().enumerate() {
+            let start = Instant::now();
+            for _ in 0..RUNS {
+                black_box(tipoff::simulate(black_box(params), options.clone()).unwrap());
+            }
+            times[k].push(start.elapsed().as_secs_f64() / RUNS as f64);
+        }
+    }
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        (v[v.len() / 2], v[0], v[v.len() - 1])
+    };
+    println!(
+        "{:<30} {:>10} {:>8} {:>15}",
+        "case", "median ms", "ratio", "range"
+    );
+    let mut over = Vec::new();
+    for (k, (name, _, _)) in cases.iter().enumerate() {
+        let (t, _, _) = median(times[k].clone());
+        let ratios = (0..ROUNDS).map(|i| times[k][i] / times[0][i]).collect();
+        let (ratio, lo, hi) = median(ratios);
+        println!(
+            "{name:<30} {:>10.3} {ratio:>7.3}× {lo:>7.3}–{hi:.3}",
+            t * 1e3
+        );
+        if ratio > TARGET {
+            over.push(*name);
+        }
+    }
+    if over.is_empty() {
+        println!("every case within {TARGET}× the plain run");
+    } else {
+        println!("over {TARGET}× the plain run: {}", over.join(", "));
+        std::process::exit(1);
+    }
+}
