@@ -370,3 +370,38 @@ fn a_measured_rail_profile_must_cover_the_path() {
         .success();
     assert!(plot.join("rail.png").exists() && plot.join("rail.svg").exists());
 }
+
+/// A reader that stops early (`tipoff optimum DIR | head -1`) ends the command by SIGPIPE, as any
+/// Unix tool, not by a panic about a broken pipe.
+#[cfg(unix)]
+#[test]
+fn output_into_a_closed_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    // Every Figure 14 design ranked: far more than a pipe holds, so the writes outlast the
+    // reader. (On a copy of the shipped sweep: optimum writes its optimum.json.)
+    let tmp = tempfile::tempdir().unwrap();
+    for f in ["results.csv", "sweep.json"] {
+        std::fs::copy(format!("results/fig14-L-d/{f}"), tmp.path().join(f)).unwrap();
+    }
+    let dir = tmp.path().to_str().unwrap();
+    let mut child = std::process::Command::new(cargo_bin!("tipoff"))
+        .args(["optimum", dir, "--top", "5000"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        out.status.signal() == Some(libc::SIGPIPE),
+        "{:?}",
+        out.status
+    );
+}

@@ -48,6 +48,7 @@ enum Command {
 
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn run() -> anyhow::Result<i32> {
+    end_quietly_on_a_closed_pipe();
     let cli = Cli::parse();
     match cli.command {
         Command::Reproduce(args) => reproduce::run(args),
@@ -60,5 +61,17 @@ pub fn run() -> anyhow::Result<i32> {
         Command::Compare(args) => compare::run(args),
         Command::Merge(args) => cluster::run_merge(args),
         Command::Slurm(args) => cluster::run_slurm(args),
+    }
+}
+
+/// Output piped into a reader that stops early (`tipoff optimum DIR | head`) ends the command
+/// as it ends any Unix tool, by SIGPIPE, instead of a panic in `println!`: Rust ignores the
+/// signal before `main`, and this restores its default. (Files are never pipes: a sweep's
+/// results are written whole, row by row, whatever happens to its terminal output.)
+fn end_quietly_on_a_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to its default, before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
