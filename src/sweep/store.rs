@@ -11,7 +11,7 @@ use crate::evaluate::Status;
 use crate::response::OBJECTIVE;
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
-use std::io::{BufWriter, Read, Seek, SeekFrom, Write};
+use std::io::{BufRead, BufReader, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -133,15 +133,14 @@ pub struct Scan {
 /// Reads the results file at `path` for the points `range` of `plan`, refusing anything that is
 /// not a prefix of what this spec writes there. Only reads.
 pub fn scan(path: &Path, plan: &Plan, range: std::ops::Range<u64>) -> Result<Scan, StoreError> {
-    let mut text = Vec::new();
-    File::open(path)
-        .and_then(|mut f| f.read_to_end(&mut text))
-        .map_err(io(path))?;
-    scan_bytes(&text, path, &Schema::of(plan), range)
+    let file = File::open(path).map_err(io(path))?;
+    scan_lines(BufReader::new(file), path, &Schema::of(plan), range)
 }
 
-fn scan_bytes(
-    text: &[u8],
+/// [`scan`] of what `text` reads, a line at a time (a resumed sweep of millions of rows holds
+/// one of them, not the file).
+fn scan_lines(
+    mut text: impl BufRead,
     path: &Path,
     schema: &Schema,
     range: std::ops::Range<u64>,
@@ -151,9 +150,11 @@ fn scan_bytes(
         path: path.display().to_string(),
         message,
     };
-    let Some(head_len) = text.iter().position(|&b| b == b'\n').map(|n| n + 1) else {
+    let mut line = Vec::new();
+    let head_len = text.read_until(b'\n', &mut line).map_err(io(path))?;
+    if line.last() != Some(&b'\n') {
         // No complete header line: empty, or killed while writing the header.
-        if head.as_bytes().starts_with(text) {
+        if head.as_bytes().starts_with(&line) {
             return Ok(Scan {
                 blank: true,
                 ..Scan::default()
@@ -163,8 +164,8 @@ fn scan_bytes(
             path: path.display().to_string(),
             difference: "its first line is not a results header".into(),
         });
-    };
-    let found: Vec<String> = parse_line(&text[..head_len])
+    }
+    let found: Vec<String> = parse_line(&line)
         .map(|r| r.iter().map(String::from).collect())
         .unwrap_or_default();
     if let Some(difference) = schema.header_difference(&found) {
@@ -181,13 +182,17 @@ fn scan_bytes(
     };
     let mut at = head_len;
     let mut line_no = 1;
-    while at < text.len() {
+    loop {
+        line.clear();
+        let len = text.read_until(b'\n', &mut line).map_err(io(path))?;
+        if len == 0 {
+            break;
+        }
         line_no += 1;
-        let Some(len) = text[at..].iter().position(|&b| b == b'\n') else {
+        if line.last() != Some(&b'\n') {
             scan.torn = true;
             break;
-        };
-        let line = &text[at..at + len + 1];
+        }
         let expected = range.start + scan.rows;
         let bad = |what: &str| {
             corrupt(format!(
@@ -201,7 +206,7 @@ fn scan_bytes(
                 range.end - range.start
             )));
         }
-        let rec = parse_line(line).ok_or_else(|| bad("is not a CSV record"))?;
+        let rec = parse_line(&line).ok_or_else(|| bad("is not a CSV record"))?;
         if rec.len() != schema.len() {
             return Err(bad(&format!(
                 "has {} fields where the header has {}",
@@ -220,7 +225,7 @@ fn scan_bytes(
         let value = objective.and_then(|k| rec[k].parse().ok());
         scan.tally.add(expected, status, value);
         scan.rows += 1;
-        at += len + 1;
+        at += len;
         scan.end = at as u64;
     }
     Ok(scan)
@@ -337,7 +342,7 @@ mod tests {
 
     fn scan_text(text: &str, range: std::ops::Range<u64>) -> Result<Scan, StoreError> {
         let p = plan();
-        scan_bytes(text.as_bytes(), Path::new("r.csv"), &Schema::of(&p), range)
+        scan_lines(text.as_bytes(), Path::new("r.csv"), &Schema::of(&p), range)
     }
 
     #[test]
