@@ -262,6 +262,13 @@ pub struct TradeOff {
     pub d: f64,
     /// The metric there.
     pub value: f64,
+    /// The point's other swept factors, when the grid has more than L and d (the best d for an
+    /// L is the best over them too).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub others: BTreeMap<String, f64>,
+    /// The names of its categories among them (a motor axis's motor).
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub labels: BTreeMap<String, String>,
 }
 
 /// The optimum's findings.
@@ -369,21 +376,35 @@ pub fn rank(
         table.plan.grid.axis(TRADE_OFF.0).map(|(k, _)| k),
         table.plan.grid.axis(TRADE_OFF.1).map(|(k, _)| k),
     ) {
-        let mut per_l: BTreeMap<u64, (f64, f64, f64)> = BTreeMap::new();
+        let mut per_l: BTreeMap<u64, (&ResultRow, f64)> = BTreeMap::new();
         for &(r, v) in &ok {
-            let (l, d) = (r.coords[kl], r.coords[kd]);
             per_l
-                .entry(l.to_bits())
+                .entry(r.coords[kl].to_bits())
                 .and_modify(|e| {
-                    if goal.key(v) < goal.key(e.2) {
-                        *e = (l, d, v)
+                    if goal.key(v) < goal.key(e.1) {
+                        *e = (r, v)
                     }
                 })
-                .or_insert((l, d, v));
+                .or_insert((r, v));
         }
         let mut rows: Vec<TradeOff> = per_l
             .into_values()
-            .map(|(l, d, value)| TradeOff { l, d, value })
+            .map(|(r, value)| {
+                let others: BTreeMap<String, f64> = table
+                    .plan
+                    .design_factors()
+                    .zip(&r.coords)
+                    .filter(|(a, _)| ![TRADE_OFF.0, TRADE_OFF.1].contains(a))
+                    .map(|(a, &x)| (a.to_string(), x))
+                    .collect();
+                TradeOff {
+                    l: r.coords[kl],
+                    d: r.coords[kd],
+                    value,
+                    labels: labels(&table.plan, &others),
+                    others,
+                }
+            })
             .collect();
         rows.sort_by(|a, b| a.l.total_cmp(&b.l));
         best_d_per_l = rows;

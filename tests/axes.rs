@@ -114,6 +114,28 @@ fn a_motor_axis_runs_each_motor_and_labels_it_by_name() {
     assert_eq!(best["best"]["labels"]["motor"], &rows[k][1], "{best}");
     let text = run(&["optimum", out.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&text.stdout).contains(&rows[k][1]));
+    // The best d for each L is the best over the motors too, and says which motor it is.
+    for t in best["best_d_per_l"].as_array().unwrap() {
+        let at_l: Vec<&csv::StringRecord> = rows
+            .iter()
+            .filter(|r| r[2].parse::<f64>().unwrap() == t["L"].as_f64().unwrap())
+            .collect();
+        let row = at_l
+            .iter()
+            .min_by(|a, b| {
+                a[6].parse::<f64>()
+                    .unwrap()
+                    .total_cmp(&b[6].parse().unwrap())
+            })
+            .unwrap();
+        assert_eq!(t["labels"]["motor"], row[1], "{t}");
+        assert_eq!(t["value"].as_f64().unwrap().to_string(), row[6], "{t}");
+        let line = format!("(motor = {})", &row[1]);
+        assert!(
+            String::from_utf8_lossy(&text.stdout).contains(&line),
+            "{line}"
+        );
+    }
     // A partial file (the first five rows) resumes to the same bytes.
     let full = std::fs::read(out.join("results.csv")).unwrap();
     let cut: usize = full

@@ -180,12 +180,22 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     if !opt.best_d_per_l.is_empty() {
         println!("best d for each L:");
         for t in &opt.best_d_per_l {
+            // Where the grid has more axes, the point's values on them (its motor, say).
+            let others: Vec<String> = t
+                .others
+                .iter()
+                .map(|(a, &v)| format!("{a} = {}", param_value_text(&table.plan, a, v)))
+                .collect();
             println!(
-                "  L = {:>8}  d = {:>8}  {} = {:.6}",
+                "  L = {:>8}  d = {:>8}  {} = {:.6}{}",
                 short(t.l),
                 short(t.d),
                 args.metric,
-                t.value
+                t.value,
+                match others.is_empty() {
+                    true => String::new(),
+                    false => format!("  ({})", others.join(", ")),
+                }
             );
         }
     }
