@@ -8,7 +8,7 @@
 //! Signs (docs/model.md): transverse forces and offsets are positive towards the rail (the direction
 //! of gravity's normal component), moments positive nose-down.
 
-use super::{Drive, LANES, Lanes, Launch, Phase, Vector};
+use super::{Drive, LANES, Lanes, Launch, Phase, Vector, lane0};
 
 /// The running surface under one shoe: offset r from straight, and its total rate and
 /// acceleration along the moving shoe (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″).
@@ -224,11 +224,6 @@ impl Launch {
             }
         }
     }
-}
-
-/// Lane 0 of a pair of groups.
-fn lane0([a, b]: [Lanes; 2]) -> [f64; 2] {
-    [a.as_array()[0], b.as_array()[0]]
 }
 
 /// The excitation at [`LANES`] instants, each field a group of them: how a batch of steps

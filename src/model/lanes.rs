@@ -195,6 +195,13 @@ lane_ops!(
 #[cfg(target_arch = "x86_64")]
 pub(crate) use avx::Avx;
 
+/// Lane 0 of each group: the value of a scalar computed as its group form in every lane (so
+/// that it has the bits a group gives it).
+#[inline(always)]
+pub fn lane0<const N: usize>(groups: [Lanes; N]) -> [f64; N] {
+    groups.map(|g| g.as_array()[0])
+}
+
 /// Whether this CPU can run the copies compiled for [`Avx`] (AVX2 and FMA).
 #[cfg(target_arch = "x86_64")]
 pub(crate) fn avx2_fma() -> bool {
@@ -398,8 +405,7 @@ mod tests {
         fn on_avx() -> Results {
             arithmetic::<Avx>()
         }
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
+        if avx2_fma() {
             // SAFETY: the CPU has AVX2 and FMA.
             assert_eq!(unsafe { on_avx() }, arithmetic::<Lanes>());
         }

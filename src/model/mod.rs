@@ -18,6 +18,7 @@ mod trig;
 mod vehicle;
 
 pub use excitation::{Excitation, ExcitationLanes, RailOffset};
+use lanes::lane0;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::{Avx, avx2_fma};
 pub use modes::{

@@ -7,8 +7,8 @@
 //! ([`super::table`]).
 
 use super::table::{Table, horner};
-use super::trig::{sin_cos, sin_cos_lanes};
-use super::{LANES, Lanes, Params, Vector};
+use super::trig::sin_cos_lanes;
+use super::{LANES, Lanes, Params, Vector, lane0};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::f64::consts::TAU;
@@ -18,8 +18,8 @@ use std::sync::Arc;
 /// built by the input side from a profile file.
 ///
 /// Read at every step and shoe, it keeps each interval's cubic as coefficients in the
-/// interval's own coordinate and finds the interval in O(1) (cells of the mean knot spacing,
-/// each knowing its first knot), not by a binary search.
+/// interval's own coordinate and finds the interval in O(1) (cells no wider than the closest
+/// knots, each knowing its first knot), not by a binary search.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(from = "Profile", into = "Profile")]
 pub struct MeasuredRail {
@@ -157,9 +157,8 @@ impl MeasuredRail {
     }
 
     /// r, r′, r″ at x: [`MeasuredRail::at_lanes`] in every lane.
-    #[inline(always)]
     pub fn at(&self, x: f64) -> (f64, f64, f64) {
-        let [r, r1, r2] = self.at_lanes::<Lanes>([x; LANES]).map(|v| v.as_array()[0]);
+        let [r, r1, r2] = lane0(self.at_lanes::<Lanes>([x; LANES]));
         (r, r1, r2)
     }
 
@@ -275,11 +274,11 @@ impl Surface {
             && self.sag.is_none()
     }
 
-    /// [`Surface::at`] at [`LANES`] points at once with the same bits, on vectors.
+    /// r, r′, r″ at [`LANES`] points at once, on vectors: every irregularity summed.
     #[inline(always)]
     pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {
         let z = V::zero();
-        // Each part added to zeros in the scalar path's order, with its operations in its order.
+        // Each part added to zeros, in a fixed order.
         let mut out = [z, z, z];
         let v = V::from_array(x);
         let add = |out: &mut [V; 3], part: [V; 3]| {
@@ -303,7 +302,7 @@ impl Surface {
             add(&mut out, m.at_lanes::<V>(x));
         }
         if let Some((c, l)) = self.sag {
-            // As the scalar path: terms added only where 0 <= x <= L.
+            // Only on the guideway, 0 <= x <= L.
             let inside = x.map(|x| (0.0..=l).contains(&x));
             let (cv, lv) = (V::splat(c), V::splat(l));
             let x2 = v * v;
@@ -330,37 +329,10 @@ impl Surface {
         out
     }
 
-    /// r, r′, r″ at x: every irregularity summed (inlined into the excitation, which is out of
-    /// the step loop's line).
-    #[inline(always)]
+    /// r, r′, r″ at x, every irregularity summed: [`Surface::at_lanes`] in every lane.
     pub fn at(&self, x: f64) -> (f64, f64, f64) {
-        let mut out = (0.0, 0.0, 0.0);
-        let mut add = |(a, b, c): (f64, f64, f64)| {
-            out.0 += a;
-            out.1 += b;
-            out.2 += c;
-        };
-        if let Some((a, k, f)) = self.sine {
-            let (s, c) = sin_cos(k * x + f);
-            add((a * s, a * k * c, -a * k * k * s));
-        }
-        if let Some(t) = &self.random {
-            add(t.at(x));
-        }
-        if let Some(m) = &self.measured {
-            add(m.at(x));
-        }
-        if let Some((c, l)) = self.sag
-            && (0.0..=l).contains(&x)
-        {
-            let x2 = x * x;
-            add((
-                c * x * (l * l * l - 2.0 * l * x2 + x2 * x),
-                c * (l * l * l - 6.0 * l * x2 + 4.0 * x2 * x),
-                c * 12.0 * x * (x - l),
-            ));
-        }
-        out
+        let [r, r1, r2] = lane0(self.at_lanes::<Lanes>([x; LANES]));
+        (r, r1, r2)
     }
 }
 

@@ -79,13 +79,6 @@ impl Table {
         }
     }
 
-    /// r, r′, r″ at x: [`Table::at_lanes`] in every lane.
-    #[inline(always)]
-    pub(super) fn at(&self, x: f64) -> (f64, f64, f64) {
-        let [r, r1, r2] = self.at_lanes::<Lanes>([x; LANES]).map(|v| v.as_array()[0]);
-        (r, r1, r2)
-    }
-
     /// r, r′, r″ at [`LANES`] points at once: the intervals found and their coefficients
     /// gathered lane by lane (zeros off the table: off the rail, such as the front shoe's after
     /// it has left), the quintics evaluated on vectors.

@@ -3,16 +3,15 @@
 //! vector form, and `wide`'s is compiled for the crate's baseline instructions and called out
 //! of line; this one is written on the solver's own [`Vector`] operations, so it runs inlined
 //! on whichever copy the solver runs and has the same bits on each (its fused multiply-adds are
-//! the CPU's where it has them, exact software otherwise, like the solver's). The scalar
-//! [`sin_cos`] is the same computation in every lane, so an angle has the same bits alone and
-//! among others.
+//! the CPU's where it has them, exact software otherwise, like the solver's). Each lane depends
+//! on that lane alone, so an angle has the same bits alone (in every lane) and among others.
 //!
 //! The method is Cephes' (as in Agner Fog's vector class library): the angle reduced by the
 //! nearest multiple q of π/2 in three parts, minimax polynomials on [−π/4, π/4], and the
 //! quadrant's cos(qπ/2), sin(qπ/2) ∈ {0, ±1} recovered exactly from the fraction
 //! q/4 − round(q/4). Within 2 ulp of the library for |x| up to 1e5 (tested).
 
-use super::{Lanes, Vector};
+use super::Vector;
 
 /// 1.5 · 2⁵²: adding and subtracting it rounds |v| < 2⁵¹ to the nearest integer (ties to even).
 const ROUND: f64 = 6755399441055744.0;
@@ -81,17 +80,17 @@ pub fn sin_cos_lanes<V: Vector>(x: V) -> (V, V) {
     (sr.mul_add(cq, cr * sq), sr.neg_mul_add(sq, cr * cq))
 }
 
-/// (sin x, cos x): [`sin_cos_lanes`] in every lane, with the bits x has among others.
-#[inline(always)]
-pub fn sin_cos(x: f64) -> (f64, f64) {
-    let (s, c) = sin_cos_lanes(Lanes::splat(x));
-    (s.as_array()[0], c.as_array()[0])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::LANES;
+    use crate::model::{LANES, Lanes};
+
+    /// (sin x, cos x): [`sin_cos_lanes`] in every lane, as a scalar reading of a sinusoidal
+    /// rail computes it.
+    fn sin_cos(x: f64) -> (f64, f64) {
+        let (s, c) = sin_cos_lanes(Lanes::splat(x));
+        (s.as_array()[0], c.as_array()[0])
+    }
 
     /// [`sin_cos_lanes`] of [`LANES`] angles given as an array.
     fn sin_cos_array<V: Vector>(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
