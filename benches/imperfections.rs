@@ -11,7 +11,7 @@
 
 use std::hint::black_box;
 use std::time::Instant;
-use tipoff::model::{Options, Params};
+use tipoff::model::{Options, Params, SelfWeight, ThrustDirection};
 
 mod common;
 
@@ -32,7 +32,7 @@ fn main() {
     };
     let every = Params {
         rail_psd: 1e-7,
-        rail_self_weight: 1,
+        rail_self_weight: SelfWeight::Sag,
         ..tilt
     };
     let cases: Vec<(&str, Params, Options)> = vec![
@@ -41,7 +41,7 @@ fn main() {
         (
             "thrust along the body",
             Params {
-                thrust_direction: 1,
+                thrust_direction: ThrustDirection::Body,
                 ..p
             },
             o.clone(),
@@ -66,7 +66,7 @@ fn main() {
         (
             "rail: own weight",
             Params {
-                rail_self_weight: 1,
+                rail_self_weight: SelfWeight::Sag,
                 ..p
             },
             o.clone(),

@@ -6,7 +6,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use tipoff::model::{Guideway, Launch, Options, Params};
+use tipoff::model::{Guideway, Launch, Options, Params, SelfWeight};
 
 mod common;
 use tipoff::response::SummaryObserver;
@@ -54,7 +54,7 @@ fn bench(c: &mut Criterion) {
         thrust_angle: 0.003,
         thrust_arm: 0.002,
         rail_psd: 1e-7,
-        rail_self_weight: 1,
+        rail_self_weight: SelfWeight::Sag,
         ..p
     };
     c.bench_function("simulate/table1-imperfect", |b| {

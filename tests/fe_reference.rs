@@ -12,7 +12,7 @@ mod common;
 
 use common::{Motion, NewtonEuler, rk4};
 use nalgebra::{DMatrix, DVector};
-use tipoff::model::{Conventions, Excitation, Launch, Options, Params};
+use tipoff::model::{Conventions, Excitation, Launch, Options, Params, ThrustDirection};
 
 /// A simply supported beam of `ne` Hermite elements: mass, damping and stiffness over the free
 /// DOFs (w and w′ at every node, w fixed at both ends).
@@ -181,7 +181,7 @@ fn run(p: &Params, ne: usize) -> Reference {
     let beam = Beam::new(p, ne);
     let veh = NewtonEuler::new(p);
     let none = Excitation::default();
-    let body = p.thrust_direction == 1;
+    let body = p.thrust_direction == ThrustDirection::Body;
     let n = beam.dofs();
     // The shoes' accelerations are a_c = N_c·q̈ + b_c; the contact forces are affine in them;
     // the beam is M q̈ + C q̇ + K q = Σ N_cᵀ λ_c. Solved for q̈ by the push-through identity
@@ -466,7 +466,7 @@ fn the_fe_model_converges_as_elements_are_added() {
 #[test]
 fn thrust_along_the_body_agrees_with_the_fe_model() {
     let body = Params {
-        thrust_direction: 1,
+        thrust_direction: ThrustDirection::Body,
         ..Params::default()
     };
     agrees("Table 1, thrust along the body", &body);

@@ -1,6 +1,9 @@
 //! Physics checks against the paper's printed numbers and against closed forms.
 
-use tipoff::model::{Conventions, Derived, Drive, Guideway, Launch, Modes, Options, Params, Phase};
+use tipoff::model::{
+    Conventions, Derived, Drive, Guideway, Launch, Modes, Options, Params, Phase, SelfWeight,
+    ThrustDirection,
+};
 use tipoff::solver::{Alpha, RHO_INF, Stepper};
 use tipoff::{simulate, simulate_with_history};
 
@@ -358,7 +361,7 @@ fn misaligned_thrust_on_the_rigid_guideway_has_its_closed_form() {
 fn thrust_along_the_body_on_the_rigid_guideway_has_its_closed_form() {
     for (delta, e) in [(0.0, 0.0), (0.0035, 0.004)] {
         let p = Params {
-            thrust_direction: 1,
+            thrust_direction: ThrustDirection::Body,
             thrust_angle: delta,
             thrust_arm: e,
             ..Params::default()
@@ -424,7 +427,7 @@ fn thrust_along_the_rail_changes_no_bit() {
         };
         let base = simulate_with_history(&Params::default(), o.clone()).unwrap();
         let rail = Params {
-            thrust_direction: 0,
+            thrust_direction: ThrustDirection::Rail,
             ..Params::default()
         };
         assert_eq!(
@@ -432,7 +435,7 @@ fn thrust_along_the_rail_changes_no_bit() {
             base.1.samples
         );
         let body = Params {
-            thrust_direction: 1,
+            thrust_direction: ThrustDirection::Body,
             ..Params::default()
         };
         let b = simulate(&body, o).unwrap();
@@ -709,7 +712,7 @@ fn random_and_self_weight_rails_enter_the_launch() {
         &Params {
             rail_psd: 0.0,
             rail_seed: 7,
-            rail_self_weight: 0,
+            rail_self_weight: SelfWeight::Weightless,
             ..Params::default()
         },
         Options::default(),
@@ -726,7 +729,7 @@ fn random_and_self_weight_rails_enter_the_launch() {
     .unwrap();
     assert!((rough.max_pitch_rate / plain.0.max_pitch_rate - 1.0).abs() > 1e-4);
     let sag = Params {
-        rail_self_weight: 1,
+        rail_self_weight: SelfWeight::Sag,
         ..Params::default()
     };
     let rigid = Options {

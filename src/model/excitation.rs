@@ -8,6 +8,7 @@
 //! Signs (docs/model.md): transverse forces and offsets are positive towards the rail (the direction
 //! of gravity's normal component), moments positive nose-down.
 
+use super::ThrustDirection;
 use super::{Drive, LANES, Lanes, Launch, Phase, Vector, lane0};
 
 /// The running surface under one shoe: offset r from straight, and its total rate and
@@ -60,7 +61,7 @@ impl Launch {
         let p = &self.params;
         p.thrust_angle == 0.0
             && p.thrust_arm == 0.0
-            && p.thrust_direction == 0
+            && p.thrust_direction == ThrustDirection::Rail
             && self.surface.is_flat()
     }
 
@@ -68,7 +69,7 @@ impl Launch {
     /// the pitch (docs/model.md, "Thrust along the body").
     #[inline(always)]
     pub fn body_thrust(&self) -> bool {
-        self.params.thrust_direction == 1
+        self.params.thrust_direction == ThrustDirection::Body
     }
 
     /// The running surface at x: r, r′, r″ (every irregularity of the launch summed).

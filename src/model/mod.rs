@@ -26,8 +26,8 @@ pub use modes::{
 };
 pub use motion::{Drive, Kinematics, State};
 pub use params::{
-    Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, param, param_list,
-    param_names, suggest,
+    Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, SelfWeight,
+    ThrustDirection, param, param_list, param_names, suggest,
 };
 pub use rail::{Components, MeasuredRail, Surface};
 pub use thrust::{MotorReport, ThrustCurve};

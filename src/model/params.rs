@@ -60,9 +60,9 @@ pub struct Params {
     /// Multiplies any thrust, the ramp or a motor's curve (> 0; default 1): a motor's impulse
     /// spread, or a throttled test.
     pub thrust_scale: f64,
-    /// 0 (`rail`, the paper's): the thrust acts along the rail; 1 (`body`): along the vehicle's
-    /// axis, so its normal component follows the vehicle's pitch (default 0).
-    pub thrust_direction: u8,
+    /// `rail` (0, the paper's): the thrust acts along the rail; `body` (1): along the vehicle's
+    /// axis, so its normal component follows the vehicle's pitch (default `rail`).
+    pub thrust_direction: ThrustDirection,
     /// Rail irregularity: amplitude of a sinusoidal running surface r(x) = A sin(2πx/λ + φ), m,
     /// positive towards the rail (default 0, a straight rail).
     pub rail_amplitude: f64,
@@ -82,10 +82,76 @@ pub struct Params {
     pub rail_components: usize,
     /// Random rail: seed of the cosines' phases (default 0).
     pub rail_seed: u64,
-    /// 1 adds the rail's static sag under its own weight to the running surface (default 0,
-    /// the paper's weightless rail).
-    pub rail_self_weight: u8,
+    /// `Sag` (1) adds the rail's static sag under its own weight to the running surface (default
+    /// `Weightless` (0), the paper's rail).
+    pub rail_self_weight: SelfWeight,
 }
+
+/// Which way the thrust acts (the parameter `thrust_direction`; written 0/1 in sweep.json, named
+/// `rail`/`body` on the command line and in specs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(into = "u8", try_from = "u8")]
+pub enum ThrustDirection {
+    /// Along the rail (the paper's).
+    #[default]
+    Rail,
+    /// Along the vehicle's axis: its normal component follows the pitch.
+    Body,
+}
+
+/// Whether the running surface carries the rail's sag under its own weight (the parameter
+/// `rail_self_weight`, 0 or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(into = "u8", try_from = "u8")]
+pub enum SelfWeight {
+    /// The paper's weightless rail.
+    #[default]
+    Weightless,
+    /// The static sag under the rail's own weight is added to the running surface.
+    Sag,
+}
+
+/// A two-valued switch stored as 0 or 1, in the parameter table and in sweep.json.
+macro_rules! switch_u8 {
+    ($t:ty, $off:path, $on:path, $name:literal) => {
+        impl From<$t> for u8 {
+            fn from(v: $t) -> u8 {
+                match v {
+                    $off => 0,
+                    $on => 1,
+                }
+            }
+        }
+        impl TryFrom<u8> for $t {
+            type Error = String;
+            fn try_from(v: u8) -> Result<Self, String> {
+                match v {
+                    0 => Ok($off),
+                    1 => Ok($on),
+                    _ => Err(format!("{}: {v} is not 0 or 1", $name)),
+                }
+            }
+        }
+        impl $t {
+            /// From a value the parameter table has already checked (0 or 1).
+            fn from_checked(v: f64) -> Self {
+                if v == 0.0 { $off } else { $on }
+            }
+        }
+    };
+}
+switch_u8!(
+    ThrustDirection,
+    ThrustDirection::Rail,
+    ThrustDirection::Body,
+    "thrust_direction"
+);
+switch_u8!(
+    SelfWeight,
+    SelfWeight::Weightless,
+    SelfWeight::Sag,
+    "rail_self_weight"
+);
 
 impl Default for Params {
     fn default() -> Self {
@@ -108,7 +174,7 @@ impl Default for Params {
             thrust_angle: 0.0,
             thrust_arm: 0.0,
             thrust_scale: 1.0,
-            thrust_direction: 0,
+            thrust_direction: ThrustDirection::Rail,
             rail_amplitude: 0.0,
             rail_wavelength: 1.0,
             rail_phase: 0.0,
@@ -118,7 +184,7 @@ impl Default for Params {
             rail_lambda_max: 20.0,
             rail_components: 64,
             rail_seed: 0,
-            rail_self_weight: 0,
+            rail_self_weight: SelfWeight::Weightless,
         }
     }
 }
@@ -457,8 +523,8 @@ pub const PARAMS: &[ParamDef] = &[
         relation: "",
         note: "",
         choices: &["rail", "body"],
-        get: |p| f64::from(p.thrust_direction),
-        set: |p, v| p.thrust_direction = v as u8,
+        get: |p| f64::from(u8::from(p.thrust_direction)),
+        set: |p, v| p.thrust_direction = ThrustDirection::from_checked(v),
     },
     ParamDef {
         name: "rail_amplitude",
@@ -597,8 +663,8 @@ pub const PARAMS: &[ParamDef] = &[
         relation: "",
         note: "",
         choices: &[],
-        get: |p| f64::from(p.rail_self_weight),
-        set: |p, v| p.rail_self_weight = v as u8,
+        get: |p| f64::from(u8::from(p.rail_self_weight)),
+        set: |p, v| p.rail_self_weight = SelfWeight::from_checked(v),
     },
 ];
 
@@ -958,25 +1024,10 @@ pub fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let lower = name.to_ascii_lowercase();
     candidates
         .iter()
-        .map(|c| (levenshtein(&lower, &c.to_ascii_lowercase()), *c))
+        .map(|c| (strsim::levenshtein(&lower, &c.to_ascii_lowercase()), *c))
         .filter(|(dist, c)| *dist <= 2.max(c.len() / 3))
         .min_by_key(|(dist, _)| *dist)
         .map(|(_, c)| c)
-}
-
-fn levenshtein(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = (prev + usize::from(ca != *cb)).min(row[j] + 1).min(cur + 1);
-            prev = cur;
-        }
-    }
-    row[b.len()]
 }
 
 #[cfg(test)]

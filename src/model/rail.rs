@@ -6,6 +6,7 @@
 //! step itself, so they are summed once at knots and read back from a table
 //! ([`super::table`]).
 
+use super::SelfWeight;
 use super::table::{Table, horner};
 use super::trig::sin_cos_lanes;
 use super::{LANES, Lanes, Params, Vector, lane0};
@@ -256,7 +257,7 @@ impl Surface {
             let h = p.rail_lambda_min / 32.0;
             Table::new(&Components::new(p), -2.0 * h, p.l + 2.0 * h, h)
         });
-        let sag = (p.rail_self_weight == 1)
+        let sag = (p.rail_self_weight == SelfWeight::Sag)
             .then(|| (p.rho_a * p.g * p.theta_e.cos() / (24.0 * p.ei), p.l));
         Surface {
             sine,
@@ -390,7 +391,7 @@ mod tests {
     #[test]
     fn the_self_weight_sag_is_the_beam_formula() {
         let p = Params {
-            rail_self_weight: 1,
+            rail_self_weight: SelfWeight::Sag,
             ..Params::default()
         };
         let s = Surface::new(&p, None);

@@ -2,6 +2,7 @@
 //! (29)–(39). The tip-off pitch is stateful (it starts from the pitch at t_F), which is why a
 //! [`Tracker`] follows a run rather than a pure function per instant.
 
+use super::ThrustDirection;
 use super::{Conventions, Excitation, Params, Phase, State};
 
 /// Constants of eq. (8) and the load factors of eqs. (11) and (20).
@@ -175,7 +176,7 @@ impl Tracker {
             t_f: t_front_off,
             start: (0.0, 0.0),
             last: (0.0, 0.0, 0.0, 0.0),
-            body: p.thrust_direction == 1,
+            body: p.thrust_direction == ThrustDirection::Body,
             recent: (0.0, 0.0, 0.0, 0.0),
         }
     }

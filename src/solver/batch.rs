@@ -209,7 +209,7 @@ pub(super) const BATCH: usize = 32;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{Options, Params};
+    use crate::model::{Options, Params, SelfWeight, ThrustDirection};
 
     /// With and without every excitation (a misaligned thrust along the body, a sinusoid, a
     /// random profile, a measured one and the sag), in both phases.
@@ -221,10 +221,10 @@ mod tests {
         let imperfect = Params {
             thrust_angle: 0.01,
             thrust_arm: 0.003,
-            thrust_direction: 1,
+            thrust_direction: ThrustDirection::Body,
             rail_amplitude: 1e-3,
             rail_psd: 1e-7,
-            rail_self_weight: 1,
+            rail_self_weight: SelfWeight::Sag,
             ..Params::default()
         };
         let options = Options {

@@ -6,6 +6,7 @@ use super::{Alpha, RHO_INF, Stepper};
 use crate::model::{
     Conventions, Excitation, Launch, ModalState, Options, Params, Phase, RailOffset,
 };
+use crate::model::{SelfWeight, ThrustDirection};
 use nalgebra::{DMatrix, DVector};
 
 /// (M, C, K, Q) at time t in `phase`, the vehicle pitched by `pitch` (it matters with the thrust
@@ -177,7 +178,11 @@ fn structured_step_matches_dense_lu() {
                 rail_wavelength: 1.7,
                 // With the sinusoid, every other irregularity too: a random profile and the sag.
                 rail_psd: if rail != 0.0 { 1e-7 } else { 0.0 },
-                rail_self_weight: u8::from(rail != 0.0),
+                rail_self_weight: if rail != 0.0 {
+                    SelfWeight::Sag
+                } else {
+                    SelfWeight::Weightless
+                },
                 ..Params::default()
             };
             let launch = Launch::new(
@@ -272,7 +277,7 @@ fn initial_acceleration_solves_the_dense_system() {
     let p = Params {
         thrust_angle: 0.01,
         thrust_arm: 0.02,
-        thrust_direction: 1,
+        thrust_direction: ThrustDirection::Body,
         ..Params::default()
     };
     for conventions in [Conventions::Paper, Conventions::Consistent] {
