@@ -3,6 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use tipoff::sweep::exec::{RunConfig, execute};
+use tipoff::sweep::store::Existing;
 use tipoff::sweep::{Engine, Plan};
 
 fn plan(n: u64) -> Plan {
@@ -19,7 +20,8 @@ fn bench(c: &mut Criterion) {
         let cfg = RunConfig {
             dir: tmp.path().join(format!("{n}-{threads}")),
             threads,
-            resume: false,
+            // Each iteration recomputes the same sweep into the same directory.
+            existing: Existing::StartOver,
             progress: false,
             shard: None,
         };

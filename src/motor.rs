@@ -66,17 +66,21 @@ pub fn load(spec: &str) -> Result<ThrustCurve, MotorError> {
     let names = || {
         motors
             .iter()
-            .map(|m| m.name.as_str())
+            .map(|m| m.name())
             .collect::<Vec<_>>()
             .join(", ")
     };
     match name {
-        Some(n) => motors.iter().find(|m| m.name == n).cloned().ok_or_else(|| {
-            err(
-                None,
-                format!("no motor `{n}` in the file; it has: {}", names()),
-            )
-        }),
+        Some(n) => motors
+            .iter()
+            .find(|m| m.name() == n)
+            .cloned()
+            .ok_or_else(|| {
+                err(
+                    None,
+                    format!("no motor `{n}` in the file; it has: {}", names()),
+                )
+            }),
         None if motors.len() == 1 => Ok(motors.into_iter().next().expect("one motor")),
         None => Err(err(
             None,
@@ -128,10 +132,9 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
                 format!("motor {}: no thrust data after its header", m.name),
             ));
         }
-        let mut c = ThrustCurve::new(&m.name, m.points).map_err(|e| (line, e))?;
-        c.propellant = Some(m.propellant);
-        c.total_mass = Some(m.total);
-        Ok(c)
+        ThrustCurve::new(&m.name, m.points)
+            .and_then(|c| c.with_masses(Some(m.propellant), Some(m.total)))
+            .map_err(|e| (line, e))
     };
     let mut last_line = 0;
     for (k, raw) in text.lines().enumerate() {
@@ -276,13 +279,13 @@ mod tests {
     fn several_motors_windows_endings_and_trailing_blanks() {
         let m = parse_eng(TWO).unwrap();
         assert_eq!(m.len(), 2);
-        assert_eq!(m[0].name, "A100");
+        assert_eq!(m[0].name(), "A100");
         assert_eq!(
-            m[0].points,
+            m[0].points(),
             vec![(0.0, 0.0), (0.02, 2000.0), (0.5, 1800.0), (0.6, 0.0)]
         );
-        assert_eq!(m[0].propellant, Some(0.9));
-        assert_eq!(m[1].points.len(), 3);
+        assert_eq!(m[0].propellant(), Some(0.9));
+        assert_eq!(m[1].points().len(), 3);
     }
 
     #[test]
@@ -327,7 +330,7 @@ mod tests {
         let file = f.display().to_string();
         let e = load(&file).unwrap_err().to_string();
         assert!(e.contains("2 motors (A100, B200)"), "{e}");
-        assert_eq!(load(&format!("{file}#B200")).unwrap().name, "B200");
+        assert_eq!(load(&format!("{file}#B200")).unwrap().name(), "B200");
         let e = load(&format!("{file}#C")).unwrap_err().to_string();
         assert!(e.contains("no motor `C`"), "{e}");
     }
@@ -335,7 +338,7 @@ mod tests {
     #[test]
     fn a_csv_table_reads_by_column_name() {
         let c = parse_csv("thrust, t\n1000, 0.05\n0, 0.3\n", "m").unwrap();
-        assert_eq!(c.points, vec![(0.0, 0.0), (0.05, 1000.0), (0.3, 0.0)]);
+        assert_eq!(c.points(), [(0.0, 0.0), (0.05, 1000.0), (0.3, 0.0)]);
         let (l, m) = parse_csv("time,thrust\n0.1,5\n", "m").unwrap_err();
         assert_eq!(l, Some(1));
         assert!(m.contains("no `t` column"), "{m}");

@@ -52,16 +52,8 @@ pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, Str
         xs.push(x);
         rs.push(r);
     }
-    if xs.len() < 4 {
-        return Err((
-            None,
-            format!(
-                "{} points: a profile needs at least 4 for its spline",
-                xs.len()
-            ),
-        ));
-    }
-    Ok(MeasuredRail::new(name, xs, rs))
+    // The model's own checks (the count of points): the same a sweep.json's copy passes.
+    MeasuredRail::new(name, xs, rs).map_err(|m| (None, m))
 }
 
 #[cfg(test)]
@@ -71,7 +63,7 @@ mod tests {
     #[test]
     fn a_profile_reads_by_column_and_refuses_what_is_wrong() {
         let p = parse("r,x\n0,0\n0.001,1\n0,2\n-0.001,3\n", "p").unwrap();
-        assert_eq!(p.x, vec![0.0, 1.0, 2.0, 3.0]);
+        assert_eq!(p.x(), [0.0, 1.0, 2.0, 3.0]);
         let (l, m) = parse("x,r\n0,0\n1,0\n1,0\n2,0\n", "p").unwrap_err();
         assert_eq!(l, Some(4));
         assert!(m.contains("does not increase"), "{m}");

@@ -147,7 +147,15 @@ fn a_motor_axis_runs_each_motor_and_labels_it_by_name() {
         .0
         + 1;
     std::fs::write(out.join("results.csv"), &full[..cut]).unwrap();
-    sweep_ok(&spec, &out);
+    let o = run(&[
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--resume",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), full);
 }
 

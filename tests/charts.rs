@@ -155,14 +155,7 @@ fn plot_reads_results_and_runs_no_simulation() {
     let dir = tmp.path();
     let spec = r#"{"name": "hand", "base": {"N": 4}, "axes": {"L": {"values": [6, 7, 8]}, "d": {"values": [2.6, 3.0, 3.4]}}}"#;
     let plan = tipoff::sweep::Plan::from_str(spec, "hand.json", 100).unwrap();
-    let meta = SweepMeta::new(
-        &plan,
-        "all".into(),
-        RunState::Complete,
-        &Default::default(),
-        0.0,
-        0,
-    );
+    let meta = SweepMeta::new(&plan, "all".into(), RunState::Complete, &Default::default());
     meta.write(dir).unwrap();
     // Every column found by name from the schema: the metric charted gets its made-up value,
     // every other numeric column 1.

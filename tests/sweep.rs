@@ -95,7 +95,11 @@ fn grid_count_order_and_exact_values() {
     assert_eq!(meta["counts"]["ok"], 6);
     assert_eq!(meta["spec"]["base"]["N"], 4);
     assert_eq!(meta["spec"]["base"]["EI"], 1.2e7);
-    assert!(meta["points_per_second"].as_f64().unwrap() > 0.0);
+    // Timings go to the untracked runs.log, never into sweep.json (the same bytes on any machine).
+    assert!(meta.get("wall_time_s").is_none() && meta.get("points_per_second").is_none());
+    let log = std::fs::read_to_string(out.join("runs.log")).unwrap();
+    let run: serde_json::Value = serde_json::from_str(log.lines().last().unwrap()).unwrap();
+    assert!(run["points_per_second"].as_f64().unwrap() > 0.0, "{log}");
 }
 
 #[test]
@@ -246,6 +250,20 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
         meta.contains("\"running\""),
         "sweep.json says the run did not finish"
     );
+    // Rerun without --resume: refused, with the count of finished rows and both ways on, and
+    // nothing touched (it used to start over and discard them without a word).
+    let before = std::fs::read(&results).unwrap();
+    let again = sweep(&spec, &killed, &["--threads", "2"]);
+    assert_eq!(again.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(
+        err.contains(&format!(
+            "already holds {partial} of the 2000 rows of this sweep"
+        )),
+        "{err}"
+    );
+    assert!(err.contains("--resume") && err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read(&results).unwrap(), before);
     assert!(
         sweep(&spec, &killed, &["--resume", "--threads", "2"])
             .status
@@ -269,12 +287,51 @@ fn a_directory_of_another_spec_is_never_overwritten() {
     let out = tmp.path().join("out");
     assert!(sweep(&spec, &out, &[]).status.success());
     let before = std::fs::read(out.join("results.csv")).unwrap();
-    for extra in [&[][..], &["--resume"][..]] {
+    for extra in [&[][..], &["--resume"][..], &["--force"][..]] {
         let res = sweep(&other, &out, extra);
         assert!(!res.status.success());
         let err = String::from_utf8_lossy(&res.stderr);
         assert!(err.contains("holds results of a different spec"), "{err}");
     }
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+}
+
+/// A finished sweep run again is refused unless told what to do: --resume keeps every row and
+/// computes none, --force recomputes them all (runs.log says which).
+#[test]
+fn a_finished_sweep_is_kept_unless_resumed_or_forced() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(tmp.path(), "grid.json", GRID);
+    let out = tmp.path().join("out");
+    assert!(sweep(&spec, &out, &[]).status.success());
+    let before = std::fs::read(out.join("results.csv")).unwrap();
+    let again = sweep(&spec, &out, &[]);
+    assert_eq!(again.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(
+        err.contains("already holds 6 of the 6 rows of this sweep, finished"),
+        "{err}"
+    );
+    let both = sweep(&spec, &out, &["--resume", "--force"]);
+    assert!(!both.status.success(), "--resume and --force conflict");
+    let log = || std::fs::read_to_string(out.join("runs.log")).unwrap();
+    assert!(sweep(&spec, &out, &["--resume"]).status.success());
+    assert!(
+        log()
+            .lines()
+            .last()
+            .unwrap()
+            .contains("\"kept\":6,\"computed\":0"),
+        "{}",
+        log()
+    );
+    assert!(sweep(&spec, &out, &["--force"]).status.success());
+    assert_eq!(
+        log().lines().count(),
+        1,
+        "a fresh start begins a new history"
+    );
+    assert!(log().contains("\"kept\":0,\"computed\":6"), "{}", log());
     assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
 }
 
@@ -403,14 +460,9 @@ fn default_directory_is_results_slash_name() {
     assert!(tmp.path().join("results/grid/sweep.json").exists());
 }
 
-/// sweep.json without its timing fields.
-fn meta_without_timing(dir: &Path) -> serde_json::Value {
-    let mut v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap();
-    let o = v.as_object_mut().unwrap();
-    o.remove("wall_time_s");
-    o.remove("points_per_second");
-    v
+/// sweep.json, parsed.
+fn meta(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("sweep.json")).unwrap()).unwrap()
 }
 
 #[test]
@@ -454,7 +506,11 @@ fn shards_merge_into_the_bytes_of_an_unsharded_run() {
         std::fs::read(parts.join("results.csv")).unwrap(),
         std::fs::read(whole.join("results.csv")).unwrap()
     );
-    assert_eq!(meta_without_timing(&parts), meta_without_timing(&whole));
+    assert_eq!(
+        std::fs::read(parts.join("sweep.json")).unwrap(),
+        std::fs::read(whole.join("sweep.json")).unwrap(),
+        "the merged sweep.json is the unsharded one, byte for byte"
+    );
     assert!(parts.join("max_pitch_rate-contour.png").exists());
     // A shard of another spec is named and refused.
     let other = write_spec(
@@ -678,10 +734,7 @@ fn a_spec_without_conventions_runs_and_records_the_consistent_one() {
     let spec = write_spec(tmp.path(), "grid.json", GRID);
     let out = tmp.path().join("out");
     assert!(sweep(&spec, &out, &[]).status.success());
-    assert_eq!(
-        meta_without_timing(&out)["spec"]["conventions"],
-        "consistent"
-    );
+    assert_eq!(meta(&out)["spec"]["conventions"], "consistent");
     let paper = write_spec(
         tmp.path(),
         "paper.json",
@@ -692,7 +745,7 @@ fn a_spec_without_conventions_runs_and_records_the_consistent_one() {
     );
     let out = tmp.path().join("paper");
     assert!(sweep(&paper, &out, &[]).status.success());
-    assert_eq!(meta_without_timing(&out)["spec"]["conventions"], "paper");
+    assert_eq!(meta(&out)["spec"]["conventions"], "paper");
 }
 
 const SAMPLED: &str = r#"{

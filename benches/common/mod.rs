@@ -11,7 +11,9 @@ pub fn measured_profile(p: &Params) -> Options {
         .map(|x| 1e-3 * (2.1 * x).sin() + 3e-4 * (7.3 * x).cos())
         .collect();
     Options {
-        rail_profile: Some(Arc::new(MeasuredRail::new("bench", x, r))),
+        rail_profile: Some(Arc::new(
+            MeasuredRail::new("bench", x, r).expect("a valid profile"),
+        )),
         ..Options::default()
     }
 }

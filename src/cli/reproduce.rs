@@ -49,6 +49,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             out: Some(args.results.join(name)),
             threads: None,
             resume: false,
+            // The main job regenerates what it shipped: its own results, recomputed.
+            force: true,
             quiet: false,
             max_points: crate::sweep::DEFAULT_MAX_POINTS,
             shard: None,

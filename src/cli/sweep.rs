@@ -2,6 +2,7 @@
 
 use crate::response::OBJECTIVE;
 use crate::sweep::exec::{RunConfig, execute};
+use crate::sweep::store::Existing;
 use crate::sweep::{DEFAULT_MAX_POINTS, Engine, Plan};
 use std::path::{Path, PathBuf};
 
@@ -16,8 +17,12 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N")]
     pub(super) threads: Option<usize>,
     /// Keep the rows already in DIR and run only the missing points.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "force")]
     pub(super) resume: bool,
+    /// Discard the rows of this spec already in DIR and start over (without it, or --resume, a
+    /// sweep refuses a directory that holds some).
+    #[arg(long)]
+    pub(super) force: bool,
     /// No progress bar and no summary.
     #[arg(long)]
     pub(super) quiet: bool,
@@ -66,7 +71,11 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     let cfg = RunConfig {
         dir: results_dir(&plan, args.out.as_deref()),
         threads: threads(args.threads)?,
-        resume: args.resume,
+        existing: match (args.resume, args.force) {
+            (true, _) => Existing::Resume,
+            (_, true) => Existing::StartOver,
+            _ => Existing::Refuse,
+        },
         progress: !args.quiet,
         shard: args
             .shard

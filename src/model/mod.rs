@@ -157,7 +157,7 @@ impl Launch {
             Drive::Motor(curve) => {
                 if curve.peak() * axial <= weight {
                     return Err(ParamError::MotorTooWeak {
-                        motor: curve.name.clone(),
+                        motor: curve.name().to_string(),
                         peak: curve.peak() * axial,
                         weight,
                     });
@@ -193,7 +193,7 @@ impl Launch {
             let t = kinematics.stop_time();
             ParamError::Stalls {
                 motor: match &options.drive {
-                    Drive::Motor(c) => c.name.clone(),
+                    Drive::Motor(c) => c.name().to_string(),
                     _ => String::new(),
                 },
                 t,
@@ -227,7 +227,7 @@ impl Launch {
             let (from, to) = m.span();
             if from > need.0 || to < need.1 {
                 return Err(ParamError::ProfileShort {
-                    name: m.name.clone(),
+                    name: m.name().to_string(),
                     from,
                     to,
                     need_from: need.0,

@@ -276,7 +276,7 @@ impl Kinematics {
                 hold_down,
             ),
             Drive::Motor(curve) => {
-                let times: Vec<f64> = curve.points.iter().map(|q| q.0).collect();
+                let times: Vec<f64> = curve.points().iter().map(|q| q.0).collect();
                 Self::curve(
                     p.zeta_r,
                     p.m,

@@ -7,7 +7,7 @@
 //! ([`super::table`]).
 
 use super::SelfWeight;
-use super::table::{Table, horner};
+use super::table::{Cosines, Table, horner};
 use super::trig::sin_cos_lanes;
 use super::{LANES, Lanes, Params, Vector, lane0};
 use rand_chacha::ChaCha8Rng;
@@ -18,19 +18,23 @@ use std::sync::Arc;
 /// A measured running surface: a C² interpolant of (x, r) points (natural cubic spline),
 /// built by the input side from a profile file.
 ///
+/// It can only be built through [`MeasuredRail::new`] (or read back from a sweep.json through
+/// the same checks), so a rail that exists is a valid one: at least four finite knots with x
+/// increasing, and moments that match them.
+///
 /// Read at every step and shoe, it keeps each interval's cubic as coefficients in the
 /// interval's own coordinate and finds the interval in O(1) (cells no wider than the closest
 /// knots, each knowing its first knot), not by a binary search.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(from = "Profile", into = "Profile")]
+#[serde(try_from = "Profile", into = "Profile")]
 pub struct MeasuredRail {
     /// Where it came from (a file name).
-    pub name: String,
+    name: String,
     /// Knots x (m, increasing) and r (m).
-    pub x: Vec<f64>,
-    pub r: Vec<f64>,
+    x: Vec<f64>,
+    r: Vec<f64>,
     /// Second derivatives at the knots (the spline's moments), 1/m.
-    pub m: Vec<f64>,
+    m: Vec<f64>,
     /// Per interval k (from x_k to x_{k+1}): x_k, 1/h and r = Σ c_i t^i for t = (x − x_k)/h.
     pieces: Vec<[f64; 6]>,
     /// The knots' cells: the first knot at or after x_0 + i w, and 1/w.
@@ -40,6 +44,7 @@ pub struct MeasuredRail {
 
 /// A measured rail as stored (the pieces and cells follow from it).
 #[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Profile {
     name: String,
     x: Vec<f64>,
@@ -47,9 +52,27 @@ struct Profile {
     m: Vec<f64>,
 }
 
-impl From<Profile> for MeasuredRail {
-    fn from(p: Profile) -> Self {
-        MeasuredRail::with_moments(p.name, p.x, p.r, p.m)
+impl TryFrom<Profile> for MeasuredRail {
+    type Error = String;
+    fn try_from(p: Profile) -> Result<Self, String> {
+        check_knots(&p.x, &p.r)?;
+        if p.m.len() != p.x.len() {
+            return Err(format!(
+                "rail profile {}: {} moments for {} knots",
+                p.name,
+                p.m.len(),
+                p.x.len()
+            ));
+        }
+        if let Some(k) = p.m.iter().position(|v| !v.is_finite()) {
+            return Err(format!(
+                "rail profile {}: moment {} is {}, not a finite number",
+                p.name,
+                k + 1,
+                p.m[k]
+            ));
+        }
+        Ok(MeasuredRail::with_moments(p.name, p.x, p.r, p.m))
     }
 }
 
@@ -64,10 +87,44 @@ impl From<MeasuredRail> for Profile {
     }
 }
 
+/// Fewest knots a measured profile may have (a cubic spline's pieces need them).
+pub const MIN_PROFILE_POINTS: usize = 4;
+
+/// Why knots (x, r) cannot be a measured rail: too few, not finite, or x not increasing; the
+/// message names the first knot at fault (1-based).
+fn check_knots(x: &[f64], r: &[f64]) -> Result<(), String> {
+    if x.len() != r.len() {
+        return Err(format!("{} x values for {} r values", x.len(), r.len()));
+    }
+    if x.len() < MIN_PROFILE_POINTS {
+        return Err(format!(
+            "{} points: a profile needs at least {MIN_PROFILE_POINTS} for its spline",
+            x.len()
+        ));
+    }
+    for (k, (&xk, &rk)) in x.iter().zip(r).enumerate() {
+        if !(xk.is_finite() && rk.is_finite()) {
+            return Err(format!(
+                "point {} (x = {xk}, r = {rk}): x and r must be finite numbers (m)",
+                k + 1
+            ));
+        }
+        if k > 0 && xk <= x[k - 1] {
+            return Err(format!(
+                "point {}: x = {xk} m does not increase (the point before is at {} m)",
+                k + 1,
+                x[k - 1]
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl MeasuredRail {
-    /// The natural cubic spline through (x, r); x must increase and have at least two points
-    /// (checked by the caller).
-    pub fn new(name: &str, x: Vec<f64>, r: Vec<f64>) -> Self {
+    /// The natural cubic spline through (x, r), or why there is none: at least
+    /// [`MIN_PROFILE_POINTS`] finite knots with x increasing.
+    pub fn new(name: &str, x: Vec<f64>, r: Vec<f64>) -> Result<Self, String> {
+        check_knots(&x, &r)?;
         let n = x.len();
         let mut m = vec![0.0; n];
         if n >= 3 {
@@ -85,7 +142,22 @@ impl MeasuredRail {
                 m[i] = d[i] - c[i] * m[i + 1];
             }
         }
-        MeasuredRail::with_moments(name.to_string(), x, r, m)
+        Ok(MeasuredRail::with_moments(name.to_string(), x, r, m))
+    }
+
+    /// Where it came from (a file name).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The knots x, m (increasing).
+    pub fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The offsets r at the knots, m.
+    pub fn r(&self) -> &[f64] {
+        &self.r
     }
 
     /// The spline of knots (x, r) with moments m: its pieces and cells.
@@ -196,6 +268,15 @@ pub struct Components {
 }
 
 impl Components {
+    /// The cosines as the table sums them.
+    pub(super) fn cosines(&self) -> Cosines<'_> {
+        Cosines {
+            amplitude: &self.amplitude,
+            omega: &self.omega,
+            phase: &self.phase,
+        }
+    }
+
     /// The random profile of `p`, reproducible from `rail_seed` on any machine: phase k is
     /// 2π · (the k-th `next_u64` of ChaCha8Rng::seed_from_u64(rail_seed), top 53 bits) / 2⁵³.
     pub fn new(p: &Params) -> Self {
@@ -255,7 +336,7 @@ impl Surface {
             .then(|| (p.rail_amplitude, TAU / p.rail_wavelength, p.rail_phase));
         let random = (p.rail_psd > 0.0).then(|| {
             let h = p.rail_lambda_min / 32.0;
-            Table::new(&Components::new(p), -2.0 * h, p.l + 2.0 * h, h)
+            Table::new(Components::new(p).cosines(), -2.0 * h, p.l + 2.0 * h, h)
         });
         let sag = (p.rail_self_weight == SelfWeight::Sag)
             .then(|| (p.rho_a * p.g * p.theta_e.cos() / (24.0 * p.ei), p.l));
@@ -404,12 +485,53 @@ mod tests {
         assert!(s.at(p.l).0.abs() < 1e-15);
     }
 
+    /// What is read back (a sweep.json's copy) passes the checks a file's points pass: an
+    /// empty, short, unordered or non-finite profile, or moments that do not match, is refused
+    /// with why, never built (an empty one used to panic on its first read).
+    #[test]
+    fn a_stored_profile_is_checked_as_it_is_read() {
+        let good =
+            MeasuredRail::new("p", vec![0.0, 1.0, 2.0, 3.0], vec![0.0, 1e-3, 0.0, -1e-3]).unwrap();
+        let text = serde_json::to_string(&good).unwrap();
+        let back: MeasuredRail = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, good);
+        let bad = [
+            (r#"{"name":"p","x":[],"r":[],"m":[]}"#, "0 points"),
+            (
+                r#"{"name":"p","x":[0,1,2],"r":[0,0,0],"m":[0,0,0]}"#,
+                "at least 4",
+            ),
+            (
+                r#"{"name":"p","x":[0,2,1,3],"r":[0,0,0,0],"m":[0,0,0,0]}"#,
+                "does not increase",
+            ),
+            (
+                r#"{"name":"p","x":[0,1,2,3],"r":[0,0,0],"m":[0,0,0,0]}"#,
+                "3 r values",
+            ),
+            (
+                r#"{"name":"p","x":[0,1,2,3],"r":[0,0,0,0],"m":[0,0]}"#,
+                "2 moments for 4 knots",
+            ),
+            (
+                r#"{"name":"p","x":[0,1,2,3],"r":[0,0,0,0],"m":[0,0,0,0],"k":1}"#,
+                "unknown field",
+            ),
+        ];
+        for (json, want) in bad {
+            let e = serde_json::from_str::<MeasuredRail>(json)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{json}: {e}");
+        }
+    }
+
     /// A natural cubic spline through a smooth profile follows it, C² at the knots.
     #[test]
     fn a_measured_profile_is_a_c2_spline() {
         let x: Vec<f64> = (0..=80).map(|i| i as f64 * 0.1).collect();
         let r: Vec<f64> = x.iter().map(|x| 1e-3 * (0.7 * x).sin()).collect();
-        let m = MeasuredRail::new("t", x, r);
+        let m = MeasuredRail::new("t", x, r).unwrap();
         let (r, r1, r2) = m.at(3.05);
         assert!((r - 1e-3 * (0.7f64 * 3.05).sin()).abs() < 1e-8);
         assert!((r1 - 0.7e-3 * (0.7f64 * 3.05).cos()).abs() < 1e-6);
@@ -430,7 +552,7 @@ mod tests {
         uneven.extend((21..=40).map(|i| i as f64 + 0.5));
         for x in [even, uneven] {
             let r = x.iter().map(|x| (0.3 * x).sin()).collect();
-            let m = MeasuredRail::new("t", x.clone(), r);
+            let m = MeasuredRail::new("t", x.clone(), r).unwrap();
             let (lo, hi) = m.span();
             let probes = (0..20_000).map(|i| lo - 1.0 + (hi - lo + 2.0) * i as f64 / 20_000.0);
             for p in probes.chain(x.iter().copied()) {

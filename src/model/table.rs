@@ -8,9 +8,17 @@
 //! time, on the widest copy the CPU runs; every copy adds in one fixed order, so the table has
 //! the same bits on every CPU.
 
-use super::rail::Components;
 use super::trig::sin_cos_lanes;
 use super::{LANES, Lanes, Vector};
+
+/// The cosines a table sums, Σ a_k cos(Ω_k x + φ_k): amplitudes (m), wavenumbers (rad/m) and
+/// phases (rad), one entry per cosine (whoever draws them, the table only sums them).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Cosines<'a> {
+    pub amplitude: &'a [f64],
+    pub omega: &'a [f64],
+    pub phase: &'a [f64],
+}
 
 /// r, r′, r″ tabulated at equal knots over the rail, each interval's quintic kept as its six
 /// coefficients; zero off the table (off the rail).
@@ -49,7 +57,7 @@ const RESTART: usize = 256;
 
 impl Table {
     /// The table of the cosines `c` over [x0, x1] with knots `h` apart.
-    pub(super) fn new(c: &Components, x0: f64, x1: f64, h: f64) -> Self {
+    pub(super) fn new(c: Cosines, x0: f64, x1: f64, h: f64) -> Self {
         let n = ((x1 - x0) / h).ceil() as usize + 1;
         let knots = knots(c, x0, h, n);
         // The quintic matching value, slope and curvature at both ends of each interval.
@@ -96,7 +104,7 @@ impl Table {
 }
 
 /// r, r′ and r″ of the cosines at the knots x0 + j h, j < n.
-fn knots(c: &Components, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
+fn knots(c: Cosines, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
     #[cfg(target_arch = "x86_64")]
     if super::lanes::avx2_fma() {
         // SAFETY: the CPU has just been checked to support AVX2 and FMA.
@@ -107,7 +115,7 @@ fn knots(c: &Components, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn knots_avx2(c: &Components, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
+fn knots_avx2(c: Cosines, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
     knots_on::<super::Avx>(c, x0, h, n)
 }
 
@@ -131,7 +139,7 @@ struct Group {
 /// cosines of zero amplitude. Each knot adds a pair's two groups into two partial sums (so
 /// consecutive additions do not wait on one another), then the two, then the lanes.
 #[inline(always)]
-fn knots_on<V: Vector>(c: &Components, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
+fn knots_on<V: Vector>(c: Cosines, x0: f64, h: f64, n: usize) -> Vec<[f64; 3]> {
     let k = c.omega.len();
     let mut groups = vec![Group::default(); k.div_ceil(2 * LANES) * 2];
     for (i, &w) in c.omega.iter().enumerate() {
@@ -185,6 +193,7 @@ fn knots_on<V: Vector>(c: &Components, x0: f64, h: f64, n: usize) -> Vec<[f64; 3
 mod tests {
     use super::*;
     use crate::model::Params;
+    use crate::model::rail::Components;
 
     /// Every copy of the knots' sums computes the same bits, and they are the cosines' sums.
     #[test]
@@ -196,8 +205,8 @@ mod tests {
         };
         let c = Components::new(&p);
         let (x0, h, n) = (-0.03, 0.015625, 700);
-        let portable = knots_on::<Lanes>(&c, x0, h, n);
-        assert_eq!(knots(&c, x0, h, n), portable);
+        let portable = knots_on::<Lanes>(c.cosines(), x0, h, n);
+        assert_eq!(knots(c.cosines(), x0, h, n), portable);
         let scale = c.at(0.0).0.abs().max(1e-6);
         for (j, k) in portable.iter().enumerate() {
             let e = c.at(x0 + j as f64 * h);

@@ -5,17 +5,57 @@
 use serde::{Deserialize, Serialize};
 
 /// A thrust curve: times (s) and thrusts (N), (0, 0) first, 0 thrust last.
+///
+/// It can only be built through [`ThrustCurve::new`] (and [`ThrustCurve::with_masses`]), or read
+/// back from a sweep.json through the same checks, so a curve that exists is a valid one.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Curve", into = "Curve")]
 pub struct ThrustCurve {
     /// The motor's name (the file's designation, or its file name).
-    pub name: String,
+    name: String,
     /// (t, P) points in s and N, strictly increasing in t, starting at (0, 0) and ending at
     /// the burn time with P = 0.
-    pub points: Vec<(f64, f64)>,
+    points: Vec<(f64, f64)>,
     /// Propellant mass, kg, when the file gives it.
-    pub propellant: Option<f64>,
+    propellant: Option<f64>,
     /// Loaded mass, kg, when the file gives it.
-    pub total_mass: Option<f64>,
+    total_mass: Option<f64>,
+}
+
+/// A thrust curve as stored in sweep.json.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Curve {
+    name: String,
+    points: Vec<(f64, f64)>,
+    propellant: Option<f64>,
+    total_mass: Option<f64>,
+}
+
+impl TryFrom<Curve> for ThrustCurve {
+    type Error = String;
+    fn try_from(c: Curve) -> Result<Self, String> {
+        if c.points.first() != Some(&(0.0, 0.0)) {
+            return Err(format!(
+                "motor {}: a stored curve starts at (0 s, 0 N)",
+                c.name
+            ));
+        }
+        ThrustCurve::new(&c.name, c.points)
+            .and_then(|t| t.with_masses(c.propellant, c.total_mass))
+            .map_err(|e| format!("motor {}: {e}", c.name))
+    }
+}
+
+impl From<ThrustCurve> for Curve {
+    fn from(t: ThrustCurve) -> Self {
+        Curve {
+            name: t.name,
+            points: t.points,
+            propellant: t.propellant,
+            total_mass: t.total_mass,
+        }
+    }
 }
 
 impl ThrustCurve {
@@ -62,6 +102,52 @@ impl ThrustCurve {
             propellant: None,
             total_mass: None,
         })
+    }
+
+    /// The curve with the motor's propellant and loaded mass (kg), or why they are not masses:
+    /// each, when given, a finite number > 0, the propellant no more than the loaded mass.
+    pub fn with_masses(
+        mut self,
+        propellant: Option<f64>,
+        total_mass: Option<f64>,
+    ) -> Result<Self, String> {
+        for (what, m) in [("propellant mass", propellant), ("loaded mass", total_mass)] {
+            if let Some(m) = m
+                && !(m.is_finite() && m > 0.0)
+            {
+                return Err(format!("{what} {m} kg: expected a finite number > 0"));
+            }
+        }
+        if let (Some(p), Some(t)) = (propellant, total_mass)
+            && p > t
+        {
+            return Err(format!(
+                "propellant mass {p} kg exceeds the loaded mass {t} kg"
+            ));
+        }
+        self.propellant = propellant;
+        self.total_mass = total_mass;
+        Ok(self)
+    }
+
+    /// The motor's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The (t, P) points, s and N: (0, 0) first, zero thrust last.
+    pub fn points(&self) -> &[(f64, f64)] {
+        &self.points
+    }
+
+    /// Propellant mass, kg, when the file gives it.
+    pub fn propellant(&self) -> Option<f64> {
+        self.propellant
+    }
+
+    /// Loaded mass, kg, when the file gives it.
+    pub fn total_mass(&self) -> Option<f64> {
+        self.total_mass
     }
 
     /// P(t), N: linear between points, 0 before 0 and after burnout.
@@ -150,10 +236,50 @@ impl ThrustCurve {
 mod tests {
     use super::*;
 
+    /// A curve read back from a sweep.json passes the checks a motor file's curve passes.
+    #[test]
+    fn a_stored_curve_is_checked_as_it_is_read() {
+        let good = ThrustCurve::new("t", vec![(0.1, 1000.0), (1.0, 0.0)])
+            .and_then(|c| c.with_masses(Some(0.5), Some(2.0)))
+            .unwrap();
+        let back: ThrustCurve =
+            serde_json::from_str(&serde_json::to_string(&good).unwrap()).unwrap();
+        assert_eq!(back, good);
+        let curve =
+            |points: &str, masses: &str| format!(r#"{{"name":"t","points":{points},{masses}}}"#);
+        let fine = r#""propellant":null,"total_mass":null"#;
+        let bad = [
+            (curve("[]", fine), "starts at (0 s, 0 N)"),
+            (curve("[[0,0],[0.5,10]]", fine), "must have zero thrust"),
+            (
+                curve("[[0,0],[0.5,10],[0.4,0]]", fine),
+                "times must increase",
+            ),
+            (curve("[[0,0],[0.5,-1],[1,0]]", fine), "finite number >= 0"),
+            (
+                curve(
+                    "[[0,0],[0.5,10],[1,0]]",
+                    r#""propellant":-1,"total_mass":null"#,
+                ),
+                "propellant mass -1 kg",
+            ),
+            (
+                curve("[[0,0],[0.5,10],[1,0]]", r#""propellant":3,"total_mass":2"#),
+                "exceeds the loaded mass",
+            ),
+        ];
+        for (json, want) in bad {
+            let e = serde_json::from_str::<ThrustCurve>(&json)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(want), "{json}: {e}");
+        }
+    }
+
     #[test]
     fn a_curve_interpolates_and_integrates_exactly() {
         let c = ThrustCurve::new("t", vec![(0.1, 1000.0), (0.5, 600.0), (1.0, 0.0)]).unwrap();
-        assert_eq!(c.points[0], (0.0, 0.0));
+        assert_eq!(c.points()[0], (0.0, 0.0));
         assert_eq!(c.at(0.05), 500.0);
         assert_eq!(c.at(0.3), 800.0);
         assert_eq!(c.at(2.0), 0.0);

@@ -217,7 +217,7 @@ mod tests {
     fn a_batch_plans_what_each_step_would_compute_alone() {
         let x: Vec<f64> = (0..=60).map(|i| -0.5 + i as f64 * 0.2).collect();
         let r = x.iter().map(|x| 1e-3 * (1.3 * x).sin()).collect();
-        let measured = crate::model::MeasuredRail::new("m", x, r);
+        let measured = crate::model::MeasuredRail::new("m", x, r).unwrap();
         let imperfect = Params {
             thrust_angle: 0.01,
             thrust_arm: 0.003,

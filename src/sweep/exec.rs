@@ -4,7 +4,7 @@
 use super::plan::Plan;
 use super::results::{RUNS_LOG, RunState, SweepMeta, part_name, shard_dir};
 use super::runner::{self, Evaluator};
-use super::store::{ResultsWriter, StoreError, Tally};
+use super::store::{Existing, ResultsWriter, StoreError, Tally};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -16,8 +16,9 @@ pub struct RunConfig {
     pub dir: PathBuf,
     /// Worker threads (≥ 1).
     pub threads: usize,
-    /// Keep the rows already in the directory and run only the missing ones.
-    pub resume: bool,
+    /// What to do with rows of this spec already in the directory: refuse (the default), keep
+    /// them and run only the missing points, or start over.
+    pub existing: Existing,
     /// Draw a progress bar on stderr (only when it is a terminal).
     pub progress: bool,
     /// Run only shard K of N: (K, N).
@@ -70,15 +71,14 @@ pub fn execute<E: Evaluator>(
             path: "thread pool".into(),
             source: std::io::Error::other(e),
         })?;
-    let (mut writer, kept) = ResultsWriter::open(&dir, plan, range.clone(), cfg.resume)?;
-    if !cfg.resume {
+    let (mut writer, kept) = ResultsWriter::open(&dir, plan, range.clone(), cfg.existing)?;
+    if cfg.existing != Existing::Resume {
         // A fresh start: the history of earlier runs no longer describes these rows.
         let _ = std::fs::remove_file(dir.join(RUNS_LOG));
     }
-    let save = |status, tally: &Tally, wall: f64, computed: u64| {
-        SweepMeta::new(plan, part.clone(), status, tally, wall, computed).write(&dir)
-    };
-    save(RunState::Running, &writer.tally, 0.0, 0)?;
+    let save =
+        |status, tally: &Tally| SweepMeta::new(plan, part.clone(), status, tally).write(&dir);
+    save(RunState::Running, &writer.tally)?;
     let total = range.end - range.start;
     let bar = if cfg.progress {
         ProgressBar::new(total)
@@ -108,10 +108,10 @@ pub fn execute<E: Evaluator>(
     })?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
-    save(RunState::Complete, &writer.tally, wall, computed)?;
+    save(RunState::Complete, &writer.tally)?;
     // One line per finished run: what a resume kept and what it computed.
     let log = dir.join(RUNS_LOG);
-    let line = serde_json::json!({"part": part, "kept": kept, "computed": computed, "threads": cfg.threads, "wall_time_s": wall});
+    let line = serde_json::json!({"part": part, "kept": kept, "computed": computed, "threads": cfg.threads, "wall_time_s": wall, "points_per_second": computed as f64 / wall.max(1e-9)});
     let mut f = std::fs::OpenOptions::new()
         .create(true)
         .append(true)

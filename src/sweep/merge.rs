@@ -94,7 +94,6 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
     };
     let plan = read_meta(&shards[0].2)?.spec;
     let fingerprint = plan.fingerprint();
-    let mut wall = 0.0;
     let mut tally = super::Tally::default();
     for (k, _, path) in &shards {
         let meta = read_meta(path)?;
@@ -114,7 +113,6 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
             )));
         }
         tally.extend(&scanned.tally);
-        wall += meta.wall_time_s;
     }
     ensure_same_spec(dir, &fingerprint)?;
     // Header once, then each shard's rows in order; written aside and renamed into place.
@@ -139,15 +137,7 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
     std::fs::write(&tmp, &out).map_err(io(&tmp))?;
     let results = dir.join(RESULTS_CSV);
     std::fs::rename(&tmp, &results).map_err(io(&results))?;
-    SweepMeta::new(
-        &plan,
-        part_name(None),
-        RunState::Complete,
-        &tally,
-        wall,
-        plan.points,
-    )
-    .write(dir)?;
+    SweepMeta::new(&plan, part_name(None), RunState::Complete, &tally).write(dir)?;
     Ok(Merged {
         tally,
         plan,

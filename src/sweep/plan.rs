@@ -913,10 +913,10 @@ fn motor_axis(
         let curve = crate::motor::load(&crate::motor::beside(Path::new(file), m))
             .map_err(|e| (at, e.to_string()))?;
         // Two files may hold motors of one name: the later is labelled by its file too.
-        let label = if labels.contains(&curve.name) {
-            format!("{} ({m})", curve.name)
+        let label = if labels.iter().any(|l| l == curve.name()) {
+            format!("{} ({m})", curve.name())
         } else {
-            curve.name.clone()
+            curve.name().to_string()
         };
         labels.push(label);
         curves.push(std::sync::Arc::new(curve));

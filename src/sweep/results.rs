@@ -16,7 +16,8 @@ use std::path::{Path, PathBuf};
 pub const RESULTS_CSV: &str = "results.csv";
 /// The resolved spec, counts and timing of a sweep directory.
 pub const SWEEP_JSON: &str = "sweep.json";
-/// One line per finished run: what a resume kept and what it computed.
+/// One line per finished run: what a resume kept and what it computed, and how long it took
+/// (untracked: timings belong to the machine, not to the results).
 pub const RUNS_LOG: &str = "runs.log";
 
 /// The directory of shard `k` of `n` inside a sweep directory.
@@ -194,12 +195,9 @@ pub struct SweepMeta {
     pub part: String,
     /// Running or complete.
     pub status: RunState,
-    /// Points recorded, by status, and the best.
+    /// Points recorded, by status, and the best. (How long each run took is in runs.log, which
+    /// is not shipped: sweep.json is the same bytes for the same spec on any machine.)
     pub counts: Tally,
-    /// Wall time of the last run, s (timing).
-    pub wall_time_s: f64,
-    /// Points per second of the last run (timing).
-    pub points_per_second: f64,
     /// A sampling study's dispersion of the objective per design point (the whole of it, every
     /// metric, is summary.csv).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -239,15 +237,8 @@ pub struct DesignSummary {
 }
 
 impl SweepMeta {
-    /// The metadata of `plan`'s `part` in state `status`, with its counts and timing.
-    pub fn new(
-        plan: &Plan,
-        part: String,
-        status: RunState,
-        counts: &Tally,
-        wall: f64,
-        computed: u64,
-    ) -> Self {
+    /// The metadata of `plan`'s `part` in state `status`, with its counts.
+    pub fn new(plan: &Plan, part: String, status: RunState, counts: &Tally) -> Self {
         SweepMeta {
             tool: "tipoff".into(),
             version: env!("CARGO_PKG_VERSION").into(),
@@ -256,12 +247,6 @@ impl SweepMeta {
             part,
             status,
             counts: counts.clone(),
-            wall_time_s: wall,
-            points_per_second: if wall > 0.0 {
-                computed as f64 / wall
-            } else {
-                0.0
-            },
             summary: None,
         }
     }

@@ -53,6 +53,24 @@ pub enum StoreError {
         /// What differs.
         difference: String,
     },
+    /// The directory holds rows of this same spec, and the run was told neither to keep them
+    /// nor to discard them.
+    #[error(
+        "{dir} already holds {rows} of the {total} rows of this sweep{state}; they are kept: give \
+         --resume to {resume}, or --force to discard them and start over"
+    )]
+    Existing {
+        /// The directory.
+        dir: String,
+        /// Complete rows in its results file.
+        rows: u64,
+        /// Rows the part holds when finished.
+        total: u64,
+        /// ", finished" or ", unfinished".
+        state: &'static str,
+        /// What a resume would do.
+        resume: String,
+    },
     /// A file is not what tipoff writes.
     #[error("{path}: {message}")]
     Corrupt {
@@ -240,6 +258,18 @@ fn parse_line(line: &[u8]) -> Option<csv::StringRecord> {
         .ok()
 }
 
+/// What a run does with rows of its own spec already in the directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Existing {
+    /// Refuse to run, naming how many there are (the default: nothing is recomputed silently).
+    #[default]
+    Refuse,
+    /// Keep them and run only the missing points.
+    Resume,
+    /// Discard them and start over.
+    StartOver,
+}
+
 /// An open results file being appended to.
 pub struct ResultsWriter {
     path: PathBuf,
@@ -251,52 +281,80 @@ pub struct ResultsWriter {
 
 impl ResultsWriter {
     /// Opens DIR/results.csv for the points `range` of `plan`. Refuses a directory recorded as
-    /// another spec's. With `resume`, keeps the complete rows already there (cutting off a torn
-    /// last line) and returns how many; a file that is not this spec's prefix is refused. Without
-    /// `resume`, starts afresh — but only over a file that DIR/sweep.json records as this
-    /// spec's.
+    /// another spec's, and a file that is not this spec's prefix. Rows of this spec already
+    /// there are kept (`Resume`: a torn last line cut off, their count returned), discarded
+    /// (`StartOver`), or the run refused (`Refuse`) with their count.
     pub fn open(
         dir: &Path,
         plan: &Plan,
         range: std::ops::Range<u64>,
-        resume: bool,
+        existing: Existing,
     ) -> Result<(Self, u64), StoreError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let meta = ensure_same_spec(dir, &plan.fingerprint())?;
         let path = dir.join(RESULTS_CSV);
         let schema = Schema::of(plan);
         let exists = path.exists();
-        let (file, kept, tally) = if resume && exists {
-            let scan = scan(&path, plan, range)?;
-            let mut f = OpenOptions::new()
-                .write(true)
-                .open(&path)
-                .map_err(io(&path))?;
-            if scan.blank {
-                f.set_len(0).map_err(io(&path))?;
+        if exists && meta.is_none() {
+            return Err(StoreError::Corrupt {
+                path: path.display().to_string(),
+                message: format!(
+                    "exists, but {} records no sweep that wrote it; it is kept: choose another \
+                     directory with --out, or remove the file yourself",
+                    dir.join(super::results::SWEEP_JSON).display()
+                ),
+            });
+        }
+        let found = if exists {
+            Some(scan(&path, plan, range.clone())?)
+        } else {
+            None
+        };
+        if let Some(scan) = &found
+            && scan.rows > 0
+            && existing == Existing::Refuse
+        {
+            let total = range.end - range.start;
+            let missing = total - scan.rows;
+            return Err(StoreError::Existing {
+                dir: dir.display().to_string(),
+                rows: scan.rows,
+                total,
+                state: if missing == 0 {
+                    ", finished"
+                } else {
+                    ", unfinished"
+                },
+                resume: if missing == 0 {
+                    "keep them and only redraw what follows from them".into()
+                } else {
+                    format!("continue (only the {missing} missing rows are computed)")
+                },
+            });
+        }
+        let (file, kept, tally) = match found {
+            Some(scan) if existing == Existing::Resume => {
+                let mut f = OpenOptions::new()
+                    .write(true)
+                    .open(&path)
+                    .map_err(io(&path))?;
+                if scan.blank {
+                    f.set_len(0).map_err(io(&path))?;
+                    f.write_all(schema.header_line().as_bytes())
+                        .map_err(io(&path))?;
+                } else if scan.torn {
+                    // The one cut a resume makes: the incomplete line a kill left.
+                    f.set_len(scan.end).map_err(io(&path))?;
+                }
+                f.seek(SeekFrom::End(0)).map_err(io(&path))?;
+                (f, scan.rows, scan.tally)
+            }
+            _ => {
+                let mut f = File::create(&path).map_err(io(&path))?;
                 f.write_all(schema.header_line().as_bytes())
                     .map_err(io(&path))?;
-            } else if scan.torn {
-                // The one cut a resume makes: the incomplete line a kill left.
-                f.set_len(scan.end).map_err(io(&path))?;
+                (f, 0, Tally::default())
             }
-            f.seek(SeekFrom::End(0)).map_err(io(&path))?;
-            (f, scan.rows, scan.tally)
-        } else {
-            if exists && meta.is_none() {
-                return Err(StoreError::Corrupt {
-                    path: path.display().to_string(),
-                    message: format!(
-                        "exists, but {} records no sweep that wrote it; it is kept: choose another \
-                         directory with --out, or remove the file yourself",
-                        dir.join(super::results::SWEEP_JSON).display()
-                    ),
-                });
-            }
-            let mut f = File::create(&path).map_err(io(&path))?;
-            f.write_all(schema.header_line().as_bytes())
-                .map_err(io(&path))?;
-            (f, 0, Tally::default())
         };
         Ok((
             ResultsWriter {
