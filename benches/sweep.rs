@@ -2,9 +2,10 @@
 //! L–d grid of Figure 14 on 1 and on 2 threads (the time, and how it scales with cores).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use tipoff::sweep::exec::{RunConfig, execute};
-use tipoff::sweep::store::Existing;
-use tipoff::sweep::{Engine, Plan};
+use tipoff::evaluate::Engine;
+use tipoff::study::Plan;
+use tipoff::study::run::{RunConfig, execute};
+use tipoff::study::store::Existing;
 
 fn plan(n: u64) -> Plan {
     let spec = format!(

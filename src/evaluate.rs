@@ -39,6 +39,16 @@ pub enum GuidewayChoice {
     Both,
 }
 
+impl std::fmt::Display for GuidewayChoice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            GuidewayChoice::Elastic => "elastic",
+            GuidewayChoice::Rigid => "rigid",
+            GuidewayChoice::Both => "both (elastic and rigid)",
+        })
+    }
+}
+
 /// How every point of a study runs besides its parameters.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Setup {

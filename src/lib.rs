@@ -21,7 +21,8 @@ pub mod profile;
 pub mod reference;
 pub mod response;
 pub mod solver;
-pub mod sweep;
+pub mod study;
+pub mod text;
 
 use model::{Launch, Options, ParamError, Params};
 use response::{History, Summary, SummaryObserver};

@@ -233,8 +233,9 @@ fn angles_written_in_degrees_are_stored_in_radians_and_shown_in_degrees() {
         v["max_pitch_rate"].as_f64().unwrap().to_string(),
         &rows[1][4]
     );
-    let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();
-    let figs = tipoff::chart::figures::sweep_figures(&table, "max_pitch_rate").unwrap();
+    let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
+    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let tipoff::chart::figures::SweepFigure::Line(line) = &figs[0].1 else {
         panic!("a one-axis sweep draws a line chart")
     };
@@ -264,7 +265,7 @@ fn angles_written_in_degrees_are_stored_in_radians_and_shown_in_degrees() {
     .unwrap();
     let o = run(&["plan", spec.to_str().unwrap()]);
     assert!(
-        stderr(&o).contains("$.axes.L.values[0]: invalid type"),
+        stderr(&o).contains("$.axes.L.values[0]: only angles take a unit"),
         "{}",
         stderr(&o)
     );
@@ -291,8 +292,9 @@ fn named_values_are_accepted_and_shown_by_name() {
     sweep_ok(&spec, &out);
     let rows = rows(&out);
     assert_eq!((&rows[0][1], &rows[2][1]), ("0", "1"));
-    let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();
-    let figs = tipoff::chart::figures::sweep_figures(&table, "max_pitch_rate").unwrap();
+    let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
+    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let labels: Vec<String> = figs
         .iter()
         .filter_map(|(_, f)| match f {

@@ -5,7 +5,8 @@ use assert_cmd::Command;
 use assert_cmd::cargo::cargo_bin;
 use std::path::Path;
 use tipoff::chart::{Cell, Grid};
-use tipoff::sweep::results::{RunState, Schema, SweepMeta};
+use tipoff::study::store::schema::Schema;
+use tipoff::study::store::{RunState, SweepMeta};
 
 fn tipoff() -> Command {
     Command::new(cargo_bin!("tipoff"))
@@ -154,7 +155,7 @@ fn plot_reads_results_and_runs_no_simulation() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let spec = r#"{"name": "hand", "base": {"N": 4}, "axes": {"L": {"values": [6, 7, 8]}, "d": {"values": [2.6, 3.0, 3.4]}}}"#;
-    let plan = tipoff::sweep::Plan::from_str(spec, "hand.json", 100).unwrap();
+    let plan = tipoff::study::Plan::from_str(spec, "hand.json", 100).unwrap();
     let meta = SweepMeta::new(&plan, "all".into(), RunState::Complete, &Default::default());
     meta.write(dir).unwrap();
     // Every column found by name from the schema: the metric charted gets its made-up value,
@@ -514,7 +515,7 @@ fn off_canvas(fig: &impl tipoff::chart::Figure) -> Vec<tipoff::chart::TextBox> {
 #[test]
 fn no_chart_draws_text_outside_its_canvas() {
     use tipoff::chart::figures::{comparison_figure, sweep_figures};
-    use tipoff::sweep::table::ResultsTable;
+    use tipoff::study::store::ResultsTable;
     let tmp = tempfile::tempdir().unwrap();
     let long = "a-long-design-review-name-for-the-launcher-programme-2026-rev-b";
     let base = r#""N": 4, "dt": 5e-4, "m": 1650, "J": 4800, "zeta_R": 0.15, "t_b": 0.12,
@@ -572,7 +573,8 @@ fn no_chart_draws_text_outside_its_canvas() {
             .assert()
             .success();
         let table = ResultsTable::read(&out).unwrap();
-        for (stem, fig) in sweep_figures(&table, "max_pitch_rate").unwrap() {
+        let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+        for (stem, fig) in sweep_figures(&data).unwrap() {
             let bad = off_canvas(&fig);
             assert!(bad.is_empty(), "{name}/{stem}: {bad:?}");
             drawn += 1;
@@ -580,7 +582,8 @@ fn no_chart_draws_text_outside_its_canvas() {
         tables.push(table);
     }
     // The difference chart of two sweeps over one grid.
-    let cmp = tipoff::sweep::compare::compare(&tables[2], &tables[2], "max_pitch_rate").unwrap();
+    let cmp = tipoff::study::analysis::compare::compare(&tables[2], &tables[2], "max_pitch_rate")
+        .unwrap();
     let fig = comparison_figure(&tables[2], &cmp).unwrap();
     assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
     // Time histories (t_R ends the time axis of the right column).
@@ -607,7 +610,7 @@ fn no_chart_draws_text_outside_its_canvas() {
     // A best-d-per-L chart whose least value is its last point, with a long subtitle.
     let line = tipoff::chart::LineFigure {
         title: format!("{long}: best d for each L"),
-        subtitle: format!("best d; fixed: {}", tables[0].fixed_description()).repeat(3),
+        subtitle: format!("best d; fixed: {}", tables[0].plan.fixed_description()).repeat(3),
         x: "L".into(),
         x_title: "Guideway length L (m)".into(),
         x_labels: Vec::new(),
@@ -641,7 +644,7 @@ fn no_chart_draws_text_outside_its_canvas() {
     // parameter names.
     let histogram = tipoff::chart::HistogramFigure {
         title: format!("{long}: maximum pitch rate over the samples"),
-        subtitle: format!("500 samples; fixed: {}", tables[0].fixed_description()),
+        subtitle: format!("500 samples; fixed: {}", tables[0].plan.fixed_description()),
         x_title: "Maximum pitch rate (rad/s)".into(),
         sorted: (0..500).map(|i| 0.38 + 1e-4 * (i as f64).sqrt()).collect(),
         marks: vec![

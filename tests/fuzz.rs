@@ -7,7 +7,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use serde_json::{Map, Value, json};
 use tipoff::model::{Params, param_names};
-use tipoff::sweep::Plan;
+use tipoff::study::Plan;
 
 const FILE: &str = "fuzz.json";
 const MAX_POINTS: u64 = 1_000_000;
@@ -119,12 +119,12 @@ fn spec_like() -> impl Strategy<Value = Value> {
 fn check_spec(text: &str) -> Result<(), TestCaseError> {
     match Plan::from_str(text, FILE, MAX_POINTS) {
         Ok(plan) => {
-            prop_assert!(plan.points >= 1 && plan.points <= MAX_POINTS);
-            for a in &plan.grid.axes {
+            prop_assert!(plan.points() >= 1 && plan.points() <= MAX_POINTS);
+            for a in plan.axes() {
                 prop_assert!(a.values.iter().all(|v| v.is_finite()));
             }
             // Every point either is a valid launch or says why not; none panics.
-            for i in [0, plan.points / 2, plan.points - 1] {
+            for i in [0, plan.points() / 2, plan.points() - 1] {
                 let _ = tipoff::model::Launch::new(&plan.params(i), Default::default())
                     .map_err(|e| e.to_string());
             }
@@ -296,8 +296,8 @@ fn generated_argument_lists_never_panic() {
                             .map_err(|e| e.to_string());
                     }
                 }
-                let _ = tipoff::sweep::exec::parse_shard(a);
-                let _ = tipoff::sweep::slurm::parse_duration(a);
+                let _ = tipoff::study::run::parse_shard(a);
+                let _ = tipoff::study::run::slurm::parse_duration(a);
                 let names: Vec<String> = param_names().map(String::from).collect();
                 if let Err(e) = tipoff::optimum::Constraint::parse(a, &names) {
                     prop_assert!(e.to_string().starts_with("--where "));

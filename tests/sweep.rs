@@ -938,7 +938,7 @@ fn bad_sampling_specs_are_refused_with_their_path() {
         ),
         (
             r#"{"name": "x", "uncertain": {"m": {"normal": {"mean": 1600}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
-            "$.uncertain.m.normal.sd: missing",
+            "$.uncertain.m.normal: missing field `sd`",
         ),
         (
             r#"{"name": "x", "uncertain": {"m": {"normal": {"mean": 1600, "sd": -1}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
@@ -954,11 +954,11 @@ fn bad_sampling_specs_are_refused_with_their_path() {
         ),
         (
             r#"{"name": "x", "uncertain": {"m": {"beta": {"a": 1}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
-            "unknown distribution `beta`",
+            "$.uncertain.m: unknown variant `beta`, expected one of `normal`",
         ),
         (
             r#"{"name": "x", "uncertain": {"m": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "quasi", "count": 10}}"#,
-            "$.samples.method: unknown method `quasi`",
+            "$.samples.method: unknown variant `quasi`, expected one of `monte-carlo`",
         ),
         (
             r#"{"name": "x", "base": {"m": 1500}, "uncertain": {"m": {"uniform": {"low": 1, "high": 2}}}, "samples": {"method": "monte-carlo", "count": 10}}"#,
@@ -1086,8 +1086,9 @@ fn the_p99_contour_marks_the_deterministic_and_the_robust_optimum() {
         .min_by(|&a, &b| rates[a].total_cmp(&rates[b]))
         .unwrap();
     let (l, d) = ([8.0, 10.0, 12.0][best / 2], [3.0, 3.5][best % 2]);
-    let table = tipoff::sweep::table::ResultsTable::read(&out).unwrap();
-    let figs = tipoff::chart::figures::sweep_figures(&table, "max_pitch_rate").unwrap();
+    let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
+    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let contour = |stem: &str| match figs.iter().find(|(s, _)| s == stem) {
         Some((_, tipoff::chart::figures::SweepFigure::Contour(c))) => c.clone(),
         _ => panic!("no contour {stem}"),

@@ -4,7 +4,7 @@
 //! percentiles marked). Both are read from the study's files, never computed by running it.
 
 use super::{DrawResult, FONT, Figure, series_color};
-use crate::sweep::table::short;
+use crate::text::short;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

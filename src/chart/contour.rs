@@ -4,7 +4,7 @@
 
 use super::geometry::{clip_line, clip_ring, interp, keyhole};
 use super::{DrawResult, FONT, Figure, nice_levels, viridis};
-use crate::sweep::table::{short, titled};
+use crate::text::{short, titled};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -4,8 +4,11 @@
 use super::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use super::line::{LineFigure, Series};
 use super::{ChartError, DrawResult, Figure, save};
-use crate::sweep::Status;
-use crate::sweep::table::{ResultsTable, axis_value_text, factor_title, shown_axis};
+use crate::evaluate::{GuidewayChoice, Status};
+use crate::study::analysis::ChartData;
+use crate::study::design::Kind;
+use crate::study::store::{ResultsTable, chart_stem};
+use crate::text::{short, titled};
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::collections::BTreeMap;
@@ -67,23 +70,14 @@ fn cells_by_index(table: &ResultsTable, metric: &str) -> BTreeMap<u64, Cell> {
 /// Grid index of axis indices `idx` (first axis slowest).
 fn flat(table: &ResultsTable, idx: &[usize]) -> u64 {
     idx.iter()
-        .zip(&table.plan.grid.axes)
+        .zip(table.plan.axes())
         .fold(0u64, |acc, (&i, a)| acc * a.values.len() as u64 + i as u64)
 }
 
-/// Draws every chart for the table into its directory; returns the files written.
-pub fn draw_sweep(table: &ResultsTable, metric: &str) -> Result<Vec<PathBuf>, ChartError> {
-    draw_sweep_into(table, metric, &table.dir)
-}
-
-/// Draws every chart for the table into `out`; returns the files written.
-pub fn draw_sweep_into(
-    table: &ResultsTable,
-    metric: &str,
-    out: &std::path::Path,
-) -> Result<Vec<PathBuf>, ChartError> {
+/// Draws every chart of `data` into `out`; returns the files written.
+pub fn draw_into(data: &ChartData, out: &std::path::Path) -> Result<Vec<PathBuf>, ChartError> {
     let mut files = Vec::new();
-    for (stem, fig) in sweep_figures(table, metric)? {
+    for (stem, fig) in sweep_figures(data)? {
         files.extend(save(&fig, &out.join(stem))?);
     }
     Ok(files)
@@ -128,10 +122,8 @@ impl Figure for SweepFigure {
 
 /// A study around one design: the metric's histogram and empirical CDF with the summary's
 /// percentiles, and, for a Sobol study, its indices.
-fn one_design_figures(
-    table: &ResultsTable,
-    metric: &str,
-) -> Result<Vec<(String, SweepFigure)>, ChartError> {
+fn one_design_figures(data: &ChartData) -> Vec<(String, SweepFigure)> {
+    let (table, metric) = (data.table, data.metric.as_str());
     let plan = &table.plan;
     let mut sorted: Vec<f64> = table
         .rows
@@ -141,132 +133,117 @@ fn one_design_figures(
         .collect();
     sorted.sort_by(f64::total_cmp);
     let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
-    let sampling = plan.sampling.as_ref().expect("a sampling study");
-    let method = match sampling.method {
-        crate::sweep::samples::Method::MonteCarlo => "Monte Carlo",
-        crate::sweep::samples::Method::LatinHypercube => "Latin hypercube",
-        crate::sweep::samples::Method::Sobol => "Sobol (Saltelli rows)",
-    };
-    let uncertain: Vec<&str> = sampling.uncertain.iter().map(|(n, _)| n.as_str()).collect();
+    let kind = plan.kind().get();
+    let uncertain: Vec<&str> = kind.uncertain().iter().map(|(p, _)| p.name()).collect();
     let subtitle = format!(
-        "{} {method} samples of {}; fixed: {}",
-        sampling.count,
+        "{} {} of {}; fixed: {}",
+        plan.runs_per_design(),
+        kind.title(),
         uncertain.join(", "),
-        table.fixed_description()
+        plan.fixed_description()
     );
-    let marks = crate::sweep::summary::PERCENTILES
+    let marks = crate::study::store::summary::PERCENTILES
         .iter()
         .map(|(name, q)| {
             (
                 name.to_string(),
-                crate::sweep::summary::percentile(&sorted, *q),
+                crate::study::analysis::summary::percentile(&sorted, *q),
             )
         })
         .filter(|(_, v)| v.is_finite())
         .collect();
     let mut out = vec![(
-        format!("{metric}-histogram"),
+        chart_stem(metric, None, "histogram"),
         SweepFigure::Histogram(super::HistogramFigure {
-            title: format!("{}: {readable} over the samples", plan.name),
+            title: format!("{}: {readable} over the samples", plan.name()),
             subtitle: subtitle.clone(),
-            x_title: crate::sweep::table::titled(metric),
+            x_title: titled(metric),
             sorted,
             marks,
         }),
     )];
-    if sampling.method == crate::sweep::samples::Method::Sobol {
-        let s =
-            crate::sweep::sensitivity::read_sensitivity(&table.dir).map_err(|e| ChartError {
-                path: table.dir.join(crate::sweep::sensitivity::SENSITIVITY_JSON),
-                message: e.to_string(),
-            })?;
-        if let Some(ix) = s.designs.first().and_then(|d| d.metrics.get(metric)) {
-            let nan = f64::NAN;
-            let bars = ix
-                .parameters
-                .iter()
-                .map(|p| {
-                    (
-                        p.name.clone(),
-                        (p.s1.unwrap_or(nan), p.s1_conf.unwrap_or(0.0)),
-                        (p.st.unwrap_or(nan), p.st_conf.unwrap_or(0.0)),
-                    )
-                })
-                .collect();
-            out.push((
-                format!("{metric}-sobol"),
-                SweepFigure::Indices(super::IndexFigure {
-                    title: format!("{}: what drives the {}", plan.name, readable.to_lowercase()),
-                    subtitle: format!(
-                        "Sobol indices, N = {} base samples ({} runs), 95 % bootstrap intervals; fixed: {}",
-                        s.base_samples,
-                        sampling.count,
-                        table.fixed_description()
-                    ),
-                    bars,
-                }),
-            ));
-        }
+    if let (Some(s), Kind::Sobol(_)) = (&data.sensitivity, plan.kind())
+        && let Some(ix) = s.designs.first().and_then(|d| d.metrics.get(metric))
+    {
+        let nan = f64::NAN;
+        let bars = ix
+            .parameters
+            .iter()
+            .map(|p| {
+                (
+                    p.name.clone(),
+                    (p.s1.unwrap_or(nan), p.s1_conf.unwrap_or(0.0)),
+                    (p.st.unwrap_or(nan), p.st_conf.unwrap_or(0.0)),
+                )
+            })
+            .collect();
+        out.push((
+            chart_stem(metric, None, "sobol"),
+            SweepFigure::Indices(super::IndexFigure {
+                title: format!("{}: what drives the {}", plan.name(), readable.to_lowercase()),
+                subtitle: format!(
+                    "Sobol indices, N = {} base samples ({} runs), 95 % bootstrap intervals; fixed: {}",
+                    s.base_samples,
+                    plan.runs_per_design(),
+                    plan.fixed_description()
+                ),
+                bars,
+            }),
+        ));
     }
-    Ok(out)
+    out
 }
 
-/// Every chart of the table's `metric`, each with the file stem it is saved under.
-pub fn sweep_figures(
-    table: &ResultsTable,
-    metric: &str,
-) -> Result<Vec<(String, SweepFigure)>, ChartError> {
+/// Every chart of the data's metric, each with the file stem it is saved under.
+pub fn sweep_figures(data: &ChartData) -> Result<Vec<(String, SweepFigure)>, ChartError> {
+    let table = data.table;
+    let metric = data.metric.as_str();
     check_metric(table, metric)?;
-    // A list's points need not form a grid: no chart over them (a study around one listed
-    // point still gets its histogram).
-    if table.plan.list.is_some() && !(table.plan.designs() == 1 && table.plan.sampling.is_some()) {
-        return Ok(Vec::new());
-    }
-    // A sampling study's rows are samples, not grid points: its design charts draw the
-    // summary's p99 and p50 over the design grid (one design: nothing to draw over).
-    if table.plan.sampling.is_some() {
-        let mut out = Vec::new();
-        if table.plan.grid.axes.iter().all(|a| a.values.len() < 2) {
-            return one_design_figures(table, metric);
+    let plan = &table.plan;
+    let over_grid = plan.axes().iter().any(|a| a.values.len() >= 2);
+    // A study of several runs per design: around one design its distribution; over a grid the
+    // charted statistics of the summary (rows are samples, not grid points).
+    if plan.kind().is_sampled() {
+        if plan.designs() == 1 {
+            return Ok(one_design_figures(data));
         }
-        if table.plan.grid.axes.iter().any(|a| a.values.len() >= 2) {
-            for stat in ["p99", "p50"] {
-                let values = crate::sweep::summary::read_statistic(&table.dir, metric, stat)
-                    .map_err(|e| ChartError {
-                        path: table.dir.join(crate::sweep::summary::SUMMARY_CSV),
-                        message: e.to_string(),
-                    })?;
-                let cells = values
-                    .into_iter()
-                    .map(|(d, v)| (d, v.map_or(Cell::Invalid, Cell::Value)))
-                    .collect();
-                out.extend(grid_figures(table, metric, cells, Some(stat)));
-            }
+        let mut out = Vec::new();
+        for (stat, values) in &data.statistics {
+            let cells = values
+                .iter()
+                .map(|(&d, v)| (d, v.map_or(Cell::Invalid, Cell::Value)))
+                .collect();
+            out.extend(grid_figures(data, cells, Some(stat)));
         }
         return Ok(out);
     }
+    // A list's points need not form a grid: no chart over them.
+    if !over_grid {
+        return Ok(Vec::new());
+    }
     let cells = cells_by_index(table, metric);
-    Ok(grid_figures(table, metric, cells, None))
+    Ok(grid_figures(data, cells, None))
 }
 
 /// The charts of one value per grid point (`cells`, by grid index): the metric itself, or a
 /// sampling study's `stat` of it.
 fn grid_figures(
-    table: &ResultsTable,
-    metric: &str,
+    data: &ChartData,
     cells: BTreeMap<u64, Cell>,
     stat: Option<&str>,
 ) -> Vec<(String, SweepFigure)> {
+    let (table, metric) = (data.table, data.metric.as_str());
     let plan = &table.plan;
     // Axes with a single value are fixed parameters as far as the chart's shape goes. A
     // categorical axis (motors) comes first, so that it is drawn as lines or panels, never as
     // a contour's coordinate.
-    let mut varying: Vec<usize> = (0..plan.grid.axes.len())
-        .filter(|&k| plan.grid.axes[k].values.len() >= 2)
+    let all = plan.axes();
+    let mut varying: Vec<usize> = (0..all.len())
+        .filter(|&k| all[k].values.len() >= 2)
         .collect();
-    varying.sort_by_key(|&k| !plan.grid.axes[k].is_categorical());
+    varying.sort_by_key(|&k| !all[k].is_categorical());
     let index_of = |idx: &[usize]| {
-        let mut full = vec![0; table.plan.grid.axes.len()];
+        let mut full = vec![0; all.len()];
         for (&k, &i) in varying.iter().zip(idx) {
             full[k] = i;
         }
@@ -278,22 +255,19 @@ fn grid_figures(
     let cell = |idx: &[usize]| cell_in(&cells, idx);
     let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
     let title = match stat {
-        None => format!("{}: {readable}", table.plan.name),
-        Some(s) => format!("{}: {s} of {readable} over the samples", table.plan.name),
+        None => format!("{}: {readable}", plan.name()),
+        Some(s) => format!("{}: {s} of {readable} over the samples", plan.name()),
     };
     // A statistic's charts are saved beside the metric's own names: max_pitch_rate-p99-contour.
-    let metric_stem = stat.map_or(metric.to_string(), |s| format!("{metric}-{s}"));
-    let single: Vec<String> = table
-        .plan
-        .grid
-        .axes
+    let stem = |what: &str| chart_stem(metric, stat, what);
+    let single: Vec<String> = all
         .iter()
         .filter(|a| a.values.len() == 1)
         .map(|a| {
             format!(
                 "{}={}",
                 a.name,
-                axis_value_text(plan, &shown_axis(plan, a), 0)
+                plan.axis_value_text(&plan.shown_axis(a), 0)
             )
         })
         .collect();
@@ -301,18 +275,15 @@ fn grid_figures(
         "fixed: {}",
         single
             .into_iter()
-            .chain([table.fixed_description()])
+            .chain([plan.fixed_description()])
             .collect::<Vec<_>>()
             .join(" ")
     );
-    let axes: Vec<crate::sweep::Axis> = varying
-        .iter()
-        .map(|&k| shown_axis(plan, &plan.grid.axes[k]))
-        .collect();
-    let grid_of = |ax: &crate::sweep::Axis, ay: &crate::sweep::Axis, cells| Grid {
+    let axes: Vec<crate::study::Axis> = varying.iter().map(|&k| plan.shown_axis(&all[k])).collect();
+    let grid_of = |ax: &crate::study::Axis, ay: &crate::study::Axis, cells| Grid {
         x: (ax.name.clone(), ax.values.clone()),
         y: (ay.name.clone(), ay.values.clone()),
-        titles: [factor_title(plan, &ax.name), factor_title(plan, &ay.name)],
+        titles: [plan.factor_title(&ax.name), plan.factor_title(&ay.name)],
         cells,
     };
     let mut files = Vec::new();
@@ -321,7 +292,7 @@ fn grid_figures(
         1 => {
             let a = &axes[0];
             let mut series = vec![Series {
-                label: if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both {
+                label: if plan.guideway() == GuidewayChoice::Both {
                     "elastic".into()
                 } else {
                     metric.to_string()
@@ -330,7 +301,7 @@ fn grid_figures(
                     .map(|i| (a.values[i], value(cell(&[i]))))
                     .collect(),
             }];
-            if table.plan.guideway == crate::sweep::spec::GuidewayChoice::Both
+            if plan.guideway() == GuidewayChoice::Both
                 && metric == "max_pitch_rate"
                 && stat.is_none()
             {
@@ -346,16 +317,13 @@ fn grid_figures(
                 title,
                 subtitle,
                 x: a.name.clone(),
-                x_title: factor_title(plan, &a.name),
+                x_title: plan.factor_title(&a.name),
                 x_labels: a.labels.clone(),
                 y: metric.to_string(),
                 series,
                 mark_minimum: true,
             };
-            files.push((
-                format!("{metric_stem}-vs-{}", a.name),
-                SweepFigure::Line(fig),
-            ));
+            files.push((stem(&format!("vs-{}", a.name)), SweepFigure::Line(fig)));
         }
         2 => {
             let (ax, ay) = (&axes[0], &axes[1]);
@@ -369,22 +337,24 @@ fn grid_figures(
                 // A study's p99 marks where the deterministic design (the central values, from
                 // nominal.csv) would put the optimum, beside the robust one (the minimum).
                 let marks = match stat {
-                    Some("p99") => crate::sweep::nominal::nominal_best(&table.dir, metric)
-                        .map(|(d, v)| {
-                            let idx = plan.grid.indices(d);
+                    Some("p99") => data
+                        .nominal_best
+                        .zip(plan.grid())
+                        .map(|((d, v), g)| {
+                            let idx = g.indices(d);
                             let (x, y) = (
                                 ax.values[idx[varying[0]]],
                                 ay.values[idx[varying[1]]],
                             );
                             let p99 = value(cell(&[idx[varying[0]], idx[varying[1]]]))
-                                .map_or("-".into(), crate::sweep::table::short);
+                                .map_or("-".into(), short);
                             let label = format!(
                                 "deterministic optimum at {}={}, {}={}: {} without tolerances, p99 {p99}",
                                 ax.name,
-                                crate::sweep::table::short(x),
+                                short(x),
                                 ay.name,
-                                crate::sweep::table::short(y),
-                                crate::sweep::table::short(v),
+                                short(y),
+                                short(v),
                             );
                             vec![((x, y), label)]
                         })
@@ -408,7 +378,7 @@ fn grid_figures(
                         None => "min".into(),
                     },
                 };
-                files.push((format!("{metric_stem}-contour"), SweepFigure::Contour(fig)));
+                files.push((stem("contour"), SweepFigure::Contour(fig)));
             }
             // One line per value of the axis with few values (the shorter, if both are), or
             // per category.
@@ -420,7 +390,7 @@ fn grid_figures(
                 let (fixed, along) = (&axes[k], &axes[1 - k]);
                 let series = (0..fixed.values.len())
                     .map(|f| Series {
-                        label: format!("{} = {}", fixed.name, axis_value_text(plan, fixed, f)),
+                        label: format!("{} = {}", fixed.name, plan.axis_value_text(fixed, f)),
                         points: (0..along.values.len())
                             .map(|i| {
                                 let idx = if k == 0 { [f, i] } else { [i, f] };
@@ -433,13 +403,13 @@ fn grid_figures(
                     title,
                     subtitle,
                     x: along.name.clone(),
-                    x_title: factor_title(plan, &along.name),
+                    x_title: plan.factor_title(&along.name),
                     x_labels: along.labels.clone(),
                     y: metric.to_string(),
                     series,
                     mark_minimum: false,
                 };
-                files.push((format!("{metric_stem}-lines"), SweepFigure::Line(fig)));
+                files.push((stem("lines"), SweepFigure::Line(fig)));
             }
         }
         _ => {
@@ -460,7 +430,7 @@ fn grid_figures(
                     let title = extra
                         .iter()
                         .zip(&fixed)
-                        .map(|(a, &i)| format!("{} = {}", a.name, axis_value_text(plan, a, i)))
+                        .map(|(a, &i)| format!("{} = {}", a.name, plan.axis_value_text(a, i)))
                         .collect::<Vec<_>>()
                         .join(", ");
                     let cells = (0..ax.values.len())
@@ -487,7 +457,7 @@ fn grid_figures(
                 mark_minimum: true,
                 minimum_name: "min".into(),
             };
-            files.push((format!("{metric_stem}-panels"), SweepFigure::Contour(fig)));
+            files.push((stem("panels"), SweepFigure::Contour(fig)));
         }
     }
     files
@@ -505,28 +475,27 @@ fn value(c: Cell) -> Option<f64> {
 /// percent, into `out` (`<metric>-difference`); returns the files written.
 pub fn draw_comparison(
     base: &ResultsTable,
-    cmp: &crate::sweep::compare::Comparison,
+    cmp: &crate::study::analysis::compare::Comparison,
     out: &std::path::Path,
 ) -> Result<Vec<PathBuf>, ChartError> {
     let fig = comparison_figure(base, cmp).map_err(|message| ChartError {
         path: out.to_path_buf(),
         message,
     })?;
-    Ok(save(&fig, &out.join(format!("{}-difference", cmp.metric)))?.to_vec())
+    Ok(save(&fig, &out.join(chart_stem(&cmp.metric, None, "difference")))?.to_vec())
 }
 
 /// The contour of a comparison (see [`draw_comparison`]).
 pub fn comparison_figure(
     base: &ResultsTable,
-    cmp: &crate::sweep::compare::Comparison,
+    cmp: &crate::study::analysis::compare::Comparison,
 ) -> Result<ContourFigure, String> {
-    let varying: Vec<crate::sweep::Axis> = base
+    let varying: Vec<crate::study::Axis> = base
         .plan
-        .grid
-        .axes
+        .axes()
         .iter()
         .filter(|a| a.values.len() >= 2)
-        .map(|a| shown_axis(&base.plan, a))
+        .map(|a| base.plan.shown_axis(a))
         .collect();
     let [ax, ay] = &varying[..] else {
         return Err("a difference chart needs a grid over exactly two axes".into());
@@ -556,8 +525,8 @@ pub fn comparison_figure(
                 x: (ax.name.clone(), ax.values.clone()),
                 y: (ay.name.clone(), ay.values.clone()),
                 titles: [
-                    factor_title(&base.plan, &ax.name),
-                    factor_title(&base.plan, &ay.name),
+                    base.plan.factor_title(&ax.name),
+                    base.plan.factor_title(&ay.name),
                 ],
                 cells,
             },

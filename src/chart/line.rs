@@ -1,7 +1,7 @@
 //! Line charts: a metric against one swept axis (the paper's Figure 13), one line per series.
 
 use super::{DrawResult, FONT, Figure, series_color};
-use crate::sweep::table::{short, titled};
+use crate::text::{short, titled};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 

@@ -1,8 +1,10 @@
 //! `tipoff merge` and `tipoff slurm`: sweeps split across a cluster's job array.
 
-use crate::sweep::merge::merge;
-use crate::sweep::slurm::{SlurmJob, array_script, merge_script, parse_duration};
-use crate::sweep::{DEFAULT_MAX_POINTS, Plan};
+use crate::evaluate::Engine;
+use crate::response::OBJECTIVE;
+use crate::study::run::slurm::{SlurmJob, array_script, merge_script, parse_duration};
+use crate::study::store::merge::merge;
+use crate::study::{DEFAULT_MAX_POINTS, Plan};
 use anyhow::{Context, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,32 +17,21 @@ pub struct MergeArgs {
 
 pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     let merged = merge(&args.dir)?;
-    let columns = crate::chart::figures::chart_columns(crate::response::OBJECTIVE.name);
-    let table = crate::sweep::table::ResultsTable::for_charts(&args.dir, &columns)?;
-    if table.plan.sampling.is_some() {
-        let path = crate::sweep::summary::write_summary(&args.dir)?;
-        println!("summary: {}", path.display());
-        if let Some(p) = crate::sweep::sensitivity::write_sensitivity(&args.dir)? {
-            println!("sensitivity: {}", p.display());
-        }
-        let nominal =
-            crate::sweep::nominal::write_nominal(&args.dir, &table.plan, &crate::evaluate::Engine)?;
-        if let Some(p) = nominal {
-            println!("nominal designs: {}", p.display());
-        }
+    let finished = crate::study::analysis::finish(&args.dir, OBJECTIVE.name, &Engine)?;
+    for (what, p) in &finished.analyses {
+        println!("{what}: {}", p.display());
     }
-    let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
     let t = &merged.tally;
     println!(
-        "{}: merged {} shards, {} points ({} ok, {} invalid, {} failed)",
+        "{}: merged {} shards, {} ({} ok, {} invalid, {} failed)",
         merged.results.display(),
         merged.shards,
-        t.done(),
+        crate::text::count(t.done(), "point", "points"),
         t.ok,
         t.invalid,
         t.failed
     );
-    for c in charts {
+    for c in finished.charts {
         println!("chart: {}", c.display());
     }
     Ok(if t.failed > 0 { 1 } else { 0 })
@@ -93,7 +84,7 @@ pub fn run_slurm(args: SlurmArgs) -> anyhow::Result<i32> {
     let dir = absolute(&dir)?;
     let tipoff = std::env::current_exe().context("cannot find the tipoff executable")?;
     let job = SlurmJob {
-        name: &plan.name,
+        name: plan.name(),
         tipoff: &tipoff,
         spec: &absolute(&args.spec)?,
         dir: &dir,
@@ -106,7 +97,7 @@ pub fn run_slurm(args: SlurmArgs) -> anyhow::Result<i32> {
     let stem = dir
         .file_name()
         .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| plan.name.clone());
+        .unwrap_or_else(|| plan.name().to_string());
     let parent = dir.parent().unwrap_or(&dir).to_path_buf();
     let (array, merge) = (
         parent.join(format!("{stem}.array.sbatch")),

@@ -1,7 +1,7 @@
 //! `tipoff compare`: two sweeps over one grid, point by point.
 
-use crate::sweep::compare::compare;
-use crate::sweep::table::ResultsTable;
+use crate::study::analysis::compare::compare;
+use crate::study::store::{COMPARISON_JSON, ResultsTable};
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -23,14 +23,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
     let base = ResultsTable::read_columns(&args.base, Some(&columns))?;
     let other = ResultsTable::read_columns(&args.other, Some(&columns))?;
     let cmp = compare(&base, &other, &args.metric)?;
-    let at = |index: u64| {
-        base.plan
-            .factors()
-            .zip(base.plan.coordinates(index))
-            .map(|(n, x)| format!("{n} = {x}"))
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    let at = |index: u64| base.plan.design_text(index);
     println!(
         "{} against {}: {} points ok in both",
         cmp.other, cmp.base, cmp.points
@@ -57,7 +50,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
     if let Some(dir) = &args.out {
         std::fs::create_dir_all(dir)?;
         let text = serde_json::to_string_pretty(&cmp)? + "\n";
-        std::fs::write(dir.join("comparison.json"), text)?;
+        std::fs::write(dir.join(COMPARISON_JSON), text)?;
         for f in crate::chart::figures::draw_comparison(&base, &cmp, dir)? {
             eprintln!("chart: {}", f.display());
         }

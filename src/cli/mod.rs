@@ -7,7 +7,6 @@ mod optimum;
 mod params;
 mod plot;
 mod reproduce;
-mod robust;
 mod simulate;
 mod sweep;
 

@@ -1,10 +1,14 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::{LineFigure, Series, save};
+use crate::optimum::robust::rank_by_statistic;
 use crate::optimum::{
     Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
 };
-use crate::sweep::table::{ResultsTable, param_value_text, short};
+use crate::study::Plan;
+use crate::study::design::Ranking;
+use crate::study::store::ResultsTable;
+use crate::text::short;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -35,12 +39,12 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     // The names first (from the header alone), then only the columns this query reads.
     let (plan, columns) = ResultsTable::header(&args.dir)?;
     // A sampling study's rows are samples: its designs are ranked by a statistic.
-    if plan.sampling.is_some() {
+    if plan.kind().get().ranking() == Ranking::Statistics {
         anyhow::ensure!(
             !args.refine,
             "--refine: a sampling study's statistics exist at its designs only"
         );
-        return super::robust::run(&args, &plan);
+        return run_robust(&args, &plan);
     }
     let names = constraint_names(&columns);
     let constraints = args
@@ -48,15 +52,15 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         .iter()
         .map(|c| Constraint::parse(c, &names))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut wanted: Vec<&str> = vec![args.metric.as_str()];
-    wanted.extend(constraints.iter().map(|c| c.name.as_str()));
-    wanted.extend(plan.derived().iter().copied());
-    let table = ResultsTable::read_columns(&args.dir, Some(&wanted))?;
     let goal = if args.maximize {
         Goal::Maximize
     } else {
         Goal::Minimize
     };
+    let mut wanted: Vec<&str> = vec![args.metric.as_str()];
+    wanted.extend(constraints.iter().map(|c| c.name.as_str()));
+    wanted.extend(plan.derived().iter().copied());
+    let table = ResultsTable::read_columns(&args.dir, Some(&wanted))?;
     let mut opt = rank(&table, &args.metric, goal, &constraints, args.top.max(1))?;
     if args.refine {
         let engine = crate::evaluate::Engine;
@@ -90,17 +94,18 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         let fig = LineFigure {
             title: format!(
                 "{}: least {} over d, for each L",
-                table.plan.name, args.metric
+                table.plan.name(),
+                args.metric
             ),
             subtitle: match edge_warning(&opt.best.on_edge) {
                 w if w.is_empty() => format!(
                     "the best d at each L is in {name}.json; fixed: {}",
-                    table.fixed_description()
+                    table.plan.fixed_description()
                 ),
-                w => format!("best {w}; fixed: {}", table.fixed_description()),
+                w => format!("best {w}; fixed: {}", table.plan.fixed_description()),
             },
             x: crate::optimum::TRADE_OFF.0.into(),
-            x_title: crate::sweep::table::factor_title(&table.plan, crate::optimum::TRADE_OFF.0),
+            x_title: table.plan.factor_title(crate::optimum::TRADE_OFF.0),
             x_labels: Vec::new(),
             y: args.metric.clone(),
             series: vec![Series {
@@ -116,7 +121,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         save(
             &fig,
             &table.dir.join(match name.as_str() {
-                "optimum" => format!("{}-best-d-per-L", args.metric),
+                crate::study::store::OPTIMUM => format!("{}-best-d-per-L", args.metric),
                 other => format!("{other}-best-d-per-L"),
             }),
         )?;
@@ -125,7 +130,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         print!("{text}");
         return Ok(0);
     }
-    let axes: Vec<&str> = table.plan.design_factors().collect();
+    let axes: Vec<&str> = table.plan.design_factors();
     println!(
         "{} {} among ok points{}:",
         if args.maximize { "highest" } else { "lowest" },
@@ -167,7 +172,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             .map(|a| (a, d.params.get(*a).copied()))
             .chain(constrained.iter().map(|c| (c, value_at(&table, index, c))))
             .map(|(a, v)| {
-                let text = v.map_or("-".into(), |v| param_value_text(&table.plan, a, v));
+                let text = v.map_or("-".into(), |v| table.plan.value_text(a, v));
                 format!(" {text:>w$}", w = a.len().max(9))
             })
             .collect();
@@ -184,7 +189,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             let others: Vec<String> = t
                 .others
                 .iter()
-                .map(|(a, &v)| format!("{a} = {}", param_value_text(&table.plan, a, v)))
+                .map(|(a, &v)| format!("{a} = {}", table.plan.value_text(a, v)))
                 .collect();
             println!(
                 "  L = {:>8}  d = {:>8}  {} = {:.6}{}",
@@ -205,7 +210,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             .iter()
             .map(|(k, v)| match r.labels.get(k) {
                 Some(l) => format!("{k} = {l}"),
-                None if table.plan.degrees.contains(k) => {
+                None if table.plan.in_degrees(k) => {
                     format!("{k} = {:.6} deg", v.to_degrees())
                 }
                 None => format!("{k} = {v:.6}"),
@@ -235,7 +240,7 @@ pub fn query_name(args: &OptimumArgs) -> String {
         && !args.refine
         && !args.maximize
     {
-        return "optimum".into();
+        return crate::study::store::OPTIMUM.into();
     }
     let mut name = format!(
         "optimum-{}{}",
@@ -283,4 +288,77 @@ fn command(args: &OptimumArgs) -> String {
         c += " --refine";
     }
     c
+}
+
+/// `tipoff optimum` on a sampling study: designs ranked by a statistic of a metric over their
+/// samples (`--metric max_pitch_rate:p99`), from summary.csv, with constraints on statistics too
+/// (`--where 'pull_off_fraction<=0.01'`). Printed only: the summary it reads is the study's own
+/// record.
+fn run_robust(args: &OptimumArgs, plan: &Plan) -> anyhow::Result<i32> {
+    let goal = if args.maximize {
+        Goal::Maximize
+    } else {
+        Goal::Minimize
+    };
+    let ranked = rank_by_statistic(
+        &args.dir,
+        plan,
+        &args.metric,
+        goal,
+        &args.constraints,
+        args.top,
+    )?;
+    let (metric, stat) = (&ranked.metric, &ranked.statistic);
+    let axes = plan.design_factors();
+    if args.json {
+        let rows: Vec<serde_json::Value> = ranked
+            .top
+            .iter()
+            .map(|d| {
+                let mut o = serde_json::Map::new();
+                o.insert("design".into(), d.design.into());
+                for (a, &x) in axes.iter().zip(&d.coordinates) {
+                    o.insert(a.to_string(), x.into());
+                    if let Some((_, axis)) = plan.axis(a).filter(|(_, x)| x.is_categorical()) {
+                        o.insert(format!("{a}_name"), axis.field(x).into());
+                    }
+                }
+                o.insert(format!("{metric}:{stat}"), d.value.into());
+                serde_json::Value::Object(o)
+            })
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({ "metric": metric, "statistic": stat, "constraints": args.constraints, "top": rows })
+        );
+        return Ok(if rows.is_empty() { 1 } else { 0 });
+    }
+    println!(
+        "{} {stat} of {metric} over the samples{}:",
+        if args.maximize { "highest" } else { "lowest" },
+        if args.constraints.is_empty() {
+            String::new()
+        } else {
+            format!(" with {}", args.constraints.join(", "))
+        }
+    );
+    print!("  {:>6} {:>8}", "rank", "design");
+    for a in &axes {
+        print!(" {a:>10}");
+    }
+    let title = format!("{metric}:{stat}");
+    let width = title.len().max(12);
+    println!(" {title:>width$}");
+    for (k, d) in ranked.top.iter().enumerate() {
+        print!("  {:>6} {:>8}", k + 1, d.design);
+        for (a, &x) in axes.iter().zip(&d.coordinates) {
+            print!(" {:>10}", plan.value_text(a, x));
+        }
+        println!(" {:>width$.6}", d.value);
+    }
+    if ranked.top.is_empty() {
+        println!("  (no design meets the constraints)");
+        return Ok(1);
+    }
+    Ok(0)
 }

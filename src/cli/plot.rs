@@ -1,8 +1,7 @@
 //! `tipoff plot`: redraw a sweep's charts from its results, without simulating. It never
 //! rewrites a chart that is already there unless asked (`--force`), and `--out` draws elsewhere.
 
-use crate::chart::figures::draw_sweep_into;
-use crate::sweep::table::ResultsTable;
+use crate::study::analysis::draw;
 use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
@@ -21,19 +20,19 @@ pub struct PlotArgs {
 }
 
 pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
-    let columns = crate::chart::figures::chart_columns(&args.metric);
-    let table = ResultsTable::for_charts(&args.dir, &columns)?;
     if let Some(out) = &args.out {
         std::fs::create_dir_all(out)?;
-        for f in draw_sweep_into(&table, &args.metric, out)? {
+        for f in draw(&args.dir, &args.metric, out)? {
             println!("{}", f.display());
         }
         return Ok(0);
     }
     // Draw aside, then move into DIR only what would not replace an existing chart (or all of
     // it with --force): a refusal leaves DIR exactly as it was.
-    let aside = tempfile_dir(&args.dir)?;
-    let drawn = draw_sweep_into(&table, &args.metric, &aside);
+    let aside = tempfile::Builder::new()
+        .prefix(".plot-")
+        .tempdir_in(&args.dir)?;
+    let drawn = draw(&args.dir, &args.metric, aside.path());
     let result = drawn.map_err(anyhow::Error::from).and_then(|files| {
         let targets: Vec<(PathBuf, PathBuf)> = files
             .iter()
@@ -63,13 +62,5 @@ pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
         }
         Ok(())
     });
-    let _ = std::fs::remove_dir_all(&aside);
     result.map(|()| 0)
-}
-
-/// A fresh hidden directory inside `dir` for drawing aside (same filesystem, so renames work).
-fn tempfile_dir(dir: &std::path::Path) -> anyhow::Result<PathBuf> {
-    let path = dir.join(format!(".plot-{}", std::process::id()));
-    std::fs::create_dir_all(&path)?;
-    Ok(path)
 }

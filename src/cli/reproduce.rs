@@ -52,7 +52,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             // The main job regenerates what it shipped: its own results, recomputed.
             force: true,
             quiet: false,
-            max_points: crate::sweep::DEFAULT_MAX_POINTS,
+            max_points: crate::study::DEFAULT_MAX_POINTS,
             shard: None,
         })?);
     }
@@ -121,6 +121,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         out: None,
         plot: Some(history),
         stride: 10,
+        // The main job's own histories, redrawn.
+        force: true,
     })?;
     Ok(code)
 }

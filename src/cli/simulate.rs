@@ -3,18 +3,26 @@
 use crate::evaluate::Setup;
 use crate::input::{ParamSource, parse_assignment};
 use crate::model::{Conventions, Drive, Guideway, Options, Params};
-use crate::response::{HISTORY_COLUMNS, History, METRICS, Measured, Sense, Summary};
+use crate::response::{METRICS, Measured, Sense, Summary};
+use crate::study::store::history::{HISTORY_SUMMARY, check_dir, check_file, job_id, write_history};
 use anyhow::Context;
 use std::path::PathBuf;
+
+/// `--set`'s help: every name the parameter table has.
+fn set_help() -> String {
+    format!(
+        "Override one parameter (repeatable), e.g. --set L=10 or --set theta_E=30deg; names \
+         (`tipoff params` lists units and ranges): {}",
+        crate::model::param_list()
+    )
+}
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// JSON object of parameter values, e.g. {"L": 10, "d": 3.2}.
     #[arg(long, value_name = "FILE.json")]
     pub(super) spec: Option<PathBuf>,
-    /// Override one parameter (repeatable): EI, rho_A, xi, L, theta_E, m, J, d, d1, zeta_R,
-    /// t_b, P_max, g, dt, N.
-    #[arg(long = "set", value_name = "NAME=VALUE")]
+    #[arg(long = "set", value_name = "NAME=VALUE", help = set_help())]
     pub(super) set: Vec<String>,
     /// Rigid guideway (Y ≡ 0), the Yao & Zhang comparison model.
     #[arg(long)]
@@ -47,6 +55,10 @@ pub struct Args {
     /// Write every K-th row of time histories (the first, last and t_F rows always).
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub(super) stride: usize,
+    /// Write --out or --plot even over another run's history, or into a sweep's results
+    /// directory (by default they are kept and the command refuses).
+    #[arg(long)]
+    pub(super) force: bool,
 }
 
 pub fn run(args: Args) -> anyhow::Result<i32> {
@@ -100,6 +112,25 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     } else {
         Guideway::Elastic
     });
+    anyhow::ensure!(args.stride >= 1, "--stride must be at least 1");
+    // Refused before anything runs: nothing is written over what is not this run's.
+    if let Some(path) = &args.out {
+        check_file(path, args.force)?;
+    }
+    let run_record = serde_json::json!({
+        "params": params,
+        "conventions": options.conventions,
+        "drive": match &options.drive {
+            Drive::Thrust => serde_json::json!("thrust"),
+            Drive::Motor(c) => serde_json::json!({ "motor": c }),
+            Drive::Speed(v) => serde_json::json!({ "speed": v }),
+        },
+        "rail_profile": options.rail_profile,
+        "stride": args.stride,
+    });
+    if let Some(dir) = &args.plot {
+        check_dir(dir, &job_id(&run_record), args.force)?;
+    }
     let (summary, history) = if args.out.is_some() {
         let (s, h) = crate::simulate_with_history(&params, options.clone())?;
         (s, Some(h))
@@ -111,7 +142,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if let Some(dir) = &args.plot {
-        plot_histories(dir, &params, options.clone(), args.stride)?;
+        plot_histories(dir, &params, options.clone(), args.stride, &run_record)?;
     }
     let report = match &options.drive {
         Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
@@ -152,6 +183,7 @@ fn plot_histories(
     params: &Params,
     options: Options,
     stride: usize,
+    run: &serde_json::Value,
 ) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut runs = Vec::new();
@@ -179,9 +211,14 @@ fn plot_histories(
             )
         })
         .collect();
-    let json = serde_json::json!({ "params": params, "conventions": options.conventions, "summary": summaries });
+    let json = serde_json::json!({
+        "params": params,
+        "conventions": options.conventions,
+        "summary": summaries,
+        "run": job_id(run),
+    });
     std::fs::write(
-        dir.join("summary.json"),
+        dir.join(HISTORY_SUMMARY),
         serde_json::to_string_pretty(&json)? + "\n",
     )?;
     let fig = crate::chart::HistoryFigure {
@@ -227,33 +264,6 @@ fn plot_histories(
     for f in crate::chart::save(&fig, &dir.join("time-history"))? {
         eprintln!("chart: {}", f.display());
     }
-    Ok(())
-}
-
-/// Writes every `stride`-th row of a time history as CSV with a header row (the first and
-/// last rows and both rows at t_F always).
-pub fn write_history(
-    path: &std::path::Path,
-    history: &History,
-    stride: usize,
-) -> anyhow::Result<()> {
-    anyhow::ensure!(stride >= 1, "--stride must be at least 1");
-    let mut w = csv::Writer::from_path(path)?;
-    w.write_record(HISTORY_COLUMNS)?;
-    let last = history.samples.len().saturating_sub(1);
-    let mut prev_phase = None;
-    for (i, s) in history.samples.iter().enumerate() {
-        let switch = prev_phase.is_some_and(|p| p != s.phase)
-            || history
-                .samples
-                .get(i + 1)
-                .is_some_and(|n| n.phase != s.phase);
-        prev_phase = Some(s.phase);
-        if i % stride == 0 || i == last || switch {
-            w.write_record(History::row(s))?;
-        }
-    }
-    w.flush()?;
     Ok(())
 }
 

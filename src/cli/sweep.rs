@@ -1,9 +1,12 @@
 //! `tipoff sweep` and `tipoff plan`.
 
+use crate::evaluate::Engine;
 use crate::response::OBJECTIVE;
-use crate::sweep::exec::{RunConfig, execute};
-use crate::sweep::store::Existing;
-use crate::sweep::{DEFAULT_MAX_POINTS, Engine, Plan};
+use crate::study::design::Ranking;
+use crate::study::run::{RunConfig, execute};
+use crate::study::store::Existing;
+use crate::study::{DEFAULT_MAX_POINTS, Plan};
+use crate::text::count;
 use std::path::{Path, PathBuf};
 
 #[derive(Debug, clap::Args)]
@@ -55,7 +58,7 @@ pub struct PlanArgs {
 /// The results directory for a plan: `--out`, or results/<name>/.
 pub fn results_dir(plan: &Plan, out: Option<&Path>) -> PathBuf {
     out.map(Path::to_path_buf)
-        .unwrap_or_else(|| Path::new("results").join(&plan.name))
+        .unwrap_or_else(|| Path::new("results").join(plan.name()))
 }
 
 fn threads(n: Option<usize>) -> anyhow::Result<usize> {
@@ -80,73 +83,39 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         shard: args
             .shard
             .as_deref()
-            .map(crate::sweep::exec::parse_shard)
+            .map(crate::study::run::parse_shard)
             .transpose()
             .map_err(anyhow::Error::msg)?,
     };
     let outcome = execute(&plan, &cfg, &Engine)?;
-    // A sampling study's dispersion, design point by design point (a shard's by `merge`).
-    if plan.sampling.is_some() && cfg.shard.is_none() {
-        let path = crate::sweep::summary::write_summary(&cfg.dir)?;
-        let indices = crate::sweep::sensitivity::write_sensitivity(&cfg.dir)?;
-        let nominal = crate::sweep::nominal::write_nominal(&cfg.dir, &plan, &Engine)?;
-        if let (Some(p), false) = (nominal, args.quiet) {
-            eprintln!("nominal designs: {}", p.display());
-        }
-        if !args.quiet {
-            eprintln!("summary: {}", path.display());
-            if let Some(p) = indices {
-                eprintln!("sensitivity: {}", p.display());
-            }
-        }
-    }
-    // A shard is part of a grid: its charts are drawn by `tipoff merge`.
-    let charts = if cfg.shard.is_none() {
-        let columns = crate::chart::figures::chart_columns(OBJECTIVE.name);
-        let table = crate::sweep::table::ResultsTable::for_charts(&cfg.dir, &columns)?;
-        crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?
-    } else {
-        Vec::new()
-    };
-    let print_charts = || {
-        charts
-            .iter()
-            .for_each(|c| eprintln!("chart: {}", c.display()))
+    // A shard is part of a study: its analyses and charts are made by `tipoff merge`.
+    let finished = match cfg.shard {
+        None => crate::study::analysis::finish(&cfg.dir, OBJECTIVE.name, &Engine)?,
+        Some(_) => Default::default(),
     };
     if !args.quiet {
+        for (what, p) in &finished.analyses {
+            eprintln!("{what}: {}", p.display());
+        }
         let t = &outcome.tally;
         eprintln!(
-            "{}: {} points ({} ok, {} invalid, {} failed); computed {} in {:.2} s, {:.0} points/s on {} threads",
+            "{}: {} ({} ok, {} invalid, {} failed); computed {} in {:.2} s, {:.0} points/s on {}",
             outcome.results.display(),
-            t.done(),
+            count(t.done(), "point", "points"),
             t.ok,
             t.invalid,
             t.failed,
             outcome.computed,
             outcome.wall_time_s,
             outcome.computed as f64 / outcome.wall_time_s.max(1e-9),
-            cfg.threads
+            count(cfg.threads as u64, "thread", "threads")
         );
-        if let Some((index, value)) = t.best {
-            let coords: Vec<String> = plan
-                .factors()
-                .zip(plan.coordinates(index))
-                .map(|(name, x)| match plan.grid.axis(name) {
-                    Some((_, a)) if a.is_categorical() => format!("{name} = {}", a.field(x)),
-                    _ if plan.degrees.iter().any(|d| d == name) => {
-                        format!("{name} = {x} ({} deg)", x.to_degrees())
-                    }
-                    _ => format!("{name} = {x}"),
-                })
-                .collect();
-            eprintln!(
-                "best: {} = {value:.6} {} at index {index} ({})",
-                OBJECTIVE.name,
-                OBJECTIVE.unit,
-                coords.join(", ")
-            );
+        if let Some(line) = best_line(&plan, &cfg.dir, &outcome.tally) {
+            eprintln!("{line}");
         }
-        print_charts();
+        for c in &finished.charts {
+            eprintln!("chart: {}", c.display());
+        }
     }
     let t = &outcome.tally;
     if t.ok == 0 && t.invalid > 0 {
@@ -161,44 +130,101 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     Ok(if t.failed > 0 { 1 } else { 0 })
 }
 
+/// The study's best design by its own objective: the least objective of a plain sweep's rows,
+/// the least p99 of it over a sampling study's designs (not its luckiest sample).
+fn best_line(plan: &Plan, dir: &Path, tally: &crate::study::Tally) -> Option<String> {
+    let at = |design: u64| {
+        let text = plan.design_text(design);
+        if text.is_empty() {
+            String::new()
+        } else {
+            format!(" ({text})")
+        }
+    };
+    match plan.kind().get().ranking() {
+        Ranking::Rows => {
+            let (index, value) = tally.best?;
+            Some(format!(
+                "best: {} = {value:.6} {} at point {index}{}",
+                OBJECTIVE.name,
+                OBJECTIVE.unit,
+                at(index)
+            ))
+        }
+        Ranking::Statistics => {
+            let query = format!("{}:p99", OBJECTIVE.name);
+            let ranked = crate::optimum::robust::rank_by_statistic(
+                dir,
+                plan,
+                &query,
+                crate::optimum::Goal::Minimize,
+                &[],
+                1,
+            )
+            .ok()?;
+            let d = ranked.top.first()?;
+            Some(format!(
+                "best design by {query}: {:.6} {} at design {}{}",
+                d.value,
+                OBJECTIVE.unit,
+                d.design,
+                at(d.design)
+            ))
+        }
+    }
+}
+
 pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
     let plan = Plan::from_file(&args.spec, args.max_points)?;
     let threads = threads(args.threads)?;
-    println!("sweep `{}`: {}", plan.name, plan.description);
+    println!("sweep `{}`: {}", plan.name(), plan.description());
     println!(
-        "conventions {}, guideway {:?}",
-        plan.conventions, plan.guideway
+        "conventions {}, guideway {}",
+        plan.conventions(),
+        plan.guideway()
     );
-    for a in &plan.grid.axes {
-        let (lo, hi) = a
-            .values
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
-                (l.min(v), h.max(v))
-            });
+    for a in plan.axes() {
+        let shown = plan.shown_axis(a);
+        let (lo, hi) = shown.range();
+        let text = |v: f64| match a.labels.get(v as usize) {
+            Some(l) => l.clone(),
+            None if plan.in_degrees(&a.name) => format!("{} deg", crate::text::short(v)),
+            None => crate::text::short(v),
+        };
         println!(
-            "  {:<8} {:>6} values from {lo} to {hi}",
+            "  {:<8} {:>6} from {} to {}",
             a.name,
-            a.values.len()
+            count(a.values.len() as u64, "value", "values"),
+            text(lo),
+            text(hi)
         );
     }
-    if let Some(l) = &plan.list {
+    if let crate::study::design::Space::List(l) = plan.space() {
         println!(
-            "  {} points listed in {} ({})",
-            l.rows.len(),
-            l.file,
-            l.names.join(", ")
+            "  {} listed in {} ({})",
+            count(l.rows().len() as u64, "point", "points"),
+            l.file(),
+            l.names().join(", ")
         );
     }
-    println!(
-        "{} point{}",
-        plan.points,
-        if plan.points == 1 { "" } else { "s" }
-    );
+    let kind = plan.kind().get();
+    if plan.kind().is_sampled() {
+        println!(
+            "  {} at every design point, of {}",
+            count(plan.runs_per_design(), "run", "runs"),
+            kind.uncertain()
+                .iter()
+                .map(|(p, _)| p.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    println!("{}", count(plan.points(), "point", "points"));
+    let factors = plan.factors();
     let base: Vec<String> = crate::model::PARAMS
         .iter()
-        .filter(|d| !plan.factors().any(|f| f == d.name) && !plan.derived().contains(&d.name))
-        .map(|d| format!("{}={}", d.name, (d.get)(&plan.base)))
+        .filter(|d| !factors.contains(&d.name) && !plan.derived().contains(&d.name))
+        .map(|d| format!("{}={}", d.name, (d.get)(plan.base())))
         .collect();
     println!("base in force: {}", base.join(" "));
     // Every point validated without simulating: how many are invalid, and why.
@@ -206,15 +232,16 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
     if invalid.count > 0 {
         println!(
             "{} of {} points are invalid and will be recorded as such, not run:",
-            invalid.count, plan.points
+            invalid.count,
+            plan.points()
         );
         for (reason, (n, first)) in &invalid.reasons {
             println!("  {n} like point {first}: {reason}");
         }
     }
     // Time points spread over the grid until enough have run for a stable figure.
-    let per_point = crate::sweep::estimate::time_points(&plan, &Engine);
-    let estimate = per_point.median * plan.points as f64 / threads as f64;
+    let per_point = crate::study::run::estimate::time_points(&plan, &Engine);
+    let estimate = per_point.median * plan.points() as f64 / threads as f64;
     println!(
         "estimated run time: {} on {threads} threads, assuming an idle machine ({:.3} ms per point, \
          {:.3}-{:.3} ms over {} points timed)",
@@ -226,10 +253,10 @@ pub fn run_plan(args: PlanArgs) -> anyhow::Result<i32> {
     );
     let per_point = per_point.median;
     if let Some(target) = &args.target_time {
-        let secs = crate::sweep::slurm::parse_duration(target)
+        let secs = crate::study::run::slurm::parse_duration(target)
             .map_err(|e| anyhow::anyhow!("--target-time {e}"))?;
         let cpus = args.cpus_per_task.max(1) as f64;
-        let tasks = (per_point * plan.points as f64 / (secs * cpus))
+        let tasks = (per_point * plan.points() as f64 / (secs * cpus))
             .ceil()
             .max(1.0) as u64;
         println!(

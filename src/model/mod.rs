@@ -10,6 +10,7 @@ mod excitation;
 mod lanes;
 mod modes;
 pub mod motion;
+mod name;
 mod params;
 mod rail;
 mod table;
@@ -25,6 +26,7 @@ pub use modes::{
     LANES, Lanes, ModeGroup, Modes, Residual, ShapeGroup, ShoeShapes, Vector, Walk, near, turn,
 };
 pub use motion::{Drive, Kinematics, State};
+pub use name::{ParamRef, unknown_parameter};
 pub use params::{
     Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, SelfWeight,
     ThrustDirection, param, param_list, param_names, suggest,

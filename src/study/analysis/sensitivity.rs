@@ -1,66 +1,23 @@
 //! Variance-based sensitivity of a Sobol study: from Saltelli's rows (A, AB_i, BA_i, B per base
-//! sample, see [`super::samples`]) the first-order index S1 (Saltelli 2010), the total index ST
-//! (Jansen 1999) and, when asked, the second-order S2 (Saltelli 2002), each with a 95 %
-//! bootstrap interval over the base samples. Written per design point and metric to
-//! sensitivity.json, after the rows have run (by `sweep` and by `merge`), from results.csv alone.
+//! sample, see [`crate::study::design::sobol`]) the first-order index S1 (Saltelli 2010), the
+//! total index ST (Jansen 1999) and, when asked, the second-order S2 (Saltelli 2002), each with
+//! a 95 % bootstrap interval over the base samples; per design point and metric, from
+//! results.csv alone, into sensitivity.json ([`crate::study::store::sensitivity`]).
 
-use super::samples::{Block, Method};
-use super::table::{ResultsTable, TableError};
 use crate::evaluate::Status;
 use crate::response::METRICS;
+use crate::study::design::{Block, Kind, Sobol};
+use crate::study::store::sensitivity::{DesignIndices, Index, Indices, Pair, Sensitivity};
+use crate::study::store::{ResultRow, ResultsTable, TableError};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
-use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-
-/// The file's name.
-pub const SENSITIVITY_JSON: &str = "sensitivity.json";
 
 /// Bootstrap resamples of the intervals, and their fixed seed.
 pub const RESAMPLES: usize = 200;
 const SEED: u64 = 0x0073_6f62_6f6c;
 /// z of a two-sided 95 % interval.
 const Z95: f64 = 1.959_963_984_540_054;
-
-/// One parameter's indices; None where the metric does not vary (0/0).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Index {
-    /// The uncertain parameter.
-    pub name: String,
-    /// First-order index and the half-width of its 95 % interval.
-    #[serde(rename = "S1")]
-    pub s1: Option<f64>,
-    #[serde(rename = "S1_conf")]
-    pub s1_conf: Option<f64>,
-    /// Total index and its half-width.
-    #[serde(rename = "ST")]
-    pub st: Option<f64>,
-    #[serde(rename = "ST_conf")]
-    pub st_conf: Option<f64>,
-}
-
-/// A pair's second-order index.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Pair {
-    /// The two parameters.
-    pub a: String,
-    pub b: String,
-    /// S2 and its half-width.
-    #[serde(rename = "S2")]
-    pub s2: Option<f64>,
-    #[serde(rename = "S2_conf")]
-    pub s2_conf: Option<f64>,
-}
-
-/// The indices of one metric.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Indices {
-    /// Per uncertain parameter, in the spec's order.
-    pub parameters: Vec<Index>,
-    /// Per pair (second-order studies only).
-    #[serde(rename = "S2", default, skip_serializing_if = "Vec::is_empty")]
-    pub s2: Vec<Pair>,
-}
 
 /// The outputs of base sample j: f(A_j), f(AB_j^i), f(BA_j^i) (second order; else empty), f(B_j).
 #[derive(Debug, Clone, PartialEq)]
@@ -160,63 +117,33 @@ pub fn indices(bases: &[Base], names: &[String]) -> Indices {
     }
 }
 
-/// One design point's indices, per metric.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct DesignIndices {
-    /// The design point's index in the grid.
-    pub design: u64,
-    /// Its swept values, by factor (empty without axes).
-    pub coordinates: std::collections::BTreeMap<String, f64>,
-    /// Base samples whose rows were all ok and used; and those left out (a row invalid or
-    /// failed), which the estimators cannot use.
-    pub used: u64,
-    pub dropped: u64,
-    /// Per metric.
-    pub metrics: std::collections::BTreeMap<String, Indices>,
-}
-
-/// sensitivity.json.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Sensitivity {
-    /// Base samples N, rows per base sample, the seed and the bootstrap.
-    pub base_samples: u64,
-    pub rows_per_base: u64,
-    pub seed: u64,
-    pub second_order: bool,
-    pub confidence: f64,
-    pub resamples: usize,
-    pub estimators: String,
-    /// Per design point.
-    pub designs: Vec<DesignIndices>,
-}
-
 /// Computes the indices of the Sobol study in DIR from its results.csv and writes
 /// DIR/sensitivity.json; returns its path, or None for a study of another kind.
 pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
     // The header first (a study of another kind reads no rows); then one design at a time.
     let (plan, columns) = ResultsTable::header(dir)?;
-    let plan = &plan;
-    let Some(s) = plan.sampling.as_ref().filter(|s| s.method == Method::Sobol) else {
+    let Kind::Sobol(s) = plan.kind() else {
         return Ok(None);
     };
-    let names: Vec<String> = s.uncertain.iter().map(|(n, _)| n.clone()).collect();
+    let s: &Sobol = s;
+    let names: Vec<String> = s.uncertain().iter().map(|(p, _)| p.to_string()).collect();
     let d = names.len();
     let metrics: Vec<&str> = METRICS
         .iter()
         .map(|m| m.name)
         .filter(|m| columns.iter().any(|c| c == m))
         .collect();
-    let (per, len) = (s.count, s.block_len() as usize);
+    let (per, len) = (s.count(), s.block_len() as usize);
     let mut designs = Vec::new();
     ResultsTable::for_each_design(dir, per, &mut |table| {
         let rows = &table.rows;
         let design = rows[0].index / per;
         // Base samples with every row present and ok.
-        let complete: Vec<&[super::table::ResultRow]> = rows
+        let complete: Vec<&[ResultRow]> = rows
             .chunks(len)
             .filter(|c| c.len() == len && c.iter().all(|r| r.status == Status::Ok))
             .collect();
-        let dropped = s.base - complete.len() as u64;
+        let dropped = s.base() - complete.len() as u64;
         let mut by_metric = std::collections::BTreeMap::new();
         for m in &metrics {
             let bases: Option<Vec<Base>> = complete
@@ -225,7 +152,7 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
                     let mut base = Base {
                         a: f64::NAN,
                         ab: vec![f64::NAN; d],
-                        ba: if s.second_order {
+                        ba: if s.second_order() {
                             vec![f64::NAN; d]
                         } else {
                             Vec::new()
@@ -252,6 +179,7 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
             design,
             coordinates: plan
                 .design_factors()
+                .into_iter()
                 .map(String::from)
                 .zip(plan.design_coordinates(design))
                 .collect(),
@@ -262,10 +190,10 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
         Ok(())
     })?;
     let out = Sensitivity {
-        base_samples: s.base,
+        base_samples: s.base(),
         rows_per_base: s.block_len(),
-        seed: s.seed,
-        second_order: s.second_order,
+        seed: s.seed(),
+        second_order: s.second_order(),
         confidence: 0.95,
         resamples: RESAMPLES,
         estimators: "S1: Saltelli et al. 2010; ST: Jansen 1999; S2: Saltelli 2002; intervals: \
@@ -273,39 +201,28 @@ pub fn write_sensitivity(dir: &Path) -> Result<Option<PathBuf>, TableError> {
             .into(),
         designs,
     };
-    let path = dir.join(SENSITIVITY_JSON);
-    let text = serde_json::to_string_pretty(&out).expect("indices serialize") + "\n";
-    std::fs::write(&path, text).map_err(|e| TableError::Read {
-        path: path.clone(),
-        message: format!("cannot write: {e}"),
-    })?;
-    Ok(Some(path))
-}
-
-/// Reads DIR/sensitivity.json.
-pub fn read_sensitivity(dir: &Path) -> Result<Sensitivity, TableError> {
-    let path = dir.join(SENSITIVITY_JSON);
-    let err = |message: String| TableError::Read {
-        path: path.clone(),
-        message,
-    };
-    let text = std::fs::read_to_string(&path).map_err(|e| err(format!("cannot read: {e}")))?;
-    serde_json::from_str(&text).map_err(|e| err(format!("not a sensitivity file: {e}")))
+    crate::study::store::sensitivity::write(dir, &out).map(Some)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::super::samples::{Distribution, Sampling};
     use super::*;
+    use crate::model::ParamRef;
+    use crate::study::design::Distribution;
 
     /// Runs `f` over the Saltelli rows of a Sobol study of uniform inputs on [lo, hi].
     fn study(n: u64, lo: f64, hi: f64, d: usize, f: impl Fn(&[f64]) -> f64) -> Indices {
-        let names: Vec<String> = (0..d).map(|i| format!("x{}", i + 1)).collect();
-        let uncertain = names
+        // Any d parameters of the table carry the inputs: only their distributions matter.
+        let params: Vec<ParamRef> = crate::model::PARAMS[..d]
             .iter()
-            .map(|n| (n.clone(), Distribution::Uniform { low: lo, high: hi }))
+            .map(|p| ParamRef::new(p.name).unwrap())
             .collect();
-        let s = Sampling::sobol(n, 5, uncertain, true);
+        let names: Vec<String> = params.iter().map(|p| p.to_string()).collect();
+        let uncertain = params
+            .iter()
+            .map(|&p| (p, Distribution::Uniform { low: lo, high: hi }))
+            .collect();
+        let s = Sobol::new(n, 5, uncertain, true).unwrap();
         let len = s.block_len();
         let bases: Vec<Base> = (0..n)
             .map(|j| {
@@ -377,31 +294,5 @@ mod tests {
         }
         // No effect at all: f(A) = f(AB) exactly, so ST is 0 to the last bit.
         assert_eq!(r.parameters[3].st, Some(0.0));
-    }
-
-    /// The rows follow Saltelli's layout: AB_i takes column i from B and the rest from A.
-    #[test]
-    fn rows_mix_a_and_b_as_saltelli_lays_them_out() {
-        let u = (0..3)
-            .map(|k| {
-                (
-                    format!("v{k}"),
-                    Distribution::Uniform {
-                        low: 0.0,
-                        high: 1.0,
-                    },
-                )
-            })
-            .collect();
-        let s = Sampling::sobol(8, 1, u, false);
-        assert_eq!((s.block_len(), s.count), (5, 40));
-        let row = |i| s.values(i);
-        let (a, b) = (row(10), row(14));
-        assert_eq!(s.block(10), (2, Block::A));
-        assert_eq!(s.block(14), (2, Block::B));
-        let ab1 = row(12);
-        assert_eq!(s.block(12), (2, Block::AB(1)));
-        assert_eq!((ab1[0], ab1[1], ab1[2]), (a[0], b[1], a[2]));
-        assert!(a.iter().zip(&b).all(|(x, y)| x != y));
     }
 }

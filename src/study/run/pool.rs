@@ -2,10 +2,10 @@
 //! taken in chunks: each chunk runs on the rayon pool, then its rows are written before the next
 //! starts, so memory holds one chunk and a kill loses at most the chunk in flight.
 
-use super::plan::Plan;
-pub use crate::evaluate::{Engine, Evaluator, Status};
+use crate::evaluate::{Evaluator, Status};
 use crate::model::Params;
 use crate::response::Measured;
+use crate::study::plan::Plan;
 use rayon::prelude::*;
 
 /// One point's result: a row of results.csv.
@@ -106,7 +106,7 @@ mod tests {
                 .build()
                 .unwrap();
             let mut sink = Collect(Vec::new());
-            run(&plan, 0..plan.points, &Mock, &pool, &mut sink, |_| ()).unwrap();
+            run(&plan, 0..plan.points(), &Mock, &pool, &mut sink, |_| ()).unwrap();
             let idx: Vec<u64> = sink.0.iter().map(|r| r.index).collect();
             assert_eq!(idx, (0..10).collect::<Vec<_>>());
             let status: Vec<&str> = sink.0.iter().map(|r| r.status.name()).collect();

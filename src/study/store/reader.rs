@@ -1,10 +1,10 @@
 //! A finished (or partial) sweep directory read back: the resolved spec from sweep.json and
-//! the rows of results.csv. Charts and the optimum work from this and nothing else.
+//! the rows of results.csv, columns found by name. The analyses and the optimum read results
+//! through this and nothing else.
 
-use super::results::{RESULTS_CSV, SWEEP_JSON, SweepMeta};
+use super::{RESULTS_CSV, SWEEP_JSON, SweepMeta};
 use crate::evaluate::Status;
-use crate::model::{PARAMS, param};
-use crate::response::metric;
+use crate::study::plan::Plan;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -43,7 +43,7 @@ pub struct ResultsTable {
     /// The directory.
     pub dir: PathBuf,
     /// The resolved spec the results were written from.
-    pub plan: super::Plan,
+    pub plan: Plan,
     /// The names of every numeric column in the file (metrics, parameter columns), in file order.
     pub columns: Vec<String>,
     /// The numeric columns held in memory, in the order of each row's `values`.
@@ -55,9 +55,7 @@ pub struct ResultsTable {
 impl ResultsTable {
     /// DIR's plan (from sweep.json) and a reader of DIR/results.csv past its header, with the
     /// header's names.
-    fn open(
-        dir: &Path,
-    ) -> Result<(super::Plan, csv::Reader<std::fs::File>, Vec<String>), TableError> {
+    fn open(dir: &Path) -> Result<(Plan, csv::Reader<std::fs::File>, Vec<String>), TableError> {
         let err = |path: &Path, message: String| TableError::Read {
             path: path.to_path_buf(),
             message,
@@ -86,12 +84,12 @@ impl ResultsTable {
 
     /// DIR's plan and the numeric column names of DIR/results.csv (everything but index, the
     /// factors, status and reason), from sweep.json and the CSV header alone.
-    pub fn header(dir: &Path) -> Result<(super::Plan, Vec<String>), TableError> {
+    pub fn header(dir: &Path) -> Result<(Plan, Vec<String>), TableError> {
         let (plan, _, header) = Self::open(dir)?;
         let fixed = ["index", "status", "reason"];
         let columns = header
             .into_iter()
-            .filter(|h| !fixed.contains(&h.as_str()) && !plan.factors().any(|f| f == h))
+            .filter(|h| !fixed.contains(&h.as_str()) && !plan.factors().contains(&h.as_str()))
             .collect();
         Ok((plan, columns))
     }
@@ -100,7 +98,7 @@ impl ResultsTable {
     /// design grid draws its statistics from summary.csv, so none of its rows is held.
     pub fn for_charts(dir: &Path, wanted: &[&str]) -> Result<Self, TableError> {
         let (plan, columns) = Self::header(dir)?;
-        if plan.sampling.is_some() && plan.designs() > 1 {
+        if plan.kind().is_sampled() && plan.designs() > 1 {
             return Ok(ResultsTable {
                 dir: dir.to_path_buf(),
                 loaded: Vec::new(),
@@ -160,7 +158,11 @@ impl ResultsTable {
         };
         let (index_col, status_col, reason_col) =
             (find("index")?, find("status")?, find("reason")?);
-        let factor_cols = plan.factors().map(find).collect::<Result<Vec<_>, _>>()?;
+        let factor_cols = plan
+            .factors()
+            .into_iter()
+            .map(find)
+            .collect::<Result<Vec<_>, _>>()?;
         let value_cols: Vec<usize> = (0..header.len())
             .filter(|k| {
                 ![index_col, status_col, reason_col].contains(k) && !factor_cols.contains(k)
@@ -197,7 +199,7 @@ impl ResultsTable {
                 coords: factor_cols
                     .iter()
                     .enumerate()
-                    .map(|(f, &k)| match table.plan.grid.axes.get(f) {
+                    .map(|(f, &k)| match table.plan.axes().get(f) {
                         Some(a) => a.parse_field(&rec[k]),
                         None => num(&rec[k]),
                     })
@@ -235,119 +237,4 @@ impl ResultsTable {
         let k = self.loaded.iter().position(|c| c == column)?;
         Some(row.values[k]).filter(|v| !v.is_nan())
     }
-
-    /// A compact description of everything held fixed: the parameters no factor sets that
-    /// differ from Table 1 (the rest are Table 1's, and saying so keeps a subtitle short).
-    pub fn fixed_description(&self) -> String {
-        let p = &self.plan;
-        let swept: Vec<&str> = p.factors().collect();
-        let derived = p.derived();
-        let table1 = crate::model::Params::default();
-        let mut parts: Vec<String> = PARAMS
-            .iter()
-            .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
-            .filter(|d| (d.get)(&p.base) != (d.get)(&table1))
-            .map(|d| {
-                format!(
-                    "{}={}",
-                    d.name,
-                    param_value_text(p, d.name, (d.get)(&p.base))
-                )
-            })
-            .collect();
-        if let Some(f) = p.cg_fraction {
-            parts.push(format!("d1={f}·d"));
-        }
-        let params = match parts.is_empty() {
-            true => "Table 1".to_string(),
-            false => format!("Table 1 but {}", parts.join(" ")),
-        };
-        let guideway = match p.guideway {
-            crate::sweep::spec::GuidewayChoice::Both => "elastic and rigid guideways",
-            crate::sweep::spec::GuidewayChoice::Elastic => "elastic guideway",
-            crate::sweep::spec::GuidewayChoice::Rigid => "rigid guideway",
-        };
-        format!("{params}; {} convention, {guideway}", p.conventions)
-    }
-}
-
-/// An axis as charts and listings show it: an angle the spec wrote in degrees has its values in
-/// degrees (radians stay the stored unit).
-pub fn shown_axis(plan: &super::Plan, a: &super::Axis) -> super::Axis {
-    let mut a = a.clone();
-    if plan.degrees.contains(&a.name) {
-        a.values = a.values.iter().map(|v| v.to_degrees()).collect();
-    }
-    a
-}
-
-/// A factor's axis title in the unit it is shown in: "Inclination theta_E (deg)", "Motor".
-pub fn factor_title(plan: &super::Plan, name: &str) -> String {
-    match param(name) {
-        _ if name == super::plan::MOTOR_AXIS => "Motor".into(),
-        Some(d) if plan.degrees.iter().any(|n| n == name) => {
-            format!("{} {} (deg)", d.title, d.name)
-        }
-        _ => titled(name),
-    }
-}
-
-/// Value `i` of a shown axis as text: a motor's name, "30 deg", "12".
-pub fn axis_value_text(plan: &super::Plan, a: &super::Axis, i: usize) -> String {
-    match a.labels.get(i) {
-        Some(l) => l.clone(),
-        None if plan.degrees.contains(&a.name) => format!("{} deg", short(a.values[i])),
-        None => param_value_text(plan, &a.name, a.values[i]),
-    }
-}
-
-/// A value of parameter or factor `name` (stored unit) as text in the unit the spec used, or
-/// a category's name.
-pub fn param_value_text(plan: &super::Plan, name: &str, v: f64) -> String {
-    if let Some((_, a)) = plan.grid.axis(name)
-        && a.is_categorical()
-    {
-        return a.field(v);
-    }
-    if let Some(choice) = param(name).and_then(|d| d.choices.get(v as usize))
-        && v.fract() == 0.0
-    {
-        return choice.to_string();
-    }
-    match plan.degrees.iter().any(|n| n == name) {
-        true => format!("{}deg", short(v.to_degrees())),
-        false => short(v),
-    }
-}
-
-/// A number in at most 4 significant digits.
-pub fn short(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-3) {
-        let s = format!("{x:.3e}");
-        // 1.200e7 -> 1.2e7
-        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
-        let m = m.trim_end_matches('0').trim_end_matches('.');
-        format!("{m}e{e}")
-    } else {
-        let s = format!("{x:.4}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
-}
-
-/// The unit of a parameter or metric, from their tables ("" when dimensionless or unknown).
-pub fn unit(name: &str) -> &'static str {
-    let u = param(name)
-        .map(|d| d.unit)
-        .or_else(|| metric(name).map(|m| m.unit))
-        .unwrap_or("");
-    if u == "1" { "" } else { u }
-}
-
-/// A readable axis title from the tables: "Maximum pitch rate (rad/s)", "Guideway length L (m)";
-/// the bare name for anything else.
-pub fn titled(name: &str) -> String {
-    param(name)
-        .map(|d| d.axis_title())
-        .or_else(|| metric(name).map(|m| m.axis_title()))
-        .unwrap_or_else(|| name.to_string())
 }

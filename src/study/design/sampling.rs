@@ -3,11 +3,8 @@
 //! resume or the machine: its uniforms come from its own ChaCha8 stream (`seed_from_u64(seed)`,
 //! `set_stream(i)`), and Latin-hypercube strata from per-variable permutations drawn once from
 //! streams of their own. Values are the distributions' inverse CDFs (statrs) at those uniforms,
-//! so Monte Carlo and Latin-hypercube points map onto any distribution alike. A Sobol
-//! sensitivity study lays out Saltelli's scheme on an Owen-scrambled Sobol sequence
-//! (`sobol_burley`): base sample j gives the rows A_j, AB_j^(1..D) (A with column i from B),
-//! BA_j^(1..D) when second-order indices are asked for, and B_j, with A_j the sequence's
-//! dimensions 0..D at index j and B_j its dimensions D..2D.
+//! so Monte Carlo and Latin-hypercube points map onto any distribution alike (and so does a
+//! Sobol study's, [`super::sobol`]).
 
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -15,9 +12,12 @@ use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, LogNormal, Normal, Triangular, Uniform};
 use std::sync::OnceLock;
 
-/// An uncertain parameter's distribution, validated.
+use crate::model::ParamRef;
+
+/// An uncertain parameter's distribution. Read back from a sweep.json through [`Distribution::check`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(try_from = "Unchecked")]
 pub enum Distribution {
     /// Normal, mean and standard deviation.
     Normal { mean: f64, sd: f64 },
@@ -36,6 +36,63 @@ pub enum Distribution {
     Lognormal { median: f64, sigma: f64 },
     /// An integer seed of its own for every sample (e.g. `rail_seed`).
     PerSample,
+}
+
+/// A distribution as written, before its fields are checked.
+#[derive(Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+enum Unchecked {
+    Normal {
+        mean: f64,
+        sd: f64,
+    },
+    TruncatedNormal {
+        mean: f64,
+        sd: f64,
+        low: f64,
+        high: f64,
+    },
+    Uniform {
+        low: f64,
+        high: f64,
+    },
+    Triangular {
+        low: f64,
+        mode: f64,
+        high: f64,
+    },
+    Lognormal {
+        median: f64,
+        sigma: f64,
+    },
+    PerSample,
+}
+
+impl TryFrom<Unchecked> for Distribution {
+    type Error = String;
+    fn try_from(u: Unchecked) -> Result<Self, String> {
+        let d = match u {
+            Unchecked::Normal { mean, sd } => Distribution::Normal { mean, sd },
+            Unchecked::TruncatedNormal {
+                mean,
+                sd,
+                low,
+                high,
+            } => Distribution::TruncatedNormal {
+                mean,
+                sd,
+                low,
+                high,
+            },
+            Unchecked::Uniform { low, high } => Distribution::Uniform { low, high },
+            Unchecked::Triangular { low, mode, high } => {
+                Distribution::Triangular { low, mode, high }
+            }
+            Unchecked::Lognormal { median, sigma } => Distribution::Lognormal { median, sigma },
+            Unchecked::PerSample => Distribution::PerSample,
+        };
+        d.check().map(|()| d)
+    }
 }
 
 impl Distribution {
@@ -139,146 +196,102 @@ pub enum Method {
     MonteCarlo,
     /// Each of `count` equal-probability strata of every variable holds exactly one sample.
     LatinHypercube,
-    /// Saltelli's scheme on a scrambled Sobol sequence, for variance-based sensitivity.
-    Sobol,
 }
 
-/// Most base samples of a Sobol study (the sequence's length in `sobol_burley`).
-pub const MAX_SOBOL_BASE: u64 = 1 << 16;
-/// Most uncertain parameters of a Sobol study (A and B take two of the sequence's 256
-/// dimensions each).
-pub const MAX_SOBOL_PARAMETERS: usize = 128;
-
-/// A sampling plan: the uncertain parameters and how many samples of them, from which seed.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Sampling {
-    /// Monte Carlo or Latin hypercube.
-    pub method: Method,
-    /// Samples at every design point.
-    pub count: u64,
-    /// The study's seed.
-    pub seed: u64,
-    /// The uncertain parameters, in spec order.
-    pub uncertain: Vec<(String, Distribution)>,
-    /// A Sobol study's base samples N (its rows per design are N (D + 2), or N (2D + 2)).
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub base: u64,
-    /// A Sobol study's second-order indices: the BA rows are run too.
-    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
-    pub second_order: bool,
-    /// Latin-hypercube strata: per variable, the stratum of each sample (drawn once).
-    #[serde(skip)]
-    strata: OnceLock<Vec<Vec<u32>>>,
-}
-
-fn is_zero(x: &u64) -> bool {
-    *x == 0
-}
-
-impl PartialEq for Sampling {
-    fn eq(&self, o: &Self) -> bool {
-        (
-            self.method,
-            self.count,
-            self.seed,
-            &self.uncertain,
-            self.base,
-            self.second_order,
-        ) == (
-            o.method,
-            o.count,
-            o.seed,
-            &o.uncertain,
-            o.base,
-            o.second_order,
-        )
+impl Method {
+    /// Its name in words, for titles.
+    pub fn title(self) -> &'static str {
+        match self {
+            Method::MonteCarlo => "Monte Carlo",
+            Method::LatinHypercube => "Latin hypercube",
+        }
     }
-}
-
-/// Which of Saltelli's matrices a row of a Sobol study comes from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Block {
-    /// A.
-    A,
-    /// A with column i from B.
-    AB(usize),
-    /// B with column i from A (second order only).
-    BA(usize),
-    /// B.
-    B,
 }
 
 /// Most samples per design point.
 pub const MAX_SAMPLES: u64 = 1 << 31;
 
+/// One uncertain parameter and its distribution.
+pub type Uncertain = (ParamRef, Distribution);
+
+/// Why a set of uncertain parameters cannot be sampled: none, one twice, or a distribution
+/// whose fields are not valid, or a per-sample seed on a real parameter.
+pub fn check_uncertain(uncertain: &[Uncertain]) -> Result<(), String> {
+    if uncertain.is_empty() {
+        return Err("a sampling study needs at least one uncertain parameter".into());
+    }
+    for (k, (p, d)) in uncertain.iter().enumerate() {
+        if uncertain[..k].iter().any(|(q, _)| q == p) {
+            return Err(format!("`{p}` is uncertain twice"));
+        }
+        d.check().map_err(|m| format!("{p}: {m}"))?;
+        if *d == Distribution::PerSample && p.def().kind != crate::model::Kind::Integer {
+            return Err(format!(
+                "\"per-sample\" draws integer seeds; `{p}` is not an integer parameter"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Monte Carlo or Latin-hypercube samples of the uncertain parameters, `count` at every design
+/// point, from `seed`. Built by [`Sampling::new`] only, so its fields are valid.
+#[derive(Debug, Clone)]
+pub struct Sampling {
+    method: Method,
+    count: u64,
+    seed: u64,
+    uncertain: Vec<Uncertain>,
+    /// Latin-hypercube strata: per variable, the stratum of each sample (drawn once).
+    strata: OnceLock<Vec<Vec<u32>>>,
+}
+
+impl PartialEq for Sampling {
+    fn eq(&self, o: &Self) -> bool {
+        (self.method, self.count, self.seed, &self.uncertain)
+            == (o.method, o.count, o.seed, &o.uncertain)
+    }
+}
+
 impl Sampling {
-    /// A plan of `count` samples.
+    /// A plan of `count` samples (1 to [`MAX_SAMPLES`]), or why not.
     pub fn new(
         method: Method,
         count: u64,
         seed: u64,
-        uncertain: Vec<(String, Distribution)>,
-    ) -> Self {
-        Sampling {
+        uncertain: Vec<Uncertain>,
+    ) -> Result<Self, String> {
+        if !(1..=MAX_SAMPLES).contains(&count) {
+            return Err(format!("{count}: expected 1 to {MAX_SAMPLES} samples"));
+        }
+        check_uncertain(&uncertain)?;
+        Ok(Sampling {
             method,
             count,
             seed,
             uncertain,
-            base: 0,
-            second_order: false,
             strata: OnceLock::new(),
-        }
+        })
     }
 
-    /// A Sobol study of `base` (N) base samples: N (D + 2) rows per design, N (2D + 2) with
-    /// second-order indices.
-    pub fn sobol(
-        base: u64,
-        seed: u64,
-        uncertain: Vec<(String, Distribution)>,
-        second_order: bool,
-    ) -> Self {
-        let d = uncertain.len() as u64;
-        let rows = if second_order { 2 * d + 2 } else { d + 2 };
-        Sampling {
-            base,
-            second_order,
-            ..Sampling::new(Method::Sobol, base * rows, seed, uncertain)
-        }
+    /// Monte Carlo or Latin hypercube.
+    pub fn method(&self) -> Method {
+        self.method
     }
 
-    /// Rows per base sample of a Sobol study: D + 2, or 2D + 2 with second order.
-    pub fn block_len(&self) -> u64 {
-        let d = self.uncertain.len() as u64;
-        if self.second_order { 2 * d + 2 } else { d + 2 }
+    /// Samples at every design point.
+    pub fn count(&self) -> u64 {
+        self.count
     }
 
-    /// A Sobol study's row i: its base sample and its block (A, AB_i, BA_i or B).
-    pub fn block(&self, i: u64) -> (u64, Block) {
-        let (d, len) = (self.uncertain.len(), self.block_len());
-        let (j, k) = (i / len, (i % len) as usize);
-        let block = match k {
-            0 => Block::A,
-            k if k == len as usize - 1 => Block::B,
-            k if k <= d => Block::AB(k - 1),
-            k => Block::BA(k - 1 - d),
-        };
-        (j, block)
+    /// The study's seed.
+    pub fn seed(&self) -> u64 {
+        self.seed
     }
 
-    /// The uniform of dimension `dim` of the scrambled Sobol sequence at index j, centred in
-    /// its 2⁻²⁴ cell (so never 0 or 1), with the cell as the raw draw.
-    fn sobol_unit(&self, j: u64, dim: usize) -> (f64, u64) {
-        // sobol_burley scrambles with a 32-bit seed: the study's seed folded to 32 bits.
-        let seed = (self.seed ^ (self.seed >> 32)) as u32;
-        let x = sobol_burley::sample(j as u32, dim as u32, seed) as f64;
-        let cell = (x * (1u64 << 24) as f64).floor();
-        ((cell + 0.5) / (1u64 << 24) as f64, (cell as u64) << 11)
-    }
-
-    /// The uniform in (0, 1) of a 64-bit draw: its top 53 bits, centred in their cell.
-    fn unit(raw: u64) -> f64 {
-        ((raw >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    /// The uncertain parameters, in spec order.
+    pub fn uncertain(&self) -> &[Uncertain] {
+        &self.uncertain
     }
 
     /// The strata of every variable: a permutation of 0..count each, Fisher–Yates on a stream
@@ -303,30 +316,16 @@ impl Sampling {
     /// The uniforms of sample `i` (one per uncertain parameter) and the raw draws they came
     /// from (what a per-sample seed takes).
     pub fn uniforms(&self, i: u64) -> Vec<(f64, u64)> {
-        if self.method == Method::Sobol {
-            let (j, block) = self.block(i);
-            let d = self.uncertain.len();
-            let from_b = |v: usize| match block {
-                Block::A => false,
-                Block::B => true,
-                Block::AB(c) => v == c,
-                Block::BA(c) => v != c,
-            };
-            return (0..d)
-                .map(|v| self.sobol_unit(j, if from_b(v) { d + v } else { v }))
-                .collect();
-        }
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(i);
         (0..self.uncertain.len())
             .map(|v| {
                 let raw = rng.next_u64();
                 let u = match self.method {
-                    Method::MonteCarlo => Self::unit(raw),
+                    Method::MonteCarlo => unit(raw),
                     Method::LatinHypercube => {
-                        (self.strata()[v][i as usize] as f64 + Self::unit(raw)) / self.count as f64
+                        (self.strata()[v][i as usize] as f64 + unit(raw)) / self.count as f64
                     }
-                    Method::Sobol => unreachable!("drawn above"),
                 };
                 (u, raw)
             })
@@ -335,12 +334,21 @@ impl Sampling {
 
     /// Sample `i`'s values, in the order of `uncertain`.
     pub fn values(&self, i: u64) -> Vec<f64> {
-        self.uniforms(i)
-            .into_iter()
-            .zip(&self.uncertain)
-            .map(|((u, raw), (_, d))| d.quantile(u, raw))
-            .collect()
+        quantiles(&self.uncertain, self.uniforms(i))
     }
+}
+
+/// The uniform in (0, 1) of a 64-bit draw: its top 53 bits, centred in their cell.
+fn unit(raw: u64) -> f64 {
+    ((raw >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+}
+
+/// The values at uniforms (and raw draws) `u` of the uncertain parameters' distributions.
+pub fn quantiles(uncertain: &[Uncertain], u: Vec<(f64, u64)>) -> Vec<f64> {
+    u.into_iter()
+        .zip(uncertain)
+        .map(|((u, raw), (_, d))| d.quantile(u, raw))
+        .collect()
 }
 
 #[cfg(test)]
@@ -390,6 +398,7 @@ mod tests {
         ];
         let n = 2000;
         for method in [Method::MonteCarlo, Method::LatinHypercube] {
+            let names = ["L", "d", "m", "J", "xi"];
             let s = Sampling::new(
                 method,
                 n,
@@ -397,9 +406,10 @@ mod tests {
                 dists
                     .iter()
                     .enumerate()
-                    .map(|(k, d)| (format!("v{k}"), d.clone()))
+                    .map(|(k, d)| (ParamRef::new(names[k]).unwrap(), d.clone()))
                     .collect(),
-            );
+            )
+            .unwrap();
             let all: Vec<Vec<f64>> = (0..n).map(|i| s.values(i)).collect();
             for (k, d) in dists.iter().enumerate() {
                 let xs: Vec<f64> = all.iter().map(|v| v[k]).collect();
@@ -416,10 +426,11 @@ mod tests {
     #[test]
     fn latin_hypercube_strata_hold_one_sample_each() {
         let n = 500;
-        let uncertain = (0..4)
-            .map(|k| {
+        let uncertain = ["L", "d", "m", "J"]
+            .iter()
+            .map(|&k| {
                 (
-                    format!("v{k}"),
+                    ParamRef::new(k).unwrap(),
                     Distribution::Uniform {
                         low: 0.0,
                         high: 1.0,
@@ -427,7 +438,7 @@ mod tests {
                 )
             })
             .collect();
-        let s = Sampling::new(Method::LatinHypercube, n, 11, uncertain);
+        let s = Sampling::new(Method::LatinHypercube, n, 11, uncertain).unwrap();
         for v in 0..4 {
             let mut seen = vec![false; n as usize];
             for i in 0..n {
@@ -441,22 +452,26 @@ mod tests {
     /// A sample's values are a function of (seed, index) alone.
     #[test]
     fn a_sample_depends_on_its_seed_and_index_only() {
-        let u = vec![("a".to_string(), Distribution::Normal { mean: 0.0, sd: 1.0 })];
+        let u = vec![(
+            ParamRef::new("L").unwrap(),
+            Distribution::Normal { mean: 0.0, sd: 1.0 },
+        )];
         let (a, b) = (
-            Sampling::new(Method::MonteCarlo, 100, 3, u.clone()),
-            Sampling::new(Method::MonteCarlo, 100, 3, u.clone()),
+            Sampling::new(Method::MonteCarlo, 100, 3, u.clone()).unwrap(),
+            Sampling::new(Method::MonteCarlo, 100, 3, u.clone()).unwrap(),
         );
         assert_eq!(a.values(57), b.values(57));
         assert_ne!(a.values(57), a.values(58));
-        let c = Sampling::new(Method::MonteCarlo, 100, 4, u);
+        let c = Sampling::new(Method::MonteCarlo, 100, 4, u).unwrap();
         assert_ne!(a.values(57), c.values(57));
         // Per-sample seeds are whole numbers below 2^53, one per sample.
         let s = Sampling::new(
             Method::MonteCarlo,
             10,
             3,
-            vec![("rail_seed".into(), Distribution::PerSample)],
-        );
+            vec![(ParamRef::new("rail_seed").unwrap(), Distribution::PerSample)],
+        )
+        .unwrap();
         let seeds: Vec<f64> = (0..10).map(|i| s.values(i)[0]).collect();
         assert!(
             seeds

@@ -2,8 +2,8 @@
 //! consistent convention, say) lies from the other's (the paper convention), where the gap is
 //! largest, and how it is spread. Read from results alone, like charts and the optimum.
 
-use super::Status;
-use super::table::ResultsTable;
+use crate::evaluate::Status;
+use crate::study::store::ResultsTable;
 use serde::Serialize;
 use thiserror::Error;
 
@@ -55,7 +55,7 @@ pub fn compare(
     other: &ResultsTable,
     metric: &str,
 ) -> Result<Comparison, CompareError> {
-    if base.plan.grid != other.plan.grid {
+    if base.plan.space() != other.plan.space() {
         return Err(CompareError(format!(
             "{} and {} are not sweeps over the same grid (axes and values must be equal)",
             base.dir.display(),
@@ -77,7 +77,7 @@ pub fn compare(
             .filter(|r| r.status == Status::Ok && r.index == i as u64)
             .and_then(|r| t.value(r, metric))
     };
-    let gaps: Vec<Option<Gap>> = (0..base.plan.points as usize)
+    let gaps: Vec<Option<Gap>> = (0..base.plan.points() as usize)
         .map(|i| {
             let (b, o) = (value(base, i)?, value(other, i)?);
             Some(Gap {
@@ -101,7 +101,8 @@ pub fn compare(
             .map(|g| (g.index, pick(g)))
             .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
     };
-    let label = |t: &ResultsTable| format!("{} ({} convention)", t.plan.name, t.plan.conventions);
+    let label =
+        |t: &ResultsTable| format!("{} ({} convention)", t.plan.name(), t.plan.conventions());
     Ok(Comparison {
         metric: metric.to_string(),
         base: label(base),

@@ -2,9 +2,9 @@
 //! simulating, and a run-time estimate from timing enough points, spread over the plan, for a
 //! stable figure (a handful of points gave estimates that ranged over a factor of seven).
 
-use super::plan::Plan;
 use crate::evaluate::Evaluator;
 use crate::model::Launch;
+use crate::study::plan::Plan;
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
@@ -22,7 +22,7 @@ impl Plan {
     pub fn invalid_points(&self) -> Invalid {
         let mut out = Invalid::default();
         let options = self.setup().options(crate::model::Guideway::Elastic);
-        for i in 0..self.points {
+        for i in 0..self.points() {
             let (_, p) = self.point(i);
             if let Err(e) = Launch::new(&p, options.clone()) {
                 out.count += 1;
@@ -59,12 +59,12 @@ pub struct PerPoint {
 /// Times points spread evenly over the plan, one at a time, until at least 0.25 s has been
 /// spent and 9 points timed (or 200, or every point).
 pub fn time_points<E: Evaluator>(plan: &Plan, eval: &E) -> PerPoint {
-    let most = plan.points.min(200);
+    let most = plan.points().min(200);
     let budget = Duration::from_millis(250);
     let start = Instant::now();
     let mut times = Vec::new();
     for j in spread(most) {
-        let i = j * plan.points / most;
+        let i = j * plan.points() / most;
         let t = Instant::now();
         plan.evaluate(i, eval);
         times.push(t.elapsed().as_secs_f64());

@@ -1,10 +1,19 @@
-//! One sweep run from start to end: open the directory, run what is missing, keep sweep.json
-//! current, and show progress. The CLI's `sweep` is a thin call to [`execute`].
+//! Running a study: one run from start to end ([`execute`]: open the directory, run what is
+//! missing on a pool of threads ([`pool`]), keep sweep.json current, show progress), what a run
+//! will cost before it starts ([`estimate`]), and the Slurm scripts that split it across a
+//! cluster ([`slurm`]). The CLI's `sweep` is a thin call to [`execute`].
 
-use super::plan::Plan;
-use super::results::{RUNS_LOG, RunState, SweepMeta, part_name, shard_dir};
-use super::runner::{self, Evaluator};
-use super::store::{Existing, ResultsWriter, StoreError, Tally};
+pub mod estimate;
+pub mod pool;
+pub mod slurm;
+
+pub use pool::{Row, Sink, chunk_size, run};
+
+use crate::evaluate::Evaluator;
+use crate::study::plan::Plan;
+use crate::study::store::{
+    Existing, RUNS_LOG, ResultsWriter, RunState, StoreError, SweepMeta, Tally, part_name, shard_dir,
+};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -59,8 +68,8 @@ pub fn execute<E: Evaluator>(
     eval: &E,
 ) -> Result<Outcome, StoreError> {
     let range = match cfg.shard {
-        None => 0..plan.points,
-        Some((k, n)) => shard_range(plan.points, k, n),
+        None => 0..plan.points(),
+        Some((k, n)) => shard_range(plan.points(), k, n),
     };
     let part = part_name(cfg.shard);
     let dir = part_dir(cfg);
@@ -100,11 +109,9 @@ pub fn execute<E: Evaluator>(
     let todo = range.start + kept..range.end;
     let computed = todo.end - todo.start;
     let path = writer.path().to_path_buf();
-    runner::run(plan, todo, eval, &pool, &mut writer, |n| bar.inc(n)).map_err(|source| {
-        StoreError::Io {
-            path: path.display().to_string(),
-            source,
-        }
+    run(plan, todo, eval, &pool, &mut writer, |n| bar.inc(n)).map_err(|source| StoreError::Io {
+        path: path.display().to_string(),
+        source,
     })?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();

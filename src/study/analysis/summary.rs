@@ -5,25 +5,14 @@
 //! off the rail. It is computed from results.csv after the samples have run, one design point at
 //! a time (rows are sorted by index, a design's samples consecutive).
 
-use super::results::{DesignSummary, StudySummary, SweepMeta};
-use super::table::{ResultsTable, TableError};
 use crate::evaluate::Status;
 use crate::response::{METRICS, OBJECTIVE};
+use crate::study::store::meta::{DesignSummary, StudySummary};
+use crate::study::store::summary::{PERCENTILES, SummaryRow, SummaryWriter};
+use crate::study::store::{ResultRow, ResultsTable, SUMMARY_CSV, SweepMeta, TableError};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::path::{Path, PathBuf};
-
-/// The summary file's name.
-pub const SUMMARY_CSV: &str = "summary.csv";
-
-/// The percentiles reported.
-pub const PERCENTILES: [(&str, f64); 5] = [
-    ("p1", 1.0),
-    ("p5", 5.0),
-    ("p50", 50.0),
-    ("p95", 95.0),
-    ("p99", 99.0),
-];
 
 /// Resamples of the bootstrap intervals, and their fixed seed.
 pub const BOOTSTRAP: usize = 200;
@@ -85,56 +74,41 @@ pub fn bootstrap_intervals(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> 
         .collect()
 }
 
-/// Writes DIR/summary.csv for a sampling study's results; returns its path.
+/// Whether a run's shoe would have pulled off the rail: a least contact force below zero.
+fn pulled_off(table: &ResultsTable, r: &ResultRow) -> bool {
+    ["min_rear_force", "min_front_force"]
+        .iter()
+        .any(|f| table.value(r, f).is_some_and(|v| v < 0.0))
+}
+
+/// Writes DIR/summary.csv for a sampling study's results, and the objective's dispersion into
+/// its sweep.json; returns the summary's path.
 pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
     // The header first; then the rows, one design point's at a time.
     let (plan, columns) = ResultsTable::header(dir)?;
     let plan = &plan;
-    let per = plan.samples_per_design();
+    let per = plan.runs_per_design();
     let metrics: Vec<&str> = METRICS
         .iter()
         .map(|m| m.name)
         .filter(|m| columns.iter().any(|c| c == m))
         .collect();
-    let axes: Vec<&str> = plan.design_factors().collect();
-    let path = dir.join(SUMMARY_CSV);
-    let err = |e: &dyn std::fmt::Display| TableError::Read {
-        path: path.clone(),
-        message: e.to_string(),
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(|e| err(&e))?;
-    let mut header: Vec<String> = vec!["design".into()];
-    header.extend(axes.iter().map(|a| a.to_string()));
-    header.extend(["metric", "ok", "invalid", "failed", "mean", "sd", "min"].map(String::from));
-    header.extend(PERCENTILES.iter().map(|p| p.0.to_string()));
-    header.extend(
-        [
-            "max",
-            "p95_lo",
-            "p95_hi",
-            "p99_lo",
-            "p99_hi",
-            "pull_off_fraction",
-        ]
-        .map(String::from),
-    );
-    w.write_record(&header).map_err(|e| err(&e))?;
+    let axes = plan.design_factors();
+    let mut w = SummaryWriter::create(dir, &axes)?;
     let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
     let mut objective = Vec::new();
     ResultsTable::for_each_design(dir, per, &mut |table| {
         let rows = &table.rows;
         let design = rows[0].index / per;
-        let count = |s: Status| rows.iter().filter(|r| r.status == s).count();
+        let count = |s: Status| rows.iter().filter(|r| r.status == s).count() as u64;
+        let counts = [
+            count(Status::Ok),
+            count(Status::Invalid),
+            count(Status::Failed),
+        ];
         let ok: Vec<_> = rows.iter().filter(|r| r.status == Status::Ok).collect();
-        let pull_off = ok
-            .iter()
-            .filter(|r| {
-                ["min_rear_force", "min_front_force"]
-                    .iter()
-                    .any(|f| table.value(r, f).is_some_and(|v| v < 0.0))
-            })
-            .count() as f64
-            / ok.len().max(1) as f64;
+        let pull_off =
+            ok.iter().filter(|r| pulled_off(table, r)).count() as f64 / ok.len().max(1) as f64;
         let fields = plan.design_fields(design);
         for m in &metrics {
             let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
@@ -144,39 +118,24 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
             let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
             let ci = bootstrap_intervals(&v, &[95.0, 99.0], &mut rng);
             let (p95, p99) = (ci[0], ci[1]);
-            let mut rec: Vec<String> = vec![design.to_string()];
-            rec.extend(fields.iter().cloned());
-            rec.push(m.to_string());
-            rec.extend(
-                [
-                    count(Status::Ok),
-                    count(Status::Invalid),
-                    count(Status::Failed),
-                ]
-                .map(|c| c.to_string()),
-            );
-            let num = |x: f64| {
-                if x.is_finite() {
-                    x.to_string()
-                } else {
-                    String::new()
-                }
-            };
-            rec.extend([mean, sd, v.first().copied().unwrap_or(f64::NAN)].map(num));
             let pct: Vec<f64> = PERCENTILES.iter().map(|p| percentile(&v, p.1)).collect();
-            rec.extend(pct.iter().map(|&x| num(x)));
-            rec.extend(
-                [
-                    v.last().copied().unwrap_or(f64::NAN),
-                    p95.0,
-                    p95.1,
-                    p99.0,
-                    p99.1,
-                    pull_off,
-                ]
-                .map(num),
-            );
-            w.write_record(&rec).map_err(|e| err(&e))?;
+            let mut values = vec![mean, sd, v.first().copied().unwrap_or(f64::NAN)];
+            values.extend(&pct);
+            values.extend([
+                v.last().copied().unwrap_or(f64::NAN),
+                p95.0,
+                p95.1,
+                p99.0,
+                p99.1,
+                pull_off,
+            ]);
+            w.write(&SummaryRow {
+                design,
+                fields: fields.clone(),
+                metric: m.to_string(),
+                counts,
+                values,
+            })?;
             if *m == OBJECTIVE.name {
                 let some = |x: f64| x.is_finite().then_some(x);
                 let at = |name: &str| {
@@ -192,9 +151,9 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
                         .map(|a| a.to_string())
                         .zip(plan.design_coordinates(design))
                         .collect(),
-                    ok: count(Status::Ok) as u64,
-                    invalid: count(Status::Invalid) as u64,
-                    failed: count(Status::Failed) as u64,
+                    ok: counts[0],
+                    invalid: counts[1],
+                    failed: counts[2],
                     mean: some(mean),
                     sd: some(sd),
                     p50: some(at("p50")),
@@ -207,10 +166,10 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         }
         Ok(())
     })?;
-    w.flush().map_err(|e| err(&e))?;
+    let path = w.finish()?;
     // sweep.json carries the objective's dispersion too.
-    let store = |e: super::store::StoreError| TableError::Read {
-        path: dir.join(super::results::SWEEP_JSON),
+    let store = |e: crate::study::store::StoreError| TableError::Read {
+        path: dir.join(crate::study::store::SWEEP_JSON),
         message: e.to_string(),
     };
     if let Some(mut meta) = SweepMeta::read(dir).map_err(store)? {
@@ -222,41 +181,6 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         meta.write(dir).map_err(store)?;
     }
     Ok(path)
-}
-
-/// One statistic of one metric for every design point, from DIR/summary.csv (columns found
-/// by name): design index → value, None where no sample was ok.
-pub fn read_statistic(
-    dir: &Path,
-    metric: &str,
-    stat: &str,
-) -> Result<std::collections::BTreeMap<u64, Option<f64>>, TableError> {
-    let path = dir.join(SUMMARY_CSV);
-    let err = |message: String| TableError::Read {
-        path: path.clone(),
-        message,
-    };
-    let mut r = csv::Reader::from_path(&path).map_err(|e| err(e.to_string()))?;
-    let header = r.headers().map_err(|e| err(e.to_string()))?.clone();
-    let col = |n: &str| {
-        header
-            .iter()
-            .position(|h| h == n)
-            .ok_or_else(|| err(format!("no `{n}` column")))
-    };
-    let (cd, cm, cs) = (col("design")?, col("metric")?, col(stat)?);
-    let mut out = std::collections::BTreeMap::new();
-    for row in r.records() {
-        let row = row.map_err(|e| err(e.to_string()))?;
-        if &row[cm] != metric {
-            continue;
-        }
-        let design = row[cd]
-            .parse()
-            .map_err(|_| err(format!("design `{}` is not an index", &row[cd])))?;
-        out.insert(design, row[cs].parse::<f64>().ok());
-    }
-    Ok(out)
 }
 
 #[cfg(test)]

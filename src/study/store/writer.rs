@@ -2,91 +2,22 @@
 //! go out in plan order), so a killed sweep leaves at worst a torn last line. A resume keeps
 //! every complete row and cuts only that torn tail; a file that does not match the spec — another
 //! header, a row out of place, a stranger's file — is refused and left byte for byte as it was.
-//! Nothing here ever truncates a file that holds rows, except for that torn tail.
+//! Nothing here ever truncates a file that holds rows, except for that torn tail, or when told
+//! to start over.
 
-use super::plan::Plan;
-use super::results::{RESULTS_CSV, Schema, ensure_same_spec};
-use super::runner::{Row, Sink};
+use super::meta::ensure_same_spec;
+use super::schema::Schema;
+use super::{RESULTS_CSV, SWEEP_JSON, StoreError};
 use crate::evaluate::Status;
 use crate::response::OBJECTIVE;
+use crate::study::plan::Plan;
+use crate::study::run::{Row, Sink};
 use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
-use std::io::{BufRead, BufReader, BufWriter, Seek, SeekFrom, Write};
+use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
-use thiserror::Error;
 
-/// Why a sweep directory cannot be used.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum StoreError {
-    /// Reading or writing failed.
-    #[error("{path}: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// The OS error.
-        source: std::io::Error,
-    },
-    /// The directory holds results of another spec.
-    #[error(
-        "{dir} holds results of a different spec (sweep `{name}`, fingerprint {found}; this spec is {expected}); \
-         they are kept: choose another directory with --out, or remove {dir} yourself"
-    )]
-    OtherSpec {
-        /// The directory.
-        dir: String,
-        /// The other sweep's name.
-        name: String,
-        /// Its fingerprint.
-        found: String,
-        /// This spec's.
-        expected: String,
-    },
-    /// A results file whose columns are not this spec's.
-    #[error(
-        "{path}: its header does not match this spec: {difference}; the file is kept as it is: \
-         choose another directory with --out, or remove the file yourself to start afresh"
-    )]
-    Header {
-        /// The file.
-        path: String,
-        /// What differs.
-        difference: String,
-    },
-    /// The directory holds rows of this same spec, and the run was told neither to keep them
-    /// nor to discard them.
-    #[error(
-        "{dir} already holds {rows} of the {total} rows of this sweep{state}; they are kept: give \
-         --resume to {resume}, or --force to discard them and start over"
-    )]
-    Existing {
-        /// The directory.
-        dir: String,
-        /// Complete rows in its results file.
-        rows: u64,
-        /// Rows the part holds when finished.
-        total: u64,
-        /// ", finished" or ", unfinished".
-        state: &'static str,
-        /// What a resume would do.
-        resume: String,
-    },
-    /// A file is not what tipoff writes.
-    #[error("{path}: {message}")]
-    Corrupt {
-        /// The file.
-        path: String,
-        /// What is wrong.
-        message: String,
-    },
-}
-
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StoreError + '_ {
-    move |source| StoreError::Io {
-        path: path.display().to_string(),
-        source,
-    }
-}
+use super::io;
 
 /// Counts and the best point so far.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -273,7 +204,7 @@ pub enum Existing {
 /// An open results file being appended to.
 pub struct ResultsWriter {
     path: PathBuf,
-    out: BufWriter<File>,
+    out: csv::Writer<File>,
     schema: Schema,
     /// What has been written so far, including rows kept from before a resume.
     pub tally: Tally,
@@ -301,7 +232,7 @@ impl ResultsWriter {
                 message: format!(
                     "exists, but {} records no sweep that wrote it; it is kept: choose another \
                      directory with --out, or remove the file yourself",
-                    dir.join(super::results::SWEEP_JSON).display()
+                    dir.join(SWEEP_JSON).display()
                 ),
             });
         }
@@ -359,7 +290,7 @@ impl ResultsWriter {
         Ok((
             ResultsWriter {
                 path,
-                out: BufWriter::new(file),
+                out: super::csv_writer(file),
                 schema,
                 tally,
             },
@@ -376,7 +307,7 @@ impl ResultsWriter {
 impl Sink for ResultsWriter {
     fn write(&mut self, rows: &[Row]) -> std::io::Result<()> {
         for row in rows {
-            self.out.write_all(self.schema.line(row).as_bytes())?;
+            self.out.write_record(self.schema.fields(row))?;
             let objective = row.measured.as_ref().and_then(|m| (OBJECTIVE.get)(m));
             self.tally.add(row.index, row.status, objective);
         }

@@ -2,12 +2,13 @@
 //! results an unsharded run writes. Shards are contiguous blocks of grid indices, so their rows
 //! concatenate, in shard order, into the exact bytes of a single-process results.csv.
 
-use super::exec::shard_range;
-use super::plan::Plan;
-use super::results::{
-    RESULTS_CSV, RunState, SWEEP_JSON, SweepMeta, ensure_same_spec, parse_shard_dir, part_name,
+use super::meta::ensure_same_spec;
+use super::writer::scan;
+use super::{
+    RESULTS_CSV, RunState, SWEEP_JSON, StoreError, SweepMeta, Tally, parse_shard_dir, part_name,
 };
-use super::store::{StoreError, scan};
+use crate::study::plan::Plan;
+use crate::study::run::shard_range;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -38,7 +39,7 @@ pub struct Merged {
     /// The merged results file.
     pub results: PathBuf,
     /// Counts over all rows.
-    pub tally: super::Tally,
+    pub tally: Tally,
 }
 
 fn shard_dirs(dir: &Path) -> Result<Vec<(u64, u64, PathBuf)>, MergeError> {
@@ -94,7 +95,7 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
     };
     let plan = read_meta(&shards[0].2)?.spec;
     let fingerprint = plan.fingerprint();
-    let mut tally = super::Tally::default();
+    let mut tally = Tally::default();
     for (k, _, path) in &shards {
         let meta = read_meta(path)?;
         if meta.fingerprint != fingerprint {
@@ -103,7 +104,7 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
                 meta.fingerprint
             )));
         }
-        let range = shard_range(plan.points, *k, n);
+        let range = shard_range(plan.points(), *k, n);
         let scanned = scan(&path.join(RESULTS_CSV), &plan, range.clone())?;
         let want = range.end - range.start;
         if scanned.rows != want || scanned.torn || meta.status != RunState::Complete {
@@ -116,7 +117,6 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
     }
     ensure_same_spec(dir, &fingerprint)?;
     // Header once, then each shard's rows in order; written aside and renamed into place.
-    let tmp = dir.join(".results.csv.tmp");
     let mut out = Vec::new();
     for (i, (_, _, path)) in shards.iter().enumerate() {
         let p = path.join(RESULTS_CSV);
@@ -130,13 +130,8 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
             .map_or(text.len(), |h| h + 1);
         out.extend_from_slice(if i == 0 { &text } else { &text[body..] });
     }
-    let io = |p: &Path| {
-        let p = p.display().to_string();
-        move |source| StoreError::Io { path: p, source }
-    };
-    std::fs::write(&tmp, &out).map_err(io(&tmp))?;
     let results = dir.join(RESULTS_CSV);
-    std::fs::rename(&tmp, &results).map_err(io(&results))?;
+    super::replace(&results, &out)?;
     SweepMeta::new(&plan, part_name(None), RunState::Complete, &tally).write(dir)?;
     Ok(Merged {
         tally,

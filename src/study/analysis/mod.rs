@@ -1,0 +1,132 @@
+//! What follows from a study's rows once they have run: the analyses its kind names — the
+//! dispersion [`summary`], the Sobol indices ([`sensitivity`]), the deterministic twin
+//! ([`nominal`]) — the comparison of two sweeps ([`compare`]), and the data every chart is drawn
+//! from ([`ChartData`]). [`finish`] is the one place a finished run (a sweep, a merge, the main
+//! job) turns into its analyses and charts.
+
+pub mod compare;
+pub mod nominal;
+pub mod sensitivity;
+pub mod summary;
+
+use crate::chart::ChartError;
+use crate::evaluate::Evaluator;
+use crate::study::design::{Analysis, Ranking};
+use crate::study::store::sensitivity::Sensitivity;
+use crate::study::store::{ResultsTable, TableError};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// Why a finished run's analyses or charts could not be made.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum AnalysisError {
+    /// A results file could not be read or written.
+    #[error(transparent)]
+    Table(#[from] TableError),
+    /// A chart could not be drawn.
+    #[error(transparent)]
+    Chart(#[from] ChartError),
+}
+
+/// The statistics a study of several runs per design is charted by, over its design grid.
+pub const CHARTED_STATISTICS: [&str; 2] = ["p99", "p50"];
+
+/// Everything the charts of one metric of a results directory are drawn from, read once.
+#[derive(Debug, Clone)]
+pub struct ChartData<'a> {
+    /// The plan and, for a study ranked by its rows or around one design, its rows.
+    pub table: &'a ResultsTable,
+    /// The metric charted.
+    pub metric: String,
+    /// A study over a design grid ranked by statistics: each charted statistic per design.
+    pub statistics: Vec<(&'static str, BTreeMap<u64, Option<f64>>)>,
+    /// Its deterministic optimum (the least metric at the base values): design and value.
+    pub nominal_best: Option<(u64, f64)>,
+    /// A Sobol study's indices.
+    pub sensitivity: Option<Sensitivity>,
+}
+
+impl<'a> ChartData<'a> {
+    /// Reads what the charts of `metric` need beside `table`.
+    pub fn read(table: &'a ResultsTable, metric: &str) -> Result<Self, TableError> {
+        let plan = &table.plan;
+        let dir = &table.dir;
+        let over_grid = plan.axes().iter().any(|a| a.values.len() >= 2);
+        let ranked = plan.kind().get().ranking() == Ranking::Statistics;
+        let mut statistics = Vec::new();
+        let mut nominal_best = None;
+        if ranked && over_grid && plan.has(Analysis::Summary) {
+            for stat in CHARTED_STATISTICS {
+                let v = crate::study::store::summary::read_statistic(
+                    dir,
+                    plan.designs(),
+                    metric,
+                    stat,
+                )?;
+                statistics.push((stat, v));
+            }
+            if plan.has(Analysis::Nominal) {
+                nominal_best = crate::study::store::nominal::best(dir, plan.designs(), metric)?;
+            }
+        }
+        let sensitivity = if plan.has(Analysis::Sensitivity) && plan.designs() == 1 {
+            Some(crate::study::store::sensitivity::read(dir)?)
+        } else {
+            None
+        };
+        Ok(ChartData {
+            table,
+            metric: metric.to_string(),
+            statistics,
+            nominal_best,
+            sensitivity,
+        })
+    }
+}
+
+/// What [`finish`] wrote.
+#[derive(Debug, Clone, Default)]
+pub struct Finished {
+    /// The analyses' files, each with what it is ("summary", "sensitivity", "nominal designs").
+    pub analyses: Vec<(&'static str, PathBuf)>,
+    /// The charts.
+    pub charts: Vec<PathBuf>,
+}
+
+/// Turns the finished rows in DIR into the analyses the study's kind names (through `eval`,
+/// for the deterministic twin) and the charts of `metric`.
+pub fn finish<E: Evaluator + Sync>(
+    dir: &Path,
+    metric: &str,
+    eval: &E,
+) -> Result<Finished, AnalysisError> {
+    let (plan, _) = ResultsTable::header(dir)?;
+    let mut out = Finished::default();
+    for analysis in plan.kind().get().analyses() {
+        match analysis {
+            Analysis::Summary => out.analyses.push(("summary", summary::write_summary(dir)?)),
+            Analysis::Sensitivity => {
+                if let Some(p) = sensitivity::write_sensitivity(dir)? {
+                    out.analyses.push(("sensitivity", p));
+                }
+            }
+            Analysis::Nominal => {
+                if let Some(p) = nominal::write_nominal(dir, &plan, eval)? {
+                    out.analyses.push(("nominal designs", p));
+                }
+            }
+        }
+    }
+    out.charts = draw(dir, metric, dir)?;
+    Ok(out)
+}
+
+/// Draws the charts of `metric` of the results in DIR into `out`; returns the files written.
+pub fn draw(dir: &Path, metric: &str, out: &Path) -> Result<Vec<PathBuf>, AnalysisError> {
+    let columns = crate::chart::figures::chart_columns(metric);
+    let table = ResultsTable::for_charts(dir, &columns)?;
+    let data = ChartData::read(&table, metric)?;
+    Ok(crate::chart::figures::draw_into(&data, out)?)
+}

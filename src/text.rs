@@ -1,0 +1,58 @@
+//! How numbers and names are written for people: charts, listings, subtitles and pages. A leaf
+//! module (it reads the parameter and metric tables, nothing else), so every room can use it.
+
+use crate::model::param;
+use crate::response::metric;
+
+/// A number in at most 4 significant digits, without trailing zeros ("9800", not "9800.0";
+/// "1.2e7").
+pub fn short(x: f64) -> String {
+    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-3) {
+        let s = format!("{x:.3e}");
+        // 1.200e7 -> 1.2e7
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        format!("{m}e{e}")
+    } else {
+        let s = format!("{x:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+/// The unit of a parameter or metric, from their tables ("" when dimensionless or unknown).
+pub fn unit(name: &str) -> &'static str {
+    let u = param(name)
+        .map(|d| d.unit)
+        .or_else(|| metric(name).map(|m| m.unit))
+        .unwrap_or("");
+    if u == "1" { "" } else { u }
+}
+
+/// A readable axis title from the tables: "Maximum pitch rate (rad/s)", "Guideway length L (m)";
+/// the bare name for anything else.
+pub fn titled(name: &str) -> String {
+    param(name)
+        .map(|d| d.axis_title())
+        .or_else(|| metric(name).map(|m| m.axis_title()))
+        .unwrap_or_else(|| name.to_string())
+}
+
+/// "1 point", "3 points".
+pub fn count(n: u64, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short_and_plurals_agree() {
+        assert_eq!(short(9800.0), "9800");
+        assert_eq!(short(3.8000000000000003), "3.8");
+        assert_eq!(short(1.2e7), "1.2e7");
+        assert_eq!(short(0.0), "0");
+        assert_eq!(count(1, "point", "points"), "1 point");
+        assert_eq!(count(2, "point", "points"), "2 points");
+    }
+}
