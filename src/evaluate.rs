@@ -105,6 +105,24 @@ pub struct Evaluation {
     pub measured: Option<Measured>,
 }
 
+/// One point of a study evaluated: a row of results.csv (its index, its factors' values,
+/// the parameters in force and what became of it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The point's index in the plan.
+    pub index: u64,
+    /// The values of the plan's factors (the swept values, in axis order).
+    pub coords: Vec<f64>,
+    /// Every parameter in force at the point.
+    pub params: Params,
+    /// Outcome.
+    pub status: Status,
+    /// Why it is invalid or failed (empty when ok).
+    pub reason: String,
+    /// What was measured (when ok).
+    pub measured: Option<Measured>,
+}
+
 impl Evaluation {
     /// A metric by name, when the point is ok and has that metric.
     pub fn value(&self, metric: &str) -> Option<f64> {

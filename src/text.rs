@@ -42,6 +42,17 @@ pub fn count(n: u64, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
+/// Paths below the root (`axes.L.count`) as JSON paths (`$.axes.L.count`).
+pub fn json_path(p: &str) -> String {
+    if p == "." || p.is_empty() {
+        "$".into()
+    } else if p.starts_with('$') {
+        p.to_string()
+    } else {
+        format!("$.{p}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

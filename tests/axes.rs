@@ -234,7 +234,7 @@ fn angles_written_in_degrees_are_stored_in_radians_and_shown_in_degrees() {
         &rows[1][4]
     );
     let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
-    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let data = tipoff::study::analysis::chart_data(&table, "max_pitch_rate").unwrap();
     let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let tipoff::chart::figures::SweepFigure::Line(line) = &figs[0].1 else {
         panic!("a one-axis sweep draws a line chart")
@@ -293,7 +293,7 @@ fn named_values_are_accepted_and_shown_by_name() {
     let rows = rows(&out);
     assert_eq!((&rows[0][1], &rows[2][1]), ("0", "1"));
     let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
-    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let data = tipoff::study::analysis::chart_data(&table, "max_pitch_rate").unwrap();
     let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let labels: Vec<String> = figs
         .iter()

@@ -573,7 +573,7 @@ fn no_chart_draws_text_outside_its_canvas() {
             .assert()
             .success();
         let table = ResultsTable::read(&out).unwrap();
-        let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+        let data = tipoff::study::analysis::chart_data(&table, "max_pitch_rate").unwrap();
         for (stem, fig) in sweep_figures(&data).unwrap() {
             let bad = off_canvas(&fig);
             assert!(bad.is_empty(), "{name}/{stem}: {bad:?}");

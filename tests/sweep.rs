@@ -1087,7 +1087,7 @@ fn the_p99_contour_marks_the_deterministic_and_the_robust_optimum() {
         .unwrap();
     let (l, d) = ([8.0, 10.0, 12.0][best / 2], [3.0, 3.5][best % 2]);
     let table = tipoff::study::store::ResultsTable::read(&out).unwrap();
-    let data = tipoff::study::analysis::ChartData::read(&table, "max_pitch_rate").unwrap();
+    let data = tipoff::study::analysis::chart_data(&table, "max_pitch_rate").unwrap();
     let figs = tipoff::chart::figures::sweep_figures(&data).unwrap();
     let contour = |stem: &str| match figs.iter().find(|(s, _)| s == stem) {
         Some((_, tipoff::chart::figures::SweepFigure::Contour(c))) => c.clone(),

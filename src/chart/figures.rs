@@ -5,14 +5,35 @@ use super::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use super::line::{LineFigure, Series};
 use super::{ChartError, DrawResult, Figure, save};
 use crate::evaluate::{GuidewayChoice, Status};
-use crate::study::analysis::ChartData;
 use crate::study::design::Kind;
+use crate::study::store::comparison::Comparison;
+use crate::study::store::sensitivity::Sensitivity;
 use crate::study::store::{ResultsTable, chart_stem};
 use crate::text::{short, titled};
 use plotters::coord::Shift;
 use plotters::prelude::{DrawingArea, DrawingBackend};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
+
+/// Everything the charts of one metric of a results directory are drawn from, read by the
+/// analysis layer (`crate::study::analysis::chart_data`): the charts read no file.
+#[derive(Debug, Clone)]
+pub struct ChartData<'a> {
+    /// The plan and, for a study ranked by its rows or around one design, its rows.
+    pub table: &'a ResultsTable,
+    /// The metric charted.
+    pub metric: String,
+    /// A study over a design grid ranked by statistics: each charted statistic per design.
+    pub statistics: Vec<(&'static str, BTreeMap<u64, Option<f64>>)>,
+    /// Its deterministic optimum (the least metric at the base values): design and value.
+    pub nominal_best: Option<(u64, f64)>,
+    /// A Sobol study's indices.
+    pub sensitivity: Option<Sensitivity>,
+    /// The ok rows' values of the metric, ascending (one design's distribution).
+    pub sorted: Vec<f64>,
+    /// Its percentiles, by name.
+    pub percentiles: Vec<(String, f64)>,
+}
 
 /// At most this many values on an axis for it to get one line per value.
 pub const MAX_LINES: usize = 6;
@@ -125,13 +146,6 @@ impl Figure for SweepFigure {
 fn one_design_figures(data: &ChartData) -> Vec<(String, SweepFigure)> {
     let (table, metric) = (data.table, data.metric.as_str());
     let plan = &table.plan;
-    let mut sorted: Vec<f64> = table
-        .rows
-        .iter()
-        .filter(|r| r.status == Status::Ok)
-        .filter_map(|r| table.value(r, metric))
-        .collect();
-    sorted.sort_by(f64::total_cmp);
     let readable = crate::response::metric(metric).map_or(metric, |m| m.title);
     let kind = plan.kind().get();
     let uncertain: Vec<&str> = kind.uncertain().iter().map(|(p, _)| p.name()).collect();
@@ -142,24 +156,14 @@ fn one_design_figures(data: &ChartData) -> Vec<(String, SweepFigure)> {
         uncertain.join(", "),
         plan.fixed_description()
     );
-    let marks = crate::study::store::summary::PERCENTILES
-        .iter()
-        .map(|(name, q)| {
-            (
-                name.to_string(),
-                crate::study::analysis::summary::percentile(&sorted, *q),
-            )
-        })
-        .filter(|(_, v)| v.is_finite())
-        .collect();
     let mut out = vec![(
         chart_stem(metric, None, "histogram"),
         SweepFigure::Histogram(super::HistogramFigure {
             title: format!("{}: {readable} over the samples", plan.name()),
             subtitle: subtitle.clone(),
             x_title: titled(metric),
-            sorted,
-            marks,
+            sorted: data.sorted.clone(),
+            marks: data.percentiles.clone(),
         }),
     )];
     if let (Some(s), Kind::Sobol(_)) = (&data.sensitivity, plan.kind())
@@ -475,7 +479,7 @@ fn value(c: Cell) -> Option<f64> {
 /// percent, into `out` (`<metric>-difference`); returns the files written.
 pub fn draw_comparison(
     base: &ResultsTable,
-    cmp: &crate::study::analysis::compare::Comparison,
+    cmp: &Comparison,
     out: &std::path::Path,
 ) -> Result<Vec<PathBuf>, ChartError> {
     let fig = comparison_figure(base, cmp).map_err(|message| ChartError {
@@ -486,10 +490,7 @@ pub fn draw_comparison(
 }
 
 /// The contour of a comparison (see [`draw_comparison`]).
-pub fn comparison_figure(
-    base: &ResultsTable,
-    cmp: &crate::study::analysis::compare::Comparison,
-) -> Result<ContourFigure, String> {
+pub fn comparison_figure(base: &ResultsTable, cmp: &Comparison) -> Result<ContourFigure, String> {
     let varying: Vec<crate::study::Axis> = base
         .plan
         .axes()

@@ -1,7 +1,7 @@
 //! What follows from a study's rows once they have run: the analyses its kind names — the
 //! dispersion [`summary`], the Sobol indices ([`sensitivity`]), the deterministic twin
 //! ([`nominal`]) — the comparison of two sweeps ([`compare`]), and the data every chart is drawn
-//! from ([`ChartData`]). [`finish`] is the one place a finished run (a sweep, a merge, the main
+//! from ([`chart_data`]). [`finish`] is the one place a finished run (a sweep, a merge, the main
 //! job) turns into its analyses and charts.
 
 pub mod compare;
@@ -9,12 +9,14 @@ pub mod nominal;
 pub mod sensitivity;
 pub mod summary;
 
+/// The statistics a study of several runs per design is charted by, over its design grid.
+pub const CHARTED_STATISTICS: [&str; 2] = ["p99", "p50"];
+
 use crate::chart::ChartError;
+pub use crate::chart::figures::ChartData;
 use crate::evaluate::Evaluator;
 use crate::study::design::{Analysis, Ranking};
-use crate::study::store::sensitivity::Sensitivity;
 use crate::study::store::{ResultsTable, TableError};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -30,60 +32,53 @@ pub enum AnalysisError {
     Chart(#[from] ChartError),
 }
 
-/// The statistics a study of several runs per design is charted by, over its design grid.
-pub const CHARTED_STATISTICS: [&str; 2] = ["p99", "p50"];
-
-/// Everything the charts of one metric of a results directory are drawn from, read once.
-#[derive(Debug, Clone)]
-pub struct ChartData<'a> {
-    /// The plan and, for a study ranked by its rows or around one design, its rows.
-    pub table: &'a ResultsTable,
-    /// The metric charted.
-    pub metric: String,
-    /// A study over a design grid ranked by statistics: each charted statistic per design.
-    pub statistics: Vec<(&'static str, BTreeMap<u64, Option<f64>>)>,
-    /// Its deterministic optimum (the least metric at the base values): design and value.
-    pub nominal_best: Option<(u64, f64)>,
-    /// A Sobol study's indices.
-    pub sensitivity: Option<Sensitivity>,
-}
-
-impl<'a> ChartData<'a> {
-    /// Reads what the charts of `metric` need beside `table`.
-    pub fn read(table: &'a ResultsTable, metric: &str) -> Result<Self, TableError> {
-        let plan = &table.plan;
-        let dir = &table.dir;
-        let over_grid = plan.axes().iter().any(|a| a.values.len() >= 2);
-        let ranked = plan.kind().get().ranking() == Ranking::Statistics;
-        let mut statistics = Vec::new();
-        let mut nominal_best = None;
-        if ranked && over_grid && plan.has(Analysis::Summary) {
-            for stat in CHARTED_STATISTICS {
-                let v = crate::study::store::summary::read_statistic(
-                    dir,
-                    plan.designs(),
-                    metric,
-                    stat,
-                )?;
-                statistics.push((stat, v));
-            }
-            if plan.has(Analysis::Nominal) {
-                nominal_best = crate::study::store::nominal::best(dir, plan.designs(), metric)?;
-            }
+/// Reads what the charts of `metric` need beside `table`: the study's charted statistics
+/// over its design grid, its deterministic optimum, a Sobol study's indices, and the
+/// percentiles of one design's distribution.
+pub fn chart_data<'a>(table: &'a ResultsTable, metric: &str) -> Result<ChartData<'a>, TableError> {
+    let plan = &table.plan;
+    let dir = &table.dir;
+    let over_grid = plan.axes().iter().any(|a| a.values.len() >= 2);
+    let ranked = plan.kind().get().ranking() == Ranking::Statistics;
+    let mut statistics = Vec::new();
+    let mut nominal_best = None;
+    if ranked && over_grid && plan.has(Analysis::Summary) {
+        for stat in CHARTED_STATISTICS {
+            let v =
+                crate::study::store::summary::read_statistic(dir, plan.designs(), metric, stat)?;
+            statistics.push((stat, v));
         }
-        let sensitivity = if plan.has(Analysis::Sensitivity) && plan.designs() == 1 {
-            Some(crate::study::store::sensitivity::read(dir)?)
-        } else {
-            None
-        };
-        Ok(ChartData {
-            table,
-            metric: metric.to_string(),
-            statistics,
-            nominal_best,
-            sensitivity,
-        })
+        if plan.has(Analysis::Nominal) {
+            nominal_best = crate::study::store::nominal::best(dir, plan.designs(), metric)?;
+        }
     }
+    let sensitivity = if plan.has(Analysis::Sensitivity) && plan.designs() == 1 {
+        Some(crate::study::store::sensitivity::read(dir)?)
+    } else {
+        None
+    };
+    // One design's distribution: its sorted values and the summary's percentiles of them.
+    let mut sorted: Vec<f64> = table
+        .rows
+        .iter()
+        .filter(|r| r.status == crate::evaluate::Status::Ok)
+        .filter_map(|r| table.value(r, metric))
+        .collect();
+    sorted.sort_by(f64::total_cmp);
+    let percentiles = crate::study::store::summary::PERCENTILES
+        .iter()
+        .map(|(name, q)| (name.to_string(), summary::percentile(&sorted, *q)))
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    Ok(ChartData {
+        table,
+        metric: metric.to_string(),
+        statistics,
+        nominal_best,
+        sensitivity,
+        sorted,
+        percentiles,
+    })
 }
 
 /// What [`finish`] wrote.
@@ -127,6 +122,6 @@ pub fn finish<E: Evaluator + Sync>(
 pub fn draw(dir: &Path, metric: &str, out: &Path) -> Result<Vec<PathBuf>, AnalysisError> {
     let columns = crate::chart::figures::chart_columns(metric);
     let table = ResultsTable::for_charts(dir, &columns)?;
-    let data = ChartData::read(&table, metric)?;
+    let data = chart_data(&table, metric)?;
     Ok(crate::chart::figures::draw_into(&data, out)?)
 }

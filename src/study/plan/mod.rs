@@ -10,9 +10,8 @@ pub mod record;
 mod show;
 
 use super::design::{Analysis, Axis, Design, Grid, Kind, MOTOR_AXIS, Space};
-use crate::evaluate::{Evaluation, Evaluator, GuidewayChoice, Setup};
+use crate::evaluate::{Evaluation, Evaluator, GuidewayChoice, Row, Setup};
 use crate::model::{Conventions, MeasuredRail, ParamRef, Params, ThrustCurve};
-use crate::study::run::Row;
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -422,8 +421,19 @@ impl Plan {
     pub fn fingerprint(&self) -> String {
         let mut text = serde_json::to_string(self).expect("a plan serializes");
         text.push_str(env!("CARGO_PKG_VERSION"));
-        crate::study::store::fingerprint(&text)
+        hash(&text)
     }
+}
+
+/// A hash of `text`, as 16 hex digits: FNV-1a, 64 bit, stable across platforms and releases
+/// (unlike std's hasher), for fingerprints recorded in results.
+pub fn hash(text: &str) -> String {
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    format!("{h:016x}")
 }
 
 /// Names that are safe as a single directory component under `results/`.

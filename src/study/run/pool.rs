@@ -2,28 +2,10 @@
 //! taken in chunks: each chunk runs on the rayon pool, then its rows are written before the next
 //! starts, so memory holds one chunk and a kill loses at most the chunk in flight.
 
-use crate::evaluate::{Evaluator, Status};
-use crate::model::Params;
-use crate::response::Measured;
+use crate::evaluate::Evaluator;
+pub use crate::evaluate::Row;
 use crate::study::plan::Plan;
 use rayon::prelude::*;
-
-/// One point's result: a row of results.csv.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// The point's index in the plan.
-    pub index: u64,
-    /// The values of the plan's factors (the swept values, in axis order).
-    pub coords: Vec<f64>,
-    /// Every parameter in force at the point.
-    pub params: Params,
-    /// Outcome.
-    pub status: Status,
-    /// Why it is invalid or failed (empty when ok).
-    pub reason: String,
-    /// What was measured (when ok).
-    pub measured: Option<Measured>,
-}
 
 /// Receives rows in grid order, a chunk at a time.
 pub trait Sink {
@@ -66,7 +48,7 @@ pub fn run<E: Evaluator, S: Sink>(
 mod tests {
     use super::*;
     use crate::SimError;
-    use crate::model::{Options, ParamError};
+    use crate::model::{Options, ParamError, Params};
     use crate::response::Summary;
 
     /// Answers instantly: fails on L > 9, panics on L = 7, else a summary whose metric is L·d.

@@ -15,6 +15,7 @@ pub use file::{AxisSpec, Entries, SpecFile, Written};
 use super::design::{Grid, Space};
 use super::plan::{Parts, Plan};
 use crate::model::suggest;
+pub use crate::text::json_path;
 use std::path::Path;
 use thiserror::Error;
 
@@ -138,17 +139,6 @@ fn without_location(e: &serde_json::Error) -> String {
     let text = e.to_string();
     let suffix = format!(" at line {} column {}", e.line(), e.column());
     text.strip_suffix(&suffix).unwrap_or(&text).to_string()
-}
-
-/// Paths below the root (`axes.L.count`) as JSON paths (`$.axes.L.count`).
-pub fn json_path(p: &str) -> String {
-    if p == "." || p.is_empty() {
-        "$".into()
-    } else if p.starts_with('$') {
-        p.to_string()
-    } else {
-        format!("$.{p}")
-    }
 }
 
 /// serde's "unknown field" and "unknown variant" messages, with the nearest valid name.

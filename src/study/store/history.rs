@@ -96,7 +96,7 @@ fn written_files(dir: &Path) -> Vec<PathBuf> {
 /// An identifier of a run: everything that determines its histories, hashed (a history
 /// directory's summary records it, so the same run may redraw its own files).
 pub fn job_id(record: &serde_json::Value) -> String {
-    super::fingerprint(&record.to_string())
+    crate::study::plan::hash(&record.to_string())
 }
 
 /// Writes every `stride`-th row of a time history as CSV with a header row (the first and

@@ -1,10 +1,56 @@
 //! sweep.json: what a results directory holds and how it was made, one typed [`SweepMeta`]
 //! that is both written and read (its `spec` read back through the plan's own checks).
 
-use super::{SWEEP_JSON, StoreError, Tally};
+use super::{SWEEP_JSON, StoreError};
+use crate::evaluate::Status;
 use crate::study::plan::Plan;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
+
+/// Counts and the best point so far.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Tally {
+    /// Points with status ok.
+    pub ok: u64,
+    /// Points with status invalid.
+    pub invalid: u64,
+    /// Points with status failed.
+    pub failed: u64,
+    /// Lowest value of the objective ([`OBJECTIVE`]) among ok points: (index, value).
+    pub best: Option<(u64, f64)>,
+}
+
+impl Tally {
+    pub(super) fn add(&mut self, index: u64, status: Status, objective: Option<f64>) {
+        match status {
+            Status::Ok => self.ok += 1,
+            Status::Invalid => self.invalid += 1,
+            Status::Failed => self.failed += 1,
+        }
+        if let Some(v) = objective.filter(|v| v.is_finite())
+            && self.best.is_none_or(|(_, b)| v < b)
+        {
+            self.best = Some((index, v));
+        }
+    }
+
+    /// Adds the counts of a later block of points (shards, in order).
+    pub fn extend(&mut self, later: &Tally) {
+        self.ok += later.ok;
+        self.invalid += later.invalid;
+        self.failed += later.failed;
+        if let Some((i, v)) = later.best
+            && self.best.is_none_or(|(_, b)| v < b)
+        {
+            self.best = Some((i, v));
+        }
+    }
+
+    /// Points recorded.
+    pub fn done(&self) -> u64 {
+        self.ok + self.invalid + self.failed
+    }
+}
 
 /// Whether a sweep directory's run is still going or finished.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -108,7 +154,7 @@ impl SweepMeta {
                 message: format!(
                     "{}: {}: not a sweep.json this version of tipoff reads; it is kept: \
                      choose another directory with --out, or remove it yourself",
-                    crate::study::spec::json_path(&e.path().to_string()),
+                    crate::text::json_path(&e.path().to_string()),
                     e.inner()
                 ),
             })

@@ -4,6 +4,7 @@
 //! ([`summary`], [`nominal`], [`sensitivity`]), joining shards ([`merge`]) — and `simulate`'s
 //! history directory ([`history`]). What is read back passes the checks it passed when written.
 
+pub mod comparison;
 pub mod history;
 pub mod merge;
 pub mod meta;
@@ -14,9 +15,9 @@ pub mod sensitivity;
 pub mod summary;
 pub mod writer;
 
-pub use meta::{RunState, SweepMeta};
+pub use meta::{RunState, SweepMeta, Tally};
 pub use reader::{ResultRow, ResultsTable, TableError};
-pub use writer::{Existing, ResultsWriter, Tally};
+pub use writer::{Existing, ResultsWriter};
 
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -153,17 +154,6 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> StoreError + '_ {
         path: path.display().to_string(),
         source,
     }
-}
-
-/// A hash of `text`, as 16 hex digits: FNV-1a, 64 bit, stable across platforms and releases
-/// (unlike std's hasher), for fingerprints recorded in results.
-pub fn fingerprint(text: &str) -> String {
-    let mut h: u64 = 0xcbf29ce484222325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x100000001b3);
-    }
-    format!("{h:016x}")
 }
 
 /// Replaces `path` with `bytes` atomically: written to a temporary file beside it, then

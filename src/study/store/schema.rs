@@ -3,10 +3,10 @@
 //! a sampled value — is a change to [`Schema::of`] alone.
 
 use super::csv_line;
+use crate::evaluate::Row;
 use crate::model::{ParamDef, param};
 use crate::response::{METRICS, MetricDef};
 use crate::study::plan::Plan;
-use crate::study::run::Row;
 
 /// What a column of results.csv holds.
 #[derive(Debug, Clone, Copy)]

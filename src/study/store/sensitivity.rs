@@ -172,7 +172,7 @@ pub fn read(dir: &Path) -> Result<Sensitivity, TableError> {
     serde_path_to_error::deserialize(de).map_err(|e| {
         err(format!(
             "{}: {}: not a sensitivity file tipoff wrote",
-            crate::study::spec::json_path(&e.path().to_string()),
+            crate::text::json_path(&e.path().to_string()),
             e.inner()
         ))
     })

@@ -5,64 +5,18 @@
 //! Nothing here ever truncates a file that holds rows, except for that torn tail, or when told
 //! to start over.
 
-use super::meta::ensure_same_spec;
+use super::meta::{Tally, ensure_same_spec};
 use super::schema::Schema;
 use super::{RESULTS_CSV, SWEEP_JSON, StoreError};
 use crate::evaluate::Status;
 use crate::response::OBJECTIVE;
 use crate::study::plan::Plan;
 use crate::study::run::{Row, Sink};
-use serde::{Deserialize, Serialize};
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
 use super::io;
-
-/// Counts and the best point so far.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Tally {
-    /// Points with status ok.
-    pub ok: u64,
-    /// Points with status invalid.
-    pub invalid: u64,
-    /// Points with status failed.
-    pub failed: u64,
-    /// Lowest value of the objective ([`OBJECTIVE`]) among ok points: (index, value).
-    pub best: Option<(u64, f64)>,
-}
-
-impl Tally {
-    fn add(&mut self, index: u64, status: Status, objective: Option<f64>) {
-        match status {
-            Status::Ok => self.ok += 1,
-            Status::Invalid => self.invalid += 1,
-            Status::Failed => self.failed += 1,
-        }
-        if let Some(v) = objective.filter(|v| v.is_finite())
-            && self.best.is_none_or(|(_, b)| v < b)
-        {
-            self.best = Some((index, v));
-        }
-    }
-
-    /// Adds the counts of a later block of points (shards, in order).
-    pub fn extend(&mut self, later: &Tally) {
-        self.ok += later.ok;
-        self.invalid += later.invalid;
-        self.failed += later.failed;
-        if let Some((i, v)) = later.best
-            && self.best.is_none_or(|(_, b)| v < b)
-        {
-            self.best = Some((i, v));
-        }
-    }
-
-    /// Points recorded.
-    pub fn done(&self) -> u64 {
-        self.ok + self.invalid + self.failed
-    }
-}
 
 /// What an existing results file holds, read without changing it.
 #[derive(Debug, Clone, Default, PartialEq)]
