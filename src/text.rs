@@ -53,6 +53,13 @@ pub fn json_path(p: &str) -> String {
     }
 }
 
+/// serde_json's message without the " at line L column C" it appends (the JSON path says where).
+pub fn without_location(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    let suffix = format!(" at line {} column {}", e.line(), e.column());
+    text.strip_suffix(&suffix).unwrap_or(&text).to_string()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,41 +2,12 @@
 //! each reproduced by `simulate --motor`, panels and optimum by name, resume), and angles written
 //! in degrees (laid out in degrees, stored in radians, shown in degrees).
 
-use assert_cmd::Command;
-use assert_cmd::cargo::cargo_bin;
-use std::path::Path;
+mod common;
 
-fn tipoff() -> Command {
-    Command::new(cargo_bin!("tipoff"))
-}
+use common::cli::{rows, run, stderr, sweep_ok};
 
 fn motor(name: &str) -> String {
     format!("{}/sweeps/motors/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn run(args: &[&str]) -> std::process::Output {
-    tipoff().args(args).output().unwrap()
-}
-
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn rows(out: &Path) -> Vec<csv::StringRecord> {
-    let mut r = csv::Reader::from_path(out.join("results.csv")).unwrap();
-    r.records().map(|r| r.unwrap()).collect()
-}
-
-/// Runs `tipoff sweep SPEC --out OUT --quiet`, which must succeed.
-fn sweep_ok(spec: &Path, out: &Path) {
-    let o = run(&[
-        "sweep",
-        spec.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 fn simulate_json(args: &[&str]) -> serde_json::Value {

@@ -1,11 +1,8 @@
 //! `tipoff simulate` from the outside: flags, JSON output, errors and exit codes.
 
-use assert_cmd::Command;
-use assert_cmd::cargo::cargo_bin;
+mod common;
 
-fn tipoff() -> Command {
-    Command::new(cargo_bin!("tipoff"))
-}
+use common::cli::{sweep_ok, tipoff};
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = tipoff()
@@ -307,16 +304,7 @@ fn a_motor_file_drives_simulate_and_sweeps() {
     )
     .unwrap();
     let out = tmp.path().join("out");
-    tipoff()
-        .args([
-            "sweep",
-            spec.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .assert()
-        .success();
+    sweep_ok(&spec, &out);
     let meta: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("sweep.json")).unwrap()).unwrap();
     assert_eq!(meta["spec"]["motor"]["name"], "RG75", "{meta}");
@@ -386,7 +374,7 @@ fn output_into_a_closed_pipe_ends_quietly() {
         std::fs::copy(format!("results/fig14-L-d/{f}"), tmp.path().join(f)).unwrap();
     }
     let dir = tmp.path().to_str().unwrap();
-    let mut child = std::process::Command::new(cargo_bin!("tipoff"))
+    let mut child = std::process::Command::new(common::cli::bin())
         .args(["optimum", dir, "--top", "5000"])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -404,4 +392,129 @@ fn output_into_a_closed_pipe_ends_quietly() {
         "{:?}",
         out.status
     );
+}
+
+/// `simulate --out` and `--plot` write only what is theirs: never into a sweep's results
+/// directory, never over another file or another run's histories, unless given --force; the
+/// same run redraws its own histories. Each refusal names the file and how to proceed, and
+/// leaves everything as it was.
+#[test]
+fn simulate_never_writes_over_what_is_not_its_own() {
+    let tmp = tempfile::tempdir().unwrap();
+    let sweep = common::cli::quick_sweep(tmp.path(), "s", r#"{"d": {"values": [3, 3.5]}}"#);
+    let results = sweep.join("results.csv");
+    let before = std::fs::read(&results).unwrap();
+    let sim = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--set", "N=4", "--set", "dt=5e-4"];
+        args.extend_from_slice(extra);
+        tipoff().args(&args).output().unwrap()
+    };
+    let refused = |o: std::process::Output, needle: &str| {
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&o.stdout)
+        );
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains(needle) && e.contains("it is kept"),
+            "{needle}: {e}"
+        );
+    };
+    // A sweep's results file, and its directory.
+    refused(
+        sim(&["--out", results.to_str().unwrap()]),
+        "is in a sweep's results directory",
+    );
+    refused(
+        sim(&["--plot", sweep.to_str().unwrap()]),
+        "is a sweep's results directory",
+    );
+    assert_eq!(std::fs::read(&results).unwrap(), before);
+    assert!(!sweep.join("history-elastic.csv").exists());
+    // Another file.
+    let h = tmp.path().join("h.csv");
+    assert!(sim(&["--out", h.to_str().unwrap()]).status.success());
+    let first = std::fs::read(&h).unwrap();
+    refused(
+        sim(&["--out", h.to_str().unwrap(), "--set", "L=9"]),
+        "exists",
+    );
+    assert_eq!(std::fs::read(&h).unwrap(), first);
+    assert!(
+        sim(&["--out", h.to_str().unwrap(), "--set", "L=9", "--force"])
+            .status
+            .success()
+    );
+    assert_ne!(std::fs::read(&h).unwrap(), first);
+    // Histories: the same run redraws its own; another run's are kept.
+    let p = tmp.path().join("p");
+    assert!(sim(&["--plot", p.to_str().unwrap()]).status.success());
+    let summary = std::fs::read(p.join("summary.json")).unwrap();
+    assert!(sim(&["--plot", p.to_str().unwrap()]).status.success());
+    refused(
+        sim(&["--plot", p.to_str().unwrap(), "--set", "L=9"]),
+        "holds the time history of another run",
+    );
+    assert_eq!(std::fs::read(p.join("summary.json")).unwrap(), summary);
+    assert!(
+        sim(&["--plot", p.to_str().unwrap(), "--set", "L=9", "--force"])
+            .status
+            .success()
+    );
+    assert_ne!(std::fs::read(p.join("summary.json")).unwrap(), summary);
+}
+
+/// A hand-edited or damaged sweep.json is an error that names the file and the field, for every
+/// command that reads it back — never a panic (an empty rail profile used to be one).
+#[test]
+fn a_damaged_sweep_json_is_an_error_not_a_panic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let profile = tmp.path().join("rail.csv");
+    let mut text = String::from("x,r\n");
+    for i in 0..=90 {
+        text += &format!("{},{}\n", i as f64 * 0.1, 1e-4 * (i as f64 * 0.3).sin());
+    }
+    std::fs::write(&profile, text).unwrap();
+    let spec = common::cli::write_spec(
+        tmp.path(),
+        "r.json",
+        r#"{"name": "r", "rail_profile": "rail.csv", "base": {"N": 4, "dt": 5e-4}, "axes": {"d": {"values": [3, 3.5]}}}"#,
+    );
+    let dir = tmp.path().join("r");
+    sweep_ok(&spec, &dir);
+    let meta_path = dir.join("sweep.json");
+    let good = std::fs::read_to_string(&meta_path).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&good).unwrap();
+    for k in ["x", "r", "m"] {
+        v["spec"]["rail_profile"][k] = serde_json::json!([]);
+    }
+    std::fs::write(&meta_path, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let out = tmp.path().join("charts");
+    for args in [
+        vec![
+            "plot",
+            dir.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec!["optimum", dir.to_str().unwrap()],
+        vec![
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "--resume",
+        ],
+        vec!["compare", dir.to_str().unwrap(), dir.to_str().unwrap()],
+    ] {
+        let o = tipoff().args(&args).output().unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(
+            e.contains("sweep.json") && e.contains("$.spec.rail_profile") && e.contains("0 points"),
+            "{args:?}: {e}"
+        );
+    }
 }

@@ -1,37 +1,9 @@
 //! `tipoff sweep` and `tipoff plan` end to end: specs in a temp dir, results read back.
 
-use assert_cmd::Command;
-use assert_cmd::cargo::cargo_bin;
+mod common;
+
+use common::cli::{rows, sweep, tipoff, write_spec};
 use std::path::{Path, PathBuf};
-
-fn tipoff() -> Command {
-    Command::new(cargo_bin!("tipoff"))
-}
-
-fn write_spec(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let path = dir.join(name);
-    std::fs::write(&path, text).unwrap();
-    path
-}
-
-fn sweep(spec: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
-    tipoff()
-        .args([
-            "sweep",
-            spec.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--quiet",
-        ])
-        .args(extra)
-        .output()
-        .unwrap()
-}
-
-fn rows(out: &Path) -> Vec<csv::StringRecord> {
-    let mut r = csv::Reader::from_path(out.join("results.csv")).unwrap();
-    r.records().map(|r| r.unwrap()).collect()
-}
 
 const GRID: &str = r#"{
   "name": "grid",
@@ -210,7 +182,7 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
     );
     let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
     assert!(sweep(&spec, &whole, &["--threads", "2"]).status.success());
-    let mut child = std::process::Command::new(cargo_bin!("tipoff"))
+    let mut child = std::process::Command::new(common::cli::bin())
         .args([
             "sweep",
             spec.to_str().unwrap(),

@@ -1,8 +1,11 @@
-//! Pieces the independent references share (tests/vehicle.rs, tests/fe_reference.rs): Newton–Euler
+//! Pieces the tests share: driving the binary ([`cli`]), and for the independent references
+//! (tests/vehicle.rs, tests/fe_reference.rs) Newton–Euler
 //! for the rigid vehicle, written from scratch, and a classical Runge–Kutta step for a beam with
 //! the vehicle's pitch rate beside it. Nothing here comes from the engine.
 
 #![allow(dead_code)] // each test file uses its own part
+
+pub mod cli;
 
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
 use tipoff::model::{Excitation, Params};

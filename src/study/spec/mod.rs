@@ -15,7 +15,7 @@ pub use file::{AxisSpec, Entries, SpecFile, Written};
 use super::design::{Grid, Space};
 use super::plan::{Parts, Plan};
 use crate::model::suggest;
-pub use crate::text::json_path;
+pub use crate::text::{json_path, without_location};
 use std::path::Path;
 use thiserror::Error;
 
@@ -132,13 +132,6 @@ fn malformed(e: &serde_json::Error) -> String {
         e.column(),
         without_location(e)
     )
-}
-
-/// serde_json's message without the " at line L column C" it appends (the JSON path says where).
-fn without_location(e: &serde_json::Error) -> String {
-    let text = e.to_string();
-    let suffix = format!(" at line {} column {}", e.line(), e.column());
-    text.strip_suffix(&suffix).unwrap_or(&text).to_string()
 }
 
 /// serde's "unknown field" and "unknown variant" messages, with the nearest valid name.

@@ -152,10 +152,10 @@ impl SweepMeta {
             .map_err(|e| StoreError::Corrupt {
                 path: path.display().to_string(),
                 message: format!(
-                    "{}: {}: not a sweep.json this version of tipoff reads; it is kept: \
-                     choose another directory with --out, or remove it yourself",
+                    "{}: {}; the file is kept as it is: repair it, or run the spec again into \
+                     another directory with --out",
                     crate::text::json_path(&e.path().to_string()),
-                    e.inner()
+                    crate::text::without_location(e.inner())
                 ),
             })
     }

@@ -20,6 +20,9 @@ pub enum TableError {
         /// What went wrong.
         message: String,
     },
+    /// sweep.json could not be read back (it names itself).
+    #[error(transparent)]
+    Store(#[from] super::StoreError),
 }
 
 /// One row of results.csv.
@@ -61,8 +64,7 @@ impl ResultsTable {
             message,
         };
         let meta_path = dir.join(SWEEP_JSON);
-        let plan = SweepMeta::read(dir)
-            .map_err(|e| err(&meta_path, e.to_string()))?
+        let plan = SweepMeta::read(dir)?
             .ok_or_else(|| {
                 err(
                     &meta_path,

@@ -173,7 +173,7 @@ pub fn read(dir: &Path) -> Result<Sensitivity, TableError> {
         err(format!(
             "{}: {}: not a sensitivity file tipoff wrote",
             crate::text::json_path(&e.path().to_string()),
-            e.inner()
+            crate::text::without_location(e.inner())
         ))
     })
 }
