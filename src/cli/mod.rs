@@ -48,7 +48,21 @@ enum Command {
 /// Parses the arguments, runs the command and returns the process exit code.
 pub fn run() -> anyhow::Result<i32> {
     end_quietly_on_a_closed_pipe();
-    let cli = Cli::parse();
+    dispatch(Cli::parse())
+}
+
+/// Runs the command `args` names (the program's name first, as in `std::env::args`) in this
+/// process and returns its exit code; a command line that does not parse is an error (with
+/// clap's message), `--help` included. For tests and tools that drive the CLI in-process.
+pub fn run_from<I, T>(args: I) -> anyhow::Result<i32>
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    dispatch(Cli::try_parse_from(args)?)
+}
+
+fn dispatch(cli: Cli) -> anyhow::Result<i32> {
     match cli.command {
         Command::Reproduce(args) => reproduce::run(args),
         Command::Simulate(args) => simulate::run(args),
