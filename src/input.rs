@@ -168,7 +168,23 @@ pub fn relative_to(spec_file: &std::path::Path, file: &str) -> PathBuf {
 }
 
 /// A line-located refusal of a data file: the 1-based line at fault (if one is) and why.
-pub type LineError = (Option<usize>, String);
+#[derive(Debug, Clone, PartialEq)]
+pub struct LineError {
+    /// The 1-based line at fault, if one is.
+    pub line: Option<usize>,
+    /// What is wrong and what would be valid.
+    pub message: String,
+}
+
+impl LineError {
+    /// A refusal at `line` (or of the whole file, with None).
+    pub fn at(line: impl Into<Option<usize>>, message: impl Into<String>) -> LineError {
+        LineError {
+            line: line.into(),
+            message: message.into(),
+        }
+    }
+}
 
 /// The columns `wanted` of a CSV text with a header row, found by name and read as finite
 /// numbers: each row with its 1-based line number. `described` names the columns for the error
@@ -183,13 +199,13 @@ pub fn numeric_columns<const K: usize>(
         .from_reader(text.as_bytes());
     let header = reader
         .headers()
-        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
+        .map_err(|e| LineError::at(1, format!("cannot read the header: {e}")))?
         .clone();
     let mut cols = [0usize; K];
     for (c, want) in cols.iter_mut().zip(wanted) {
         *c = header.iter().position(|h| h == want).ok_or_else(|| {
-            (
-                Some(1),
+            LineError::at(
+                1,
                 format!(
                     "no `{want}` column; the header must name {described}, found: {}",
                     header.iter().collect::<Vec<_>>().join(", ")
@@ -200,7 +216,7 @@ pub fn numeric_columns<const K: usize>(
     let mut rows = Vec::new();
     for (k, row) in reader.records().enumerate() {
         let n = k + 2;
-        let row = row.map_err(|e| (Some(n), e.to_string()))?;
+        let row = row.map_err(|e| LineError::at(n, e.to_string()))?;
         let mut v = [0.0; K];
         for ((x, &c), name) in v.iter_mut().zip(&cols).zip(wanted) {
             let f = row.get(c).unwrap_or("");
@@ -208,7 +224,7 @@ pub fn numeric_columns<const K: usize>(
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| (Some(n), format!("{name} `{f}` is not a finite number")))?;
+                .ok_or_else(|| LineError::at(n, format!("{name} `{f}` is not a finite number")))?;
         }
         rows.push((n, v));
     }

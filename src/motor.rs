@@ -11,6 +11,7 @@
 //! CSV: a header naming columns `t` (s) and `thrust` (N), in any order among others, then one
 //! row per point, the last at zero thrust.
 
+use crate::input::LineError;
 use crate::model::ThrustCurve;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
@@ -60,9 +61,9 @@ pub fn load(spec: &str) -> Result<ThrustCurve, MotorError> {
         let stem = path
             .file_stem()
             .map_or("motor".into(), |s| s.to_string_lossy().into_owned());
-        return parse_csv(&text, &stem).map_err(|(line, m)| err(line, m));
+        return parse_csv(&text, &stem).map_err(|e| err(e.line, e.message));
     }
-    let motors = parse_eng(&text).map_err(|(line, m)| err(Some(line), m))?;
+    let motors = parse_eng(&text).map_err(|e| err(e.line, e.message))?;
     let names = || {
         motors
             .iter()
@@ -115,7 +116,7 @@ fn number(field: &str, what: &str) -> Result<f64, String> {
 }
 
 /// Every motor of a RASP file, or the first line at fault and why.
-pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
+pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, LineError> {
     struct Open {
         name: String,
         propellant: f64,
@@ -125,16 +126,16 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
     }
     let mut motors = Vec::new();
     let mut open: Option<Open> = None;
-    let close = |m: Open, line: usize| -> Result<ThrustCurve, (usize, String)> {
+    let close = |m: Open, line: usize| -> Result<ThrustCurve, LineError> {
         if m.points.is_empty() {
-            return Err((
+            return Err(LineError::at(
                 m.header_line,
                 format!("motor {}: no thrust data after its header", m.name),
             ));
         }
         ThrustCurve::new(&m.name, m.points)
             .and_then(|c| c.with_masses(Some(m.propellant), Some(m.total)))
-            .map_err(|e| (line, e))
+            .map_err(|e| LineError::at(line, e))
     };
     let mut last_line = 0;
     for (k, raw) in text.lines().enumerate() {
@@ -154,7 +155,7 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
                 motors.push(close(m, last_line)?);
             }
             if fields.len() != 7 {
-                return Err((
+                return Err(LineError::at(
                     n,
                     format!(
                         "header has {} fields, expected 7: name diameter_mm length_mm delays \
@@ -164,17 +165,17 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
                 ));
             }
             let (propellant, total) = (
-                number(fields[4], "propellant mass").map_err(|e| (n, e))?,
-                number(fields[5], "total mass").map_err(|e| (n, e))?,
+                number(fields[4], "propellant mass").map_err(|e| LineError::at(n, e))?,
+                number(fields[5], "total mass").map_err(|e| LineError::at(n, e))?,
             );
             for (v, what) in [
                 (number(fields[1], "diameter"), "diameter"),
                 (number(fields[2], "length"), "length"),
             ] {
-                v.map_err(|e| (n, format!("{e} ({what} in mm)")))?;
+                v.map_err(|e| LineError::at(n, format!("{e} ({what} in mm)")))?;
             }
             if propellant < 0.0 || total <= 0.0 {
-                return Err((
+                return Err(LineError::at(
                     n,
                     format!(
                         "propellant mass {propellant} kg and total mass {total} kg must be >= 0 and > 0"
@@ -182,7 +183,7 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
                 ));
             }
             if propellant > total {
-                return Err((
+                return Err(LineError::at(
                     n,
                     format!("propellant mass {propellant} kg is above the total mass {total} kg"),
                 ));
@@ -198,7 +199,7 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
         }
         let m = open.as_mut().expect("a header came first");
         if fields.len() != 2 {
-            return Err((
+            return Err(LineError::at(
                 n,
                 format!(
                     "expected `time thrust` (s, N), found {} fields",
@@ -206,14 +207,14 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
                 ),
             ));
         }
-        let t = number(fields[0], "time").map_err(|e| (n, e))?;
-        let p = number(fields[1], "thrust").map_err(|e| (n, e))?;
+        let t = number(fields[0], "time").map_err(|e| LineError::at(n, e))?;
+        let p = number(fields[1], "thrust").map_err(|e| LineError::at(n, e))?;
         if p < 0.0 {
-            return Err((n, format!("thrust {p} N is negative")));
+            return Err(LineError::at(n, format!("thrust {p} N is negative")));
         }
         let before = m.points.last().map_or(0.0, |q| q.0);
         if t < 0.0 || (t <= before && !(m.points.is_empty() && t == 0.0)) {
-            return Err((
+            return Err(LineError::at(
                 n,
                 format!("time {t} s does not increase (the point before is at {before} s)"),
             ));
@@ -224,7 +225,7 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
     match open {
         Some(m) => {
             if m.points.last().is_some_and(|p| p.1 != 0.0) {
-                return Err((
+                return Err(LineError::at(
                     last_line,
                     format!(
                         "motor {}: the last point must be zero thrust at the burn time",
@@ -235,9 +236,9 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
             motors.push(close(m, last_line)?);
         }
         None if motors.is_empty() => {
-            return Err((
+            return Err(LineError::at(
                 text.lines().count().max(1),
-                "no motor: the file has no header and no data".into(),
+                "no motor: the file has no header and no data",
             ));
         }
         None => {}
@@ -246,16 +247,16 @@ pub fn parse_eng(text: &str) -> Result<Vec<ThrustCurve>, (usize, String)> {
 }
 
 /// A CSV thrust table (columns `t` and `thrust`), or the line at fault and why.
-pub fn parse_csv(text: &str, name: &str) -> Result<ThrustCurve, (Option<usize>, String)> {
+pub fn parse_csv(text: &str, name: &str) -> Result<ThrustCurve, LineError> {
     let rows = crate::input::numeric_columns(text, ["t", "thrust"], "`t` (s) and `thrust` (N)")?;
     let mut points: Vec<(f64, f64)> = Vec::new();
     for (n, [t, p]) in rows {
         if p < 0.0 {
-            return Err((Some(n), format!("thrust {p} N is negative")));
+            return Err(LineError::at(Some(n), format!("thrust {p} N is negative")));
         }
         let before = points.last().map_or(0.0, |q| q.0);
         if t < 0.0 || (t <= before && !(points.is_empty() && t == 0.0)) {
-            return Err((
+            return Err(LineError::at(
                 Some(n),
                 format!("time {t} s does not increase (the point before is at {before} s)"),
             ));
@@ -263,10 +264,10 @@ pub fn parse_csv(text: &str, name: &str) -> Result<ThrustCurve, (Option<usize>, 
         points.push((t, p));
     }
     if points.is_empty() {
-        return Err((None, "no data rows after the header".into()));
+        return Err(LineError::at(None, "no data rows after the header"));
     }
     let last = points.len() + 1;
-    ThrustCurve::new(name, points).map_err(|e| (Some(last), e))
+    ThrustCurve::new(name, points).map_err(|e| LineError::at(Some(last), e))
 }
 
 #[cfg(test)]
@@ -314,8 +315,11 @@ mod tests {
             ),
         ];
         for (text, line, what) in cases {
-            let (l, m) = parse_eng(text).unwrap_err();
-            assert_eq!(l, line, "{text:?}: {m}");
+            let LineError {
+                line: l,
+                message: m,
+            } = parse_eng(text).unwrap_err();
+            assert_eq!(l, Some(line), "{text:?}: {m}");
             assert!(m.contains(what), "{text:?}: {m}");
         }
     }
@@ -339,13 +343,19 @@ mod tests {
     fn a_csv_table_reads_by_column_name() {
         let c = parse_csv("thrust, t\n1000, 0.05\n0, 0.3\n", "m").unwrap();
         assert_eq!(c.points(), [(0.0, 0.0), (0.05, 1000.0), (0.3, 0.0)]);
-        let (l, m) = parse_csv("time,thrust\n0.1,5\n", "m").unwrap_err();
+        let LineError {
+            line: l,
+            message: m,
+        } = parse_csv("time,thrust\n0.1,5\n", "m").unwrap_err();
         assert_eq!(l, Some(1));
         assert!(m.contains("no `t` column"), "{m}");
-        let (l, m) = parse_csv("t,thrust\n0.1,5\n0.2,x\n", "m").unwrap_err();
+        let LineError {
+            line: l,
+            message: m,
+        } = parse_csv("t,thrust\n0.1,5\n0.2,x\n", "m").unwrap_err();
         assert_eq!(l, Some(3));
         assert!(m.contains("not a finite number"), "{m}");
-        let (l, _) = parse_csv("t,thrust\n0.1,5\n0.2,3\n", "m").unwrap_err();
+        let LineError { line: l, .. } = parse_csv("t,thrust\n0.1,5\n0.2,3\n", "m").unwrap_err();
         assert_eq!(l, Some(3));
     }
 }

@@ -2,6 +2,7 @@
 //! `r` (m, r positive towards the rail), read into the model's [`MeasuredRail`] (a natural
 //! cubic spline, C²). This module owns the format; refusals name the file and line.
 
+use crate::input::LineError;
 use crate::model::MeasuredRail;
 use std::path::Path;
 use thiserror::Error;
@@ -29,22 +30,22 @@ pub fn load(path: &Path) -> Result<MeasuredRail, ProfileError> {
     let name = path
         .file_name()
         .map_or(file.clone(), |n| n.to_string_lossy().into_owned());
-    parse(&text, &name).map_err(|(line, message)| ProfileError {
+    parse(&text, &name).map_err(|e| ProfileError {
         file,
-        line,
-        message,
+        line: e.line,
+        message: e.message,
     })
 }
 
 /// A profile from CSV text, or the line at fault and why.
-pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, String)> {
+pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, LineError> {
     let rows = crate::input::numeric_columns(text, ["x", "r"], "`x` (m) and `r` (m)")?;
     let (mut xs, mut rs): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
     for (n, [x, r]) in rows {
         if let Some(&before) = xs.last()
             && x <= before
         {
-            return Err((
+            return Err(LineError::at(
                 Some(n),
                 format!("x = {x} m does not increase (the point before is at {before} m)"),
             ));
@@ -53,23 +54,26 @@ pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, Str
         rs.push(r);
     }
     // The model's own checks (the count of points): the same a sweep.json's copy passes.
-    MeasuredRail::new(name, xs, rs).map_err(|m| (None, m))
+    MeasuredRail::new(name, xs, rs).map_err(|m| LineError::at(None, m))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::parse;
+    use super::{LineError, parse};
 
     #[test]
     fn a_profile_reads_by_column_and_refuses_what_is_wrong() {
         let p = parse("r,x\n0,0\n0.001,1\n0,2\n-0.001,3\n", "p").unwrap();
         assert_eq!(p.x(), [0.0, 1.0, 2.0, 3.0]);
-        let (l, m) = parse("x,r\n0,0\n1,0\n1,0\n2,0\n", "p").unwrap_err();
+        let LineError {
+            line: l,
+            message: m,
+        } = parse("x,r\n0,0\n1,0\n1,0\n2,0\n", "p").unwrap_err();
         assert_eq!(l, Some(4));
         assert!(m.contains("does not increase"), "{m}");
-        let (l, _) = parse("x,y\n0,0\n", "p").unwrap_err();
+        let LineError { line: l, .. } = parse("x,y\n0,0\n", "p").unwrap_err();
         assert_eq!(l, Some(1));
-        let (_, m) = parse("x,r\n0,0\n1,0\n", "p").unwrap_err();
+        let LineError { message: m, .. } = parse("x,r\n0,0\n1,0\n", "p").unwrap_err();
         assert!(m.contains("at least 4"), "{m}");
     }
 }

@@ -282,6 +282,13 @@ fn every_compiled_copy_of_the_solver_computes_the_same_bits() {
         }
         out
     };
+    if Isa::detect() == Isa::Portable {
+        eprintln!(
+            "every_compiled_copy_of_the_solver_computes_the_same_bits: skipped: this CPU runs \
+             the portable copy only (no AVX2 and FMA), so there is no second copy to compare"
+        );
+        return;
+    }
     let (portable, detected) = (runs(Isa::Portable), runs(Isa::detect()));
     for (i, (a, b)) in portable.iter().zip(&detected).enumerate() {
         assert!(

@@ -208,6 +208,21 @@ pub(crate) fn avx2_fma() -> bool {
     std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
 }
 
+/// Whether a test comparing the AVX2 copy with the portable one can compare them here; says
+/// "skipped" on stderr when it cannot, so that such a test never passes silently without
+/// having compared anything.
+#[cfg(test)]
+pub(crate) fn avx2_or_skip(test: &str) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    if avx2_fma() {
+        return true;
+    }
+    eprintln!(
+        "{test}: skipped: this CPU has no AVX2 and FMA, so there is no second copy to compare"
+    );
+    false
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx {
     use super::{Lanes, Vector};
@@ -405,7 +420,7 @@ mod tests {
         fn on_avx() -> Results {
             arithmetic::<Avx>()
         }
-        if avx2_fma() {
+        if avx2_or_skip("avx_computes_the_same_bits") {
             // SAFETY: the CPU has AVX2 and FMA.
             assert_eq!(unsafe { on_avx() }, arithmetic::<Lanes>());
         }

@@ -206,7 +206,9 @@ mod tests {
         let c = Components::new(&p);
         let (x0, h, n) = (-0.03, 0.015625, 700);
         let portable = knots_on::<Lanes>(c.cosines(), x0, h, n);
-        assert_eq!(knots(c.cosines(), x0, h, n), portable);
+        if crate::model::lanes::avx2_or_skip("the_knots_are_the_cosines_sums_on_every_copy") {
+            assert_eq!(knots(c.cosines(), x0, h, n), portable);
+        }
         let scale = c.at(0.0).0.abs().max(1e-6);
         for (j, k) in portable.iter().enumerate() {
             let e = c.at(x0 + j as f64 * h);

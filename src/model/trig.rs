@@ -127,7 +127,7 @@ mod tests {
             assert_eq!(sin_cos(x[l]), (s[l], c[l]));
         }
         #[cfg(target_arch = "x86_64")]
-        if crate::model::avx2_fma() {
+        if crate::model::lanes::avx2_or_skip("a_lane_has_its_bits_alone_and_among_others") {
             #[target_feature(enable = "avx2,fma")]
             fn on_avx(x: [f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
                 sin_cos_array::<crate::model::Avx>(x)

@@ -8,7 +8,7 @@
 use crate::evaluate::Evaluator;
 use crate::study::plan::Plan;
 use crate::study::store::TableError;
-use crate::study::store::nominal::{NominalRow, line, write};
+use crate::study::store::nominal::{NominalRow, fields, write};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -22,19 +22,19 @@ pub fn write_nominal<E: Evaluator + Sync>(
     if plan.designs() < 2 {
         return Ok(None);
     }
-    let lines: Vec<String> = (0..plan.designs())
+    let rows: Vec<Vec<String>> = (0..plan.designs())
         .into_par_iter()
         .map(|design| {
             let coords = plan.design_coordinates(design);
             // The design's coordinates alone: every uncertain parameter keeps its base value.
             let p = plan.params_or_invalid(&coords);
             let evaluation = plan.setup_at(&coords).evaluate(&p, eval);
-            line(&NominalRow {
+            fields(&NominalRow {
                 design,
                 fields: plan.design_fields(design),
                 evaluation: &evaluation,
             })
         })
         .collect();
-    write(dir, &plan.design_factors(), &lines).map(Some)
+    write(dir, &plan.design_factors(), &rows).map(Some)
 }

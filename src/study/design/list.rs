@@ -4,6 +4,7 @@
 //! directory does not depend on it staying where it was. This module owns the file's format.
 
 use super::Design;
+use crate::input::LineError;
 use crate::model::{Kind, ParamDef, param, param_names, suggest};
 use serde::{Deserialize, Serialize};
 
@@ -32,9 +33,9 @@ struct ListRecord {
 impl TryFrom<ListRecord> for PointList {
     type Error = String;
     fn try_from(r: ListRecord) -> Result<Self, String> {
-        PointList::new(r.file, r.names, r.rows).map_err(|(row, m)| match row {
-            Some(k) => format!("points row {k}: {m}"),
-            None => m,
+        PointList::new(r.file, r.names, r.rows).map_err(|e| match e.line {
+            Some(k) => format!("points row {k}: {}", e.message),
+            None => e.message,
         })
     }
 }
@@ -54,26 +55,22 @@ impl PointList {
     /// is): parameters of the table, each once; at least one row, every row a value per name,
     /// finite, whole where the parameter takes whole numbers. A value out of its parameter's
     /// range is kept: that point is invalid, with its reason, like any other.
-    pub fn new(
-        file: String,
-        names: Vec<String>,
-        rows: Vec<Vec<f64>>,
-    ) -> Result<Self, (Option<usize>, String)> {
-        let defs = defs(&names).map_err(|m| (None, m))?;
+    pub fn new(file: String, names: Vec<String>, rows: Vec<Vec<f64>>) -> Result<Self, LineError> {
+        let defs = defs(&names).map_err(|m| LineError::at(None, m))?;
         if rows.is_empty() {
-            return Err((
+            return Err(LineError::at(
                 None,
-                "no points: give one row per point under the header".into(),
+                "no points: give one row per point under the header",
             ));
         }
         if rows.len() > MAX_LIST_POINTS {
-            return Err((
+            return Err(LineError::at(
                 None,
                 format!("more than {MAX_LIST_POINTS} points; split the list"),
             ));
         }
         for (k, row) in rows.iter().enumerate() {
-            check_row(row, &defs).map_err(|m| (Some(k + 1), m))?;
+            check_row(row, &defs).map_err(|m| LineError::at(Some(k + 1), m))?;
         }
         Ok(PointList { file, names, rows })
     }
@@ -160,7 +157,7 @@ impl Design for PointList {
 /// in the parameter's unit, or what `--set` takes (`30 deg`, `body`). A value out of its
 /// parameter's range is kept: that point is invalid, with its reason, like any other. Errors
 /// carry the 1-based line and what would be valid.
-pub fn parse(text: &str, file: &str) -> Result<PointList, (Option<usize>, String)> {
+pub fn parse(text: &str, file: &str) -> Result<PointList, LineError> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .flexible(true)
@@ -168,16 +165,17 @@ pub fn parse(text: &str, file: &str) -> Result<PointList, (Option<usize>, String
         .from_reader(text.as_bytes());
     let header = reader
         .headers()
-        .map_err(|e| (Some(1), format!("cannot read the header: {e}")))?
+        .map_err(|e| LineError::at(Some(1), format!("cannot read the header: {e}")))?
         .clone();
     let names: Vec<String> = header.iter().map(String::from).collect();
-    let defs = defs(&names).map_err(|m| (Some(1), m))?;
+    let defs = defs(&names).map_err(|m| LineError::at(Some(1), m))?;
     let mut rows = Vec::new();
     for (k, rec) in reader.records().enumerate() {
-        let rec = rec.map_err(|e| (e.position().map(|p| p.line() as usize), e.to_string()))?;
+        let rec =
+            rec.map_err(|e| LineError::at(e.position().map(|p| p.line() as usize), e.to_string()))?;
         let line = rec.position().map_or(k + 2, |p| p.line() as usize);
         if rec.len() != defs.len() {
-            return Err((
+            return Err(LineError::at(
                 Some(line),
                 format!("{} values where the header names {}", rec.len(), defs.len()),
             ));
@@ -186,13 +184,13 @@ pub fn parse(text: &str, file: &str) -> Result<PointList, (Option<usize>, String
         for (field, def) in rec.iter().zip(&defs) {
             let v = def
                 .parse_value(field)
-                .map_err(|m| (Some(line), format!("{}: {m}", def.name)))?;
+                .map_err(|m| LineError::at(Some(line), format!("{}: {m}", def.name)))?;
             row.push(v);
         }
-        check_row(&row, &defs).map_err(|m| (Some(line), m))?;
+        check_row(&row, &defs).map_err(|m| LineError::at(Some(line), m))?;
         rows.push(row);
         if rows.len() > MAX_LIST_POINTS {
-            return Err((
+            return Err(LineError::at(
                 Some(line),
                 format!("more than {MAX_LIST_POINTS} points; split the list"),
             ));
@@ -229,7 +227,7 @@ mod tests {
             ("L,d\n8,inf\n", Some(2), "d: inf is not finite"),
             ("L,d\n", None, "no points"),
         ] {
-            let (at, message) = parse(text, "p.csv").unwrap_err();
+            let LineError { line: at, message } = parse(text, "p.csv").unwrap_err();
             assert_eq!(at, line, "{text}: {message}");
             assert!(message.contains(needle), "{text}: {message}");
         }

@@ -42,8 +42,7 @@ pub fn axes(spec: &SpecFile, file: &Path, max_points: u64) -> Result<Axes, Refus
                 ));
             }
             super::inputs::refuse_ramp(spec, "a motor axis")?;
-            let (axis, curves) =
-                motor_axis(a, file).map_err(|(f, m)| Refusal::at(format!("{here}{f}"), m))?;
+            let (axis, curves) = motor_axis(a, file).map_err(|r| r.below(&here))?;
             out.axes.push(axis);
             out.motors = curves;
             continue;
@@ -65,8 +64,8 @@ pub fn axes(spec: &SpecFile, file: &Path, max_points: u64) -> Result<Axes, Refus
         // anything is allocated.
         let so_far: u64 = out.axes.iter().map(|a| a.values.len() as u64).product();
         let limit = (max_points / so_far.max(1)).min(MAX_AXIS_VALUES);
-        let (values, deg) = axis_values(a, p.def(), limit, max_points)
-            .map_err(|(field, m)| Refusal::at(format!("{here}{field}"), m))?;
+        let (values, deg) =
+            axis_values(a, p.def(), limit, max_points).map_err(|r| r.below(&here))?;
         if deg {
             out.degrees.push(p);
         }
@@ -92,12 +91,9 @@ pub fn axes(spec: &SpecFile, file: &Path, max_points: u64) -> Result<Axes, Refus
     Ok(out)
 }
 
-/// A field's refusal: the field's path below the axis (`.values[2]`) and why.
-type FieldError = (String, String);
-
-/// A motor axis: its values are motor files (`FILE` or `FILE#NAME`, relative to the spec),
+/// A motor axis (refusals located below the axis, `.values[2]`): its values are motor files (`FILE` or `FILE#NAME`, relative to the spec),
 /// read here; the axis holds their indices and their names as labels.
-fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>), FieldError> {
+fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>), Refusal> {
     let files = match a {
         AxisSpec {
             values: Some(v),
@@ -107,9 +103,9 @@ fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>)
             step: None,
         } if !v.is_empty() => v,
         _ => {
-            return Err((
+            return Err(Refusal::at(
                 String::new(),
-                "a motor axis takes {\"values\": [\"a.eng\", \"b.eng\", ...]}: motor files, relative to the spec".into(),
+                "a motor axis takes {\"values\": [\"a.eng\", \"b.eng\", ...]}: motor files, relative to the spec",
             ));
         }
     };
@@ -120,20 +116,20 @@ fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>)
         let m = match w {
             Written::Name(m) => m,
             _ => {
-                return Err((
+                return Err(Refusal::at(
                     at,
-                    "expected a motor file (a string such as \"motors/a.eng\")".into(),
+                    "expected a motor file (a string such as \"motors/a.eng\")",
                 ));
             }
         };
         if files[..i].contains(w) {
-            return Err((
+            return Err(Refusal::at(
                 at,
                 format!("{m:?} is listed twice; each motor may appear once"),
             ));
         }
-        let curve =
-            crate::motor::load(&crate::motor::beside(file, m)).map_err(|e| (at, e.to_string()))?;
+        let curve = crate::motor::load(&crate::motor::beside(file, m))
+            .map_err(|e| Refusal::at(at, e.to_string()))?;
         // Two files may hold motors of one name: the later is labelled by its file too.
         let label = if labels.iter().any(|l| l == curve.name()) {
             format!("{} ({m})", curve.name())
@@ -167,12 +163,14 @@ fn axis_values(
     def: &ParamDef,
     limit: u64,
     max_points: u64,
-) -> Result<(Vec<f64>, bool), FieldError> {
+) -> Result<(Vec<f64>, bool), Refusal> {
     // Each field as written: checked against the parameter (a unit only on an angle, a name
     // only where the parameter has named values), then kept in the unit it was written in.
     let mut units: Vec<(String, bool)> = Vec::new();
-    let mut one = |field: String, w: &Written| -> Result<f64, FieldError> {
-        let stored = w.value(def).map_err(|m| (format!(".{field}"), m))?;
+    let mut one = |field: String, w: &Written| -> Result<f64, Refusal> {
+        let stored = w
+            .value(def)
+            .map_err(|m| Refusal::at(format!(".{field}"), m))?;
         units.push((field, w.in_degrees()));
         Ok(match w {
             Written::Name(_) => stored,
@@ -199,7 +197,7 @@ fn axis_values(
     };
     let deg = units.first().is_some_and(|u| u.1);
     if let Some((field, _)) = units.iter().find(|u| u.1 != deg) {
-        return Err((
+        return Err(Refusal::at(
             format!(".{field}"),
             format!(
                 "mixes units: write every value of the `{}` axis in degrees (\"10 deg\") or every one in radians",
@@ -219,7 +217,7 @@ fn axis_values(
         } else {
             ""
         };
-        (field.to_string(), m)
+        Refusal::at(field, m)
     })?;
     Ok((values, deg))
 }
@@ -229,9 +227,9 @@ fn grid_values(
     def: &ParamDef,
     limit: u64,
     max_points: u64,
-) -> Result<Vec<f64>, FieldError> {
+) -> Result<Vec<f64>, Refusal> {
     let too_many = |field: &str, n: f64| {
-        (
+        Refusal::at(
             format!(".{field}"),
             format!(
                 "{n:.3e} values make the grid larger than the limit of {max_points} points \
@@ -243,7 +241,10 @@ fn grid_values(
         if v.is_finite() {
             Ok(v)
         } else {
-            Err((format!(".{field}"), format!("{v} is not a finite number")))
+            Err(Refusal::at(
+                format!(".{field}"),
+                format!("{v} is not a finite number"),
+            ))
         }
     };
     let values = match (a, &a.values) {
@@ -261,7 +262,7 @@ fn grid_values(
                 return Err(too_many("values", values.len() as f64));
             }
             if values.is_empty() {
-                return Err((".values".into(), "empty: give at least one value".into()));
+                return Err(Refusal::at(".values", "empty: give at least one value"));
             }
             for (i, v) in values.iter().enumerate() {
                 finite(&format!("values[{i}]"), *v)?;
@@ -280,16 +281,19 @@ fn grid_values(
         ) => {
             let (from, to) = (finite("from", *from)?, finite("to", *to)?);
             if *count < 1 {
-                return Err((".count".into(), format!("{count}: expected a count >= 1")));
+                return Err(Refusal::at(
+                    ".count",
+                    format!("{count}: expected a count >= 1"),
+                ));
             }
             if *count > limit {
                 return Err(too_many("count", *count as f64));
             }
             if *count == 1 {
                 if from != to {
-                    return Err((
-                        ".count".into(),
-                        "count 1 needs from = to; use count >= 2 for a range".into(),
+                    return Err(Refusal::at(
+                        ".count",
+                        "count 1 needs from = to; use count >= 2 for a range",
                     ));
                 }
                 vec![from]
@@ -322,11 +326,11 @@ fn grid_values(
                 finite("step", *step)?,
             );
             if step <= 0.0 {
-                return Err((".step".into(), format!("{step}: expected a step > 0")));
+                return Err(Refusal::at(".step", format!("{step}: expected a step > 0")));
             }
             if to < from {
-                return Err((
-                    ".to".into(),
+                return Err(Refusal::at(
+                    ".to",
                     format!("{to} is below from = {from}: a step range goes upwards"),
                 ));
             }
@@ -336,8 +340,8 @@ fn grid_values(
             }
             let n = spans.round();
             if (spans - n).abs() > 1e-9 * spans.max(1.0) {
-                return Err((
-                    ".step".into(),
+                return Err(Refusal::at(
+                    ".step",
                     format!(
                         "from {from} in steps of {step} does not reach to = {to} (it passes {} and {}); \
                          adjust `to` or `step`, or use `count`",
@@ -358,7 +362,7 @@ fn grid_values(
                 .collect()
         }
         _ => {
-            return Err((
+            return Err(Refusal::at(
                 String::new(),
                 format!(
                     "axis `{}` needs exactly one of {{\"values\": [...]}}, {{\"from\", \"to\", \"count\"}} \
@@ -369,7 +373,7 @@ fn grid_values(
         }
     };
     if let Some(bad) = values.iter().find(|v| !v.is_finite()) {
-        return Err((
+        return Err(Refusal::at(
             String::new(),
             format!("the range produces {bad}: keep from, to and step within ±1e300"),
         ));

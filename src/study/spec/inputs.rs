@@ -62,9 +62,9 @@ fn points(spec: &SpecFile, file: &Path, f: &str) -> Result<PointList, Refusal> {
     let path = crate::input::relative_to(file, f);
     let text = std::fs::read_to_string(&path)
         .map_err(|e| Refusal::at("points", format!("{}: cannot read: {e}", path.display())))?;
-    let list = crate::study::design::list::parse(&text, f).map_err(|(line, m)| {
-        let at = line.map_or(String::new(), |l| format!(":{l}"));
-        Refusal::at("points", format!("{}{at}: {m}", path.display()))
+    let list = crate::study::design::list::parse(&text, f).map_err(|e| {
+        let at = e.line.map_or(String::new(), |l| format!(":{l}"));
+        Refusal::at("points", format!("{}{at}: {}", path.display(), e.message))
     })?;
     for name in list.names() {
         let clash = spec.base.has(name)

@@ -48,6 +48,14 @@ impl Refusal {
             message: message.into(),
         }
     }
+
+    /// The refusal of a field below `parent` (its path, `.count`, appended to the parent's).
+    pub fn below(self, parent: &str) -> Refusal {
+        Refusal {
+            path: format!("{parent}{}", self.path),
+            message: self.message,
+        }
+    }
 }
 
 impl Plan {

@@ -47,8 +47,7 @@ pub fn kind(spec: &SpecFile, axes: &[Axis]) -> Result<Kind, Refusal> {
                 format!("{name} does not apply with a motor"),
             ));
         }
-        let dist = distribution(written, p.def())
-            .map_err(|(field, m)| Refusal::at(format!("{here}{field}"), m))?;
+        let dist = distribution(written, p.def()).map_err(|r| r.below(&here))?;
         uncertain.push((p, dist));
     }
     if uncertain.is_empty() {
@@ -82,12 +81,12 @@ pub fn kind(spec: &SpecFile, axes: &[Axis]) -> Result<Kind, Refusal> {
 
 /// A distribution as written, for parameter `def`: its fields in the parameter's stored unit
 /// (an angle's spread may be written in degrees), checked.
-fn distribution(spec: &DistributionSpec, def: &ParamDef) -> Result<Distribution, (String, String)> {
+fn distribution(spec: &DistributionSpec, def: &ParamDef) -> Result<Distribution, Refusal> {
     let (kind, fields): (&str, Vec<(&str, &Written)>) = match spec {
         DistributionSpec::PerSample => {
             if def.kind != ValueKind::Integer {
-                return Err((
-                    String::new(),
+                return Err(Refusal::at(
+                    "",
                     format!(
                         "\"per-sample\" draws integer seeds; `{}` is not an integer parameter",
                         def.name
@@ -118,12 +117,14 @@ fn distribution(spec: &DistributionSpec, def: &ParamDef) -> Result<Distribution,
         let x = match w {
             // Named values (rail, body) are not a distribution's numbers.
             Written::Name(t) => {
-                return Err((
+                return Err(Refusal::at(
                     format!(".{kind}.{field}"),
                     format!("expected a number, got {t:?}"),
                 ));
             }
-            w => w.value(def).map_err(|m| (format!(".{kind}.{field}"), m))?,
+            w => w
+                .value(def)
+                .map_err(|m| Refusal::at(format!(".{kind}.{field}"), m))?,
         };
         v.push(x);
     }
@@ -153,6 +154,6 @@ fn distribution(spec: &DistributionSpec, def: &ParamDef) -> Result<Distribution,
         },
         DistributionSpec::PerSample => Distribution::PerSample,
     };
-    d.check().map_err(|m| (format!(".{kind}"), m))?;
+    d.check().map_err(|m| Refusal::at(format!(".{kind}"), m))?;
     Ok(d)
 }

@@ -3,7 +3,7 @@
 //! can mark the deterministic optimum against the robust one. Read back by column name, checked
 //! as it is read.
 
-use super::{NOMINAL_CSV, TableError, csv_line};
+use super::{NOMINAL_CSV, TableError};
 use crate::evaluate::{Evaluation, Status};
 use crate::response::METRICS;
 use std::path::{Path, PathBuf};
@@ -23,8 +23,8 @@ fn metrics() -> impl Iterator<Item = &'static crate::response::MetricDef> {
     METRICS.iter().filter(|m| !m.needs_rigid)
 }
 
-/// One row as a CSV line.
-pub fn line(row: &NominalRow) -> String {
+/// One row's fields.
+pub fn fields(row: &NominalRow) -> Vec<String> {
     let e = row.evaluation;
     let mut fields = vec![row.design.to_string()];
     fields.extend(row.fields.iter().cloned());
@@ -34,21 +34,27 @@ pub fn line(row: &NominalRow) -> String {
         let v = e.measured.as_ref().and_then(|x| (m.get)(x));
         fields.push(v.map_or(String::new(), |v| v.to_string()));
     }
-    csv_line(&fields)
+    fields
 }
 
-/// Writes DIR/nominal.csv from rows already formed by [`line`], in design order.
-pub fn write(dir: &Path, factors: &[&str], lines: &[String]) -> Result<PathBuf, TableError> {
+/// Writes DIR/nominal.csv from rows already formed by [`fields`], in design order.
+pub fn write(dir: &Path, factors: &[&str], rows: &[Vec<String>]) -> Result<PathBuf, TableError> {
     let mut header: Vec<&str> = vec!["design"];
     header.extend(factors);
     header.extend(["status", "reason"]);
     header.extend(metrics().map(|m| m.name));
     let path = dir.join(NOMINAL_CSV);
-    let text = csv_line(&header) + &lines.concat();
-    std::fs::write(&path, text).map_err(|e| TableError::Read {
+    let err = |e: &dyn std::fmt::Display| TableError::Read {
         path: path.clone(),
         message: format!("cannot write: {e}"),
-    })?;
+    };
+    let file = std::fs::File::create(&path).map_err(|e| err(&e))?;
+    let mut w = super::csv_writer(std::io::BufWriter::new(file));
+    w.write_record(&header).map_err(|e| err(&e))?;
+    for r in rows {
+        w.write_record(r).map_err(|e| err(&e))?;
+    }
+    w.flush().map_err(|e| err(&e))?;
     Ok(path)
 }
 
