@@ -170,3 +170,43 @@ fn a_bad_where_is_a_clear_error() {
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("no ok point satisfies the constraints"));
 }
+
+/// A design on the end of an axis is flagged as an edge to extend only where the designs beyond
+/// it would be valid: at d = d1 = 2.5 m the grid's lowest d is also the valid region's, and a
+/// shorter d is not worth suggesting; one grid step in from it (d = 2.8 m, with 2.5 m beyond),
+/// it is.
+#[test]
+fn an_edge_made_by_invalid_designs_is_not_one_to_extend() {
+    let tmp = tempfile::tempdir().unwrap();
+    let edges = |axes: &str, name: &str| {
+        let dir = run_sweep(tmp.path(), name, axes);
+        let v = optimum_json(&dir, &[]);
+        let on_edge: Vec<String> = v["best"]["on_edge"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .map(|e| {
+                        format!(
+                            "{} {}",
+                            e["parameter"].as_str().unwrap(),
+                            e["end"].as_str().unwrap()
+                        )
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        (v["best"]["d"].as_f64().unwrap(), on_edge)
+    };
+    let (d, on_edge) = edges(
+        r#"{"L": {"values": [7, 8]}, "d": {"values": [2.5, 2.8, 3.1]}}"#,
+        "at-d1",
+    );
+    assert_eq!(d, 2.5);
+    assert!(!on_edge.iter().any(|e| e.starts_with("d ")), "{on_edge:?}");
+    let (d, on_edge) = edges(
+        r#"{"L": {"values": [7, 8]}, "d": {"values": [2.8, 3.1, 3.4]}}"#,
+        "above-d1",
+    );
+    assert_eq!(d, 2.8);
+    assert!(on_edge.contains(&"d lowest".to_string()), "{on_edge:?}");
+}

@@ -1195,3 +1195,88 @@ fn a_list_study_runs_exactly_its_points() {
         assert!(e.contains("$."), "{e}");
     }
 }
+
+/// What `sweep` and `plan` print reads as a person writes it: "1 point", no empty "()", the
+/// guideway by its name, and a sampling study's best design by its objective (the least p99),
+/// not its luckiest sample; a malformed spec's location said once.
+#[test]
+fn what_a_sweep_prints_reads_as_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let one = write_spec(
+        tmp.path(),
+        "one.json",
+        r#"{"name": "one", "base": {"N": 2, "dt": 1e-3}}"#,
+    );
+    let o = tipoff()
+        .args(["sweep", one.to_str().unwrap(), "--out"])
+        .arg(tmp.path().join("one"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains(": 1 point (1 ok"), "{e}");
+    assert!(
+        e.contains("best: max_pitch_rate = ") && e.contains(" at point 0\n"),
+        "{e}"
+    );
+    assert!(!e.contains("()"), "{e}");
+    let plan = tipoff()
+        .args(["plan", one.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let p = String::from_utf8_lossy(&plan.stdout);
+    assert!(
+        p.contains("guideway elastic") && p.contains("\n1 point\n"),
+        "{p}"
+    );
+    let sampled = write_spec(
+        tmp.path(),
+        "s.json",
+        r#"{"name": "s", "base": {"N": 2, "dt": 1e-3}, "axes": {"d": {"values": [3, 3.5]}},
+            "uncertain": {"m": {"normal": {"mean": 1600, "sd": 50}}},
+            "samples": {"method": "monte-carlo", "count": 20, "seed": 4}}"#,
+    );
+    let out = tmp.path().join("s");
+    let o = tipoff()
+        .args(["sweep", sampled.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    let line = e
+        .lines()
+        .find(|l| l.starts_with("best design by max_pitch_rate:p99: "))
+        .unwrap_or_else(|| panic!("{e}"));
+    // The least p99 of the summary, at its design.
+    let mut r = csv::Reader::from_path(out.join("summary.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (d, p99) = r
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| &r[col("metric")] == "max_pitch_rate")
+        .map(|r| {
+            (
+                r[col("design")].to_string(),
+                r[col("p99")].parse::<f64>().unwrap(),
+            )
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    assert!(
+        line.contains(&format!("{p99:.6} rad/s at design {d} (d = ")),
+        "{line}"
+    );
+    let bad = write_spec(
+        tmp.path(),
+        "bad.json",
+        "{\"name\": \"x\",\n \"axes\": {\"L\": {\"count\": 3,}}}",
+    );
+    let o = tipoff()
+        .args(["plan", bad.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains(": $: malformed JSON at line 2, column"), "{e}");
+    assert_eq!(e.matches("line 2").count(), 1, "{e}");
+    assert!(!e.contains('?'), "{e}");
+}

@@ -83,7 +83,9 @@ pub fn edges(plan: &Plan, params: &BTreeMap<String, f64>) -> Vec<Edge> {
             } else {
                 return None;
             };
-            // The design one grid step past the end, validated without simulating.
+            // The design one grid step past the end (to 12 significant digits, as grids are laid
+            // out: 2.8 − 0.3 is 2.5, not 2.4999999999999996), validated without simulating.
+            let beyond: f64 = format!("{beyond:.11e}").parse().unwrap_or(beyond);
             let valid_beyond = coords.as_ref().is_some_and(|c| {
                 let k = factors
                     .iter()
