@@ -263,16 +263,7 @@ fn no_chart_draws_text_outside_its_canvas() {
         )
         .unwrap();
         let out = tmp.path().join(name);
-        tipoff()
-            .args([
-                "sweep",
-                spec.to_str().unwrap(),
-                "--out",
-                out.to_str().unwrap(),
-                "--quiet",
-            ])
-            .assert()
-            .success();
+        common::cli::sweep_ok(&spec, &out);
         let table = ResultsTable::read(&out).unwrap();
         let data = tipoff::study::analysis::chart_data(&table, "max_pitch_rate").unwrap();
         for (stem, fig) in sweep_figures(&data).unwrap() {

@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::cli::{sweep_ok, write_spec};
+use common::cli::{files, sweep_ok, write_spec};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use serde_json::Value;
@@ -187,24 +187,6 @@ fn apply(text: &str, json: bool, d: &Damage) -> String {
         }
     }
     lines.join("\n") + "\n"
-}
-
-/// Every file of a directory tree, relative.
-fn files(dir: &Path) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    let mut todo = vec![dir.to_path_buf()];
-    while let Some(d) = todo.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                todo.push(p);
-            } else {
-                out.push(p.strip_prefix(dir).unwrap().to_path_buf());
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 fn copy_tree(from: &Path, to: &Path) {

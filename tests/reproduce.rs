@@ -4,26 +4,17 @@
 
 mod common;
 
-use common::cli::{check_chart, tipoff};
+use common::cli::{check_chart, files, tipoff};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 /// Every file below `dir`, relative to it, but the run logs (`.gitignore`: timings are the
 /// machine's, not the results').
-fn files(dir: &Path) -> BTreeSet<PathBuf> {
-    let mut out = BTreeSet::new();
-    let mut todo = vec![dir.to_path_buf()];
-    while let Some(d) = todo.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                todo.push(p);
-            } else if p.file_name().is_some_and(|n| n != "runs.log") {
-                out.insert(p.strip_prefix(dir).unwrap().to_path_buf());
-            }
-        }
-    }
-    out
+fn shipped(dir: &Path) -> BTreeSet<PathBuf> {
+    files(dir)
+        .into_iter()
+        .filter(|p| p.file_name().is_some_and(|n| n != "runs.log"))
+        .collect()
 }
 
 #[test]
@@ -41,7 +32,7 @@ fn reproduce_regenerates_exactly_the_shipped_results() {
         ])
         .assert()
         .success();
-    let (fresh, shipped) = (files(&out), files(&repo.join("results")));
+    let (fresh, shipped) = (shipped(&out), shipped(&repo.join("results")));
     let missing: Vec<_> = shipped.difference(&fresh).collect();
     let extra: Vec<_> = fresh.difference(&shipped).collect();
     assert!(

@@ -165,19 +165,27 @@ fn sampled_factors(uncertain: &[Uncertain]) -> Vec<&str> {
         .collect()
 }
 
-impl Design for Sampling {
-    fn len(&self) -> u64 {
-        self.count()
-    }
-    fn factors(&self) -> Vec<&str> {
-        sampled_factors(self.uncertain())
-    }
-    fn coordinates(&self, run: u64) -> Vec<f64> {
-        std::iter::once(run as f64)
-            .chain(self.values(run))
-            .collect()
-    }
+/// A kind that runs samples of its uncertain parameters: run `r` is sample `r`, its factors
+/// `sample` and the parameters' values.
+macro_rules! sampled_design {
+    ($kind:ty) => {
+        impl Design for $kind {
+            fn len(&self) -> u64 {
+                self.count()
+            }
+            fn factors(&self) -> Vec<&str> {
+                sampled_factors(self.uncertain())
+            }
+            fn coordinates(&self, run: u64) -> Vec<f64> {
+                std::iter::once(run as f64)
+                    .chain(self.values(run))
+                    .collect()
+            }
+        }
+    };
 }
+sampled_design!(Sampling);
+sampled_design!(Sobol);
 
 impl StudyKind for Sampling {
     fn title(&self) -> String {
@@ -191,20 +199,6 @@ impl StudyKind for Sampling {
     }
     fn ranking(&self) -> Ranking {
         Ranking::Statistics
-    }
-}
-
-impl Design for Sobol {
-    fn len(&self) -> u64 {
-        self.count()
-    }
-    fn factors(&self) -> Vec<&str> {
-        sampled_factors(self.uncertain())
-    }
-    fn coordinates(&self, run: u64) -> Vec<f64> {
-        std::iter::once(run as f64)
-            .chain(self.values(run))
-            .collect()
     }
 }
 

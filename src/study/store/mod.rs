@@ -170,6 +170,19 @@ pub fn replace(path: &Path, bytes: &[u8]) -> Result<(), StoreError> {
     Ok(())
 }
 
+/// The design index written in a field of a file's line `line`, checked against a study of
+/// `designs` design points.
+pub(crate) fn design_field(text: &str, designs: u64, line: usize) -> Result<u64, String> {
+    text.parse::<u64>()
+        .ok()
+        .filter(|&d| d < designs)
+        .ok_or_else(|| {
+            format!(
+                "line {line}: design `{text}` is not one of the study's {designs} design points"
+            )
+        })
+}
+
 /// Fields as one CSV line with a `\n` terminator (a header, or a one-off record).
 pub(crate) fn csv_line<S: AsRef<[u8]>>(fields: impl IntoIterator<Item = S>) -> String {
     let mut w = csv_writer(Vec::new());

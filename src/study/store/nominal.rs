@@ -85,16 +85,7 @@ pub fn best(dir: &Path, designs: u64, metric: &str) -> Result<Option<(u64, f64)>
         let line = k + 2;
         let rec = rec.map_err(|e| err(format!("line {line}: {e}")))?;
         let field = |c: usize| rec.get(c).unwrap_or("");
-        let design = field(cd)
-            .parse::<u64>()
-            .ok()
-            .filter(|&d| d < designs)
-            .ok_or_else(|| {
-                err(format!(
-                    "line {line}: design `{}` is not one of the study's {designs} design points",
-                    field(cd)
-                ))
-            })?;
+        let design = super::design_field(field(cd), designs, line).map_err(err)?;
         let status = Status::parse(field(cs)).ok_or_else(|| {
             err(format!(
                 "line {line}: status `{}` is not ok, invalid or failed",

@@ -155,16 +155,7 @@ pub fn read_statistic(
         if field(cm) != metric_name {
             continue;
         }
-        let design = field(cd)
-            .parse::<u64>()
-            .ok()
-            .filter(|&d| d < designs)
-            .ok_or_else(|| {
-                err(format!(
-                    "line {line}: design `{}` is not one of the study's {designs} design points",
-                    field(cd)
-                ))
-            })?;
+        let design = super::design_field(field(cd), designs, line).map_err(err)?;
         let value = match field(cs) {
             "" => None,
             text => Some(
