@@ -518,3 +518,32 @@ fn a_damaged_sweep_json_is_an_error_not_a_panic() {
         );
     }
 }
+
+/// `compare --out` writes only its own comparison: not into a sweep's directory, not over
+/// another comparison, unless given --force; the same comparison is written again.
+#[test]
+fn compare_never_writes_over_another_comparison() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = common::cli::quick_sweep(tmp.path(), "a", r#"{"d": {"values": [3, 3.5]}}"#);
+    let b = common::cli::quick_sweep(tmp.path(), "b", r#"{"d": {"values": [3, 3.5]}}"#);
+    let out = tmp.path().join("cmp");
+    let cmp = |x: &std::path::Path, y: &std::path::Path, o: &std::path::Path, extra: &[&str]| {
+        tipoff()
+            .args(["compare", x.to_str().unwrap(), y.to_str().unwrap(), "--out"])
+            .arg(o)
+            .args(extra)
+            .output()
+            .unwrap()
+    };
+    assert!(cmp(&a, &b, &out, &[]).status.success());
+    assert!(
+        cmp(&a, &b, &out, &[]).status.success(),
+        "the same comparison again"
+    );
+    let o = cmp(&b, &a, &out, &[]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("holds another comparison"));
+    let o = cmp(&a, &b, &a, &[]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is a sweep's results directory"));
+    assert!(cmp(&b, &a, &out, &["--force"]).status.success());
+}

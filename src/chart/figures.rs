@@ -482,11 +482,64 @@ pub fn draw_comparison(
     cmp: &Comparison,
     out: &std::path::Path,
 ) -> Result<Vec<PathBuf>, ChartError> {
-    let fig = comparison_figure(base, cmp).map_err(|message| ChartError {
-        path: out.to_path_buf(),
-        message,
-    })?;
-    Ok(save(&fig, &out.join(chart_stem(&cmp.metric, None, "difference")))?.to_vec())
+    let stem = out.join(chart_stem(&cmp.metric, None, "difference"));
+    let varying: Vec<crate::study::Axis> = base
+        .plan
+        .axes()
+        .iter()
+        .filter(|a| a.values.len() >= 2)
+        .map(|a| base.plan.shown_axis(a))
+        .collect();
+    match &varying[..] {
+        // Over one axis, the difference as a line.
+        [a] => {
+            let fig = LineFigure {
+                title: comparison_title(cmp),
+                subtitle: comparison_subtitle(cmp),
+                x: a.name.clone(),
+                x_title: base.plan.factor_title(&a.name),
+                x_labels: a.labels.clone(),
+                y: "difference (%)".into(),
+                series: vec![Series {
+                    label: "other / base - 1".into(),
+                    points: a
+                        .values
+                        .iter()
+                        .zip(&cmp.gaps)
+                        .map(|(&x, g)| (x, g.map(|g| 100.0 * g.relative)))
+                        .collect(),
+                }],
+                mark_minimum: false,
+            };
+            Ok(save(&fig, &stem)?.to_vec())
+        }
+        [_, _] => {
+            let fig = comparison_figure(base, cmp).map_err(|message| ChartError {
+                path: out.to_path_buf(),
+                message,
+            })?;
+            Ok(save(&fig, &stem)?.to_vec())
+        }
+        // No axis, or more than two: the numbers in comparison.json are the answer.
+        _ => Ok(Vec::new()),
+    }
+}
+
+fn comparison_title(cmp: &Comparison) -> String {
+    format!(
+        "{}: {} against {}",
+        crate::response::metric(&cmp.metric).map_or(cmp.metric.as_str(), |m| m.title),
+        cmp.other,
+        cmp.base
+    )
+}
+
+fn comparison_subtitle(cmp: &Comparison) -> String {
+    format!(
+        "other / base - 1: median |difference| {:.1} %, largest {:+.1} %",
+        100.0 * cmp.median_abs_relative,
+        100.0 * cmp.largest.map_or(f64::NAN, |g| g.relative),
+    )
 }
 
 /// The contour of a comparison (see [`draw_comparison`]).
@@ -507,17 +560,8 @@ pub fn comparison_figure(base: &ResultsTable, cmp: &Comparison) -> Result<Contou
         .map(|g| g.map_or(Cell::Failed, |g| Cell::Value(100.0 * g.relative)))
         .collect();
     Ok(ContourFigure {
-        title: format!(
-            "{}: {} against {}",
-            crate::response::metric(&cmp.metric).map_or(cmp.metric.as_str(), |m| m.title),
-            cmp.other,
-            cmp.base
-        ),
-        subtitle: format!(
-            "other / base - 1: median |difference| {:.1} %, largest {:+.1} %",
-            100.0 * cmp.median_abs_relative,
-            100.0 * cmp.largest.map_or(f64::NAN, |g| g.relative),
-        ),
+        title: comparison_title(cmp),
+        subtitle: comparison_subtitle(cmp),
         metric: "difference (%)".into(),
         panels: vec![ContourPanel {
             title: String::new(),

@@ -16,6 +16,9 @@ pub struct CompareArgs {
     /// Where to write comparison.json and the difference chart (nothing is written without it).
     #[arg(long, value_name = "DIR")]
     pub(super) out: Option<PathBuf>,
+    /// Write into --out DIR even over another comparison or into a sweep's results directory.
+    #[arg(long)]
+    pub(super) force: bool,
 }
 
 pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
@@ -48,6 +51,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
         }
     }
     if let Some(dir) = &args.out {
+        crate::study::store::comparison::check_out(dir, &cmp, args.force)?;
         std::fs::create_dir_all(dir)?;
         let text = serde_json::to_string_pretty(&cmp)? + "\n";
         std::fs::write(dir.join(COMPARISON_JSON), text)?;

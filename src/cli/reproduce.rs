@@ -91,6 +91,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         other: args.results.join("fig14-L-d-consistent"),
         metric: crate::response::OBJECTIVE.name.into(),
         out: Some(conventions),
+        force: true,
     })?;
     // The two effects the paper leaves out, each against the design chart.
     for (other, out) in [
@@ -104,6 +105,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             other: args.results.join(other),
             metric: crate::response::OBJECTIVE.name.into(),
             out: Some(out),
+            force: true,
         })?;
     }
     let history: PathBuf = args.results.join("table1-history");
