@@ -14,8 +14,13 @@ pub fn short(x: f64) -> String {
         let m = m.trim_end_matches('0').trim_end_matches('.');
         format!("{m}e{e}")
     } else {
-        let s = format!("{x:.4}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
+        let decimals = (3 - x.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
     }
 }
 
@@ -70,6 +75,10 @@ mod tests {
         assert_eq!(short(3.8000000000000003), "3.8");
         assert_eq!(short(1.2e7), "1.2e7");
         assert_eq!(short(0.0), "0");
+        assert_eq!(short(53.0171), "53.02");
+        assert_eq!(short(-53.0171), "-53.02");
+        assert_eq!(short(0.15417), "0.1542");
+        assert_eq!(short(13.5), "13.5");
         assert_eq!(count(1, "point", "points"), "1 point");
         assert_eq!(count(2, "point", "points"), "2 points");
     }

@@ -145,6 +145,7 @@ fn isolines_of_an_analytic_field_lie_where_the_field_says() {
         y: ("y".into(), ys.clone()),
         titles: ["x".into(), "y".into()],
         cells,
+        log: [false; 2],
     };
     let levels = [1.0, 3.0, 5.5, 8.0];
     let lines = grid.isolines(&levels).unwrap();
@@ -175,6 +176,7 @@ fn isolines_of_an_analytic_field_lie_where_the_field_says() {
         y: ("y".into(), xs.clone()),
         titles: ["x".into(), "y".into()],
         cells,
+        log: [false; 2],
     };
     for (level, pieces) in grid.isolines(&[4.0, 9.0]).unwrap() {
         for &(x, y) in pieces.iter().flatten() {
@@ -276,7 +278,7 @@ fn no_chart_draws_text_outside_its_canvas() {
     // The difference chart of two sweeps over one grid.
     let cmp = tipoff::study::analysis::compare::compare(&tables[2], &tables[2], "max_pitch_rate")
         .unwrap();
-    let fig = comparison_figure(&tables[2], &cmp).unwrap();
+    let fig = comparison_figure(&tables[2], &tables[2], &cmp).unwrap();
     assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
     // Time histories (t_R ends the time axis of the right column).
     let p = tipoff::model::Params::default();
@@ -312,8 +314,12 @@ fn no_chart_draws_text_outside_its_canvas() {
             points: (0..8)
                 .map(|i| (6.0 + i as f64, Some(1.0 - 0.1 * i as f64)))
                 .collect(),
+            notes: (0..8)
+                .map(|i| format!("d={}", 2.5 + 0.1 * i as f64))
+                .collect(),
         }],
         mark_minimum: true,
+        x_log: false,
     };
     assert!(off_canvas(&line).is_empty(), "{:?}", off_canvas(&line));
     // A categorical x (a motor axis) whose least value is its last, long-named category.
@@ -328,9 +334,24 @@ fn no_chart_draws_text_outside_its_canvas() {
         series: vec![tipoff::chart::Series {
             label: "max_pitch_rate".into(),
             points: vec![(0.0, Some(0.3)), (1.0, Some(0.25)), (2.0, Some(0.2))],
+            notes: Vec::new(),
         }],
         ..line.clone()
     };
+    assert!(off_canvas(&motors).is_empty(), "{:?}", off_canvas(&motors));
+    // A logarithmic x over four decades.
+    let log = tipoff::chart::LineFigure {
+        x_log: true,
+        series: vec![tipoff::chart::Series {
+            label: "max_pitch_rate".into(),
+            points: (0..30)
+                .map(|i| (0.01 * 1.4f64.powi(i), Some(0.3 + 0.01 * (i as f64).sin())))
+                .collect(),
+            notes: Vec::new(),
+        }],
+        ..line.clone()
+    };
+    assert!(off_canvas(&log).is_empty(), "{:?}", off_canvas(&log));
     assert!(off_canvas(&motors).is_empty(), "{:?}", off_canvas(&motors));
     // A sampling study's histogram (a percentile at each end) and its Sobol indices with long
     // parameter names.
@@ -369,11 +390,13 @@ fn no_chart_draws_text_outside_its_canvas() {
         off_canvas(&indices)
     );
     assert!(drawn >= 7, "{drawn} sweep charts");
-    // The audit is not blind: a one-word title too wide even at the smallest size is reported.
+    // The audit is not blind: a one-word title too wide even at the smallest size, with nowhere
+    // to break it, is reported.
+    let word = "W".repeat(400);
     let wide = tipoff::chart::LineFigure {
-        title: long.repeat(8),
+        title: word.clone(),
         ..line
     };
     let bad = off_canvas(&wide);
-    assert!(bad.len() == 1 && bad[0].text == long.repeat(8), "{bad:?}");
+    assert!(bad.len() == 1 && bad[0].text == word, "{bad:?}");
 }

@@ -1026,7 +1026,9 @@ fn a_sobol_study_finds_what_drives_the_rate_and_what_does_not() {
 }
 
 /// A sampling study over a two-axis grid: its p99 contour marks the robust optimum (least p99)
-/// and, from nominal.csv, the deterministic one (least at the base values), with its p99.
+/// and, from nominal.csv, the deterministic one (least at the base values), with its p99; it
+/// hatches the designs whose shoes pull off in more than 1 % of launches (summary.csv's
+/// pull_off_fraction) and marks the least p99 among the others when that is elsewhere.
 #[test]
 fn the_p99_contour_marks_the_deterministic_and_the_robust_optimum() {
     let tmp = tempfile::tempdir().unwrap();
@@ -1060,9 +1062,40 @@ fn the_p99_contour_marks_the_deterministic_and_the_robust_optimum() {
         _ => panic!("no contour {stem}"),
     };
     let p99 = contour("max_pitch_rate-p99-contour");
-    assert_eq!(p99.minimum_name, "robust optimum (least p99)");
+    // Each design's p99 and pull-off fraction, from summary.csv.
+    let mut r = csv::Reader::from_path(out.join("summary.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let designs: Vec<(f64, f64)> = r
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| &r[col("metric")] == "max_pitch_rate")
+        .map(|r| {
+            (
+                r[col("p99")].parse().unwrap(),
+                r[col("pull_off_fraction")].parse().unwrap(),
+            )
+        })
+        .collect();
+    let hatched: Vec<bool> = designs.iter().map(|d| d.1 > 0.01).collect();
+    assert_eq!(p99.panels[0].hatched, hatched);
+    let least = |keep: &dyn Fn(usize) -> bool| {
+        (0..6)
+            .filter(|&k| keep(k))
+            .min_by(|&a, &b| designs[a].0.total_cmp(&designs[b].0))
+    };
+    let (all, on_rail) = (least(&|_| true), least(&|k| !hatched[k]));
     let marks = &p99.panels[0].marks;
-    assert_eq!(marks.len(), 1);
+    if all == on_rail {
+        assert_eq!(
+            p99.minimum_name,
+            "robust optimum (least p99, shoes on the rail in 99 % of launches)"
+        );
+        assert_eq!(marks.len(), 1);
+    } else {
+        assert_eq!(p99.minimum_name, "robust optimum (least p99)");
+        assert_eq!(marks.len(), 1 + usize::from(on_rail.is_some()));
+    }
     assert_eq!(marks[0].0, (l, d));
     assert!(
         marks[0].1.starts_with("deterministic optimum at L="),

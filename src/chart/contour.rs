@@ -3,7 +3,10 @@
 //! marching squares; this module only maps, clips and paints them.
 
 use super::geometry::{clip_line, clip_ring, interp, keyhole};
-use super::{DrawResult, FONT, Figure, nice_levels, viridis};
+use super::levels::{
+    Levels, diverging, diverging_colour, edges, sequential, toward_best, toward_each,
+};
+use super::{DrawResult, FONT, Figure};
 use crate::text::{short, titled};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -39,6 +42,8 @@ pub struct Grid {
     pub titles: [String; 2],
     /// The cells.
     pub cells: Vec<Cell>,
+    /// Whether x and y are laid out logarithmically (their values all positive).
+    pub log: [bool; 2],
 }
 
 impl Grid {
@@ -163,6 +168,24 @@ pub struct ContourPanel {
     pub grid: Grid,
     /// Further points to mark, with their labels (a sampling study's deterministic optimum).
     pub marks: Vec<((f64, f64), String)>,
+    /// Cells hatched over their colour (as `grid.cells`; empty: none), and what the hatching
+    /// means, for the legend ("shoes pull off in more than 1 % of launches").
+    pub hatched: Vec<bool>,
+    /// The hatching's legend text.
+    pub hatch_label: String,
+}
+
+impl ContourPanel {
+    /// A panel of `grid` with nothing marked or hatched besides its minimum.
+    pub fn of(title: String, grid: Grid) -> Self {
+        ContourPanel {
+            title,
+            grid,
+            marks: Vec::new(),
+            hatched: Vec::new(),
+            hatch_label: String::new(),
+        }
+    }
 }
 
 /// A contour chart of one or more panels sharing one colour scale.
@@ -182,11 +205,35 @@ pub struct ContourFigure {
     pub mark_minimum: bool,
     /// What the minimum's label calls it ("min", "robust optimum (least p99)").
     pub minimum_name: String,
+    /// How the levels are chosen.
+    pub levels: Levels,
+}
+
+/// The levels of a chart, the colour range they lie in, and each band's colour (band k between
+/// edge k and edge k + 1 of [`edges`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scale {
+    /// The contour levels.
+    pub levels: Vec<f64>,
+    /// The colour range's ends.
+    pub lo: f64,
+    pub hi: f64,
+    /// One colour per band.
+    pub colours: Vec<RGBColor>,
+    /// Signed about zero: the zero isoline is drawn bold.
+    pub diverging: bool,
+}
+
+impl Scale {
+    /// The band edges: the levels, and the range's ends outside them.
+    pub fn edges(&self) -> Vec<f64> {
+        edges(&self.levels, self.lo, self.hi)
+    }
 }
 
 impl ContourFigure {
-    /// Contour levels shared by all panels, and the colour range.
-    pub fn levels(&self) -> (Vec<f64>, f64, f64) {
+    /// The data's least and greatest value over every panel.
+    pub fn range(&self) -> Option<(f64, f64)> {
         let (lo, hi) = self
             .panels
             .iter()
@@ -194,18 +241,93 @@ impl ContourFigure {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), (a, b)| {
                 (l.min(a), h.max(b))
             });
-        if !(lo.is_finite() && hi.is_finite()) {
-            return (vec![], 0.0, 1.0);
-        }
+        (lo.is_finite() && hi.is_finite()).then_some((lo, hi))
+    }
+
+    /// The levels shared by all panels, the colour range and the bands' colours.
+    pub fn scale(&self) -> Scale {
+        let Some((lo, hi)) = self.range() else {
+            return Scale {
+                levels: vec![],
+                lo: 0.0,
+                hi: 1.0,
+                colours: vec![],
+                diverging: false,
+            };
+        };
         let hi = if hi > lo {
             hi
         } else {
             lo + lo.abs().max(1e-12) * 1e-6
         };
-        let levels = nice_levels(lo, hi, 10);
-        let (first, last) = (levels[0].min(lo), levels[levels.len() - 1].max(hi));
-        (levels, first, last)
+        let (levels, lo, hi, higher) = match &self.levels {
+            Levels::Auto { higher } => (toward_best(lo, hi, *higher), lo, hi, *higher),
+            Levels::Range {
+                lo: a,
+                hi: b,
+                higher,
+                near,
+            } => (
+                toward_each(*a, *b, *higher, near),
+                lo.min(*a),
+                hi.max(*b),
+                *higher,
+            ),
+            Levels::Given(v) => {
+                let mut v: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+                v.sort_by(f64::total_cmp);
+                v.dedup();
+                let (a, b) = (
+                    v.first().map_or(lo, |&x| x.min(lo)),
+                    v.last().map_or(hi, |&x| x.max(hi)),
+                );
+                (v, a, b, false)
+            }
+            Levels::Diverging => {
+                let m = lo.abs().max(hi.abs());
+                let levels = diverging(lo, hi);
+                let colours = diverging_colours(&edges(&levels, -m, m));
+                return Scale {
+                    levels,
+                    lo: -m,
+                    hi: m,
+                    colours,
+                    diverging: true,
+                };
+            }
+        };
+        let n = edges(&levels, lo, hi).len() - 1;
+        let colours = (0..n)
+            .map(|k| sequential(if higher { n - 1 - k } else { k }, n))
+            .collect();
+        Scale {
+            levels,
+            lo,
+            hi,
+            colours,
+            diverging: false,
+        }
     }
+}
+
+/// Each band's colour on a diverging scale: by its rank outwards from zero on its side.
+fn diverging_colours(edges: &[f64]) -> Vec<RGBColor> {
+    let mids: Vec<f64> = edges.windows(2).map(|e| 0.5 * (e[0] + e[1])).collect();
+    let (neg, pos) = (
+        mids.iter().filter(|&&m| m < 0.0).count(),
+        mids.iter().filter(|&&m| m >= 0.0).count(),
+    );
+    mids.iter()
+        .enumerate()
+        .map(|(k, &m)| {
+            if m < 0.0 {
+                // Band k is the (neg − 1 − k)-th below zero, counted outwards.
+                diverging_colour(neg - 1 - k, neg, true)
+            } else {
+                diverging_colour(k - neg, pos, false)
+            }
+        })
+        .collect()
 }
 
 impl Figure for ContourFigure {
@@ -225,10 +347,10 @@ impl Figure for ContourFigure {
     where
         DB::ErrorType: 'static,
     {
-        let (w, h) = root.dim_in_pixel();
         let body = super::draw_header(root, &self.title, &self.subtitle)?;
-        let (plots, bar) = body.split_horizontally(w - 150);
-        let (levels, lo, hi) = self.levels();
+        let (w, _) = root.dim_in_pixel();
+        let (plots, bar) = body.split_horizontally(w - 170);
+        let scale = self.scale();
         let cols = self.columns.max(1);
         let rows = self.panels.len().div_ceil(cols);
         let areas = plots.split_evenly((rows, cols));
@@ -236,63 +358,111 @@ impl Figure for ContourFigure {
             draw_panel(
                 area,
                 panel,
-                &levels,
-                lo,
-                hi,
+                &scale,
                 self.mark_minimum.then_some(self.minimum_name.as_str()),
                 self.panels.len() == 1,
             )?;
         }
-        // The bar's own height (the header above it wraps to as many lines as it needs).
-        let _ = h;
+        // The legend holds what the panels show besides the bands: invalid and failed points
+        // and hatching, each only where there is some.
+        let cells = || self.panels.iter().flat_map(|p| p.grid.cells.iter());
+        let mut legend: Vec<(String, Swatch)> = Vec::new();
+        if cells().any(|c| *c == Cell::Invalid) {
+            legend.push(("invalid".into(), Swatch::Fill(INVALID)));
+        }
+        if cells().any(|c| *c == Cell::Failed) {
+            legend.push(("failed (or not run)".into(), Swatch::Fill(FAILED)));
+        }
+        if let Some(p) = self.panels.iter().find(|p| p.hatched.iter().any(|&h| h)) {
+            legend.push((p.hatch_label.clone(), Swatch::Hatch));
+        }
+        let font: TextStyle = (FONT, 12).into();
+        let lines: Vec<Vec<String>> = legend
+            .iter()
+            .map(|(t, _)| {
+                super::wrap(t, 130, |s| {
+                    bar.estimate_text_size(s, &font)
+                        .map_or(7 * s.len() as u32, |(w, _)| w)
+                })
+            })
+            .collect();
+        let legend_height = 10 + lines.iter().map(|l| 16 * l.len() as u32 + 6).sum::<u32>();
         let bar_height = bar.dim_in_pixel().1;
-        let (bar, legend) = bar.split_vertically(bar_height.saturating_sub(60));
-        draw_colour_bar(&bar.margin(10, 10, 10, 10), &self.metric, &levels, lo, hi)?;
-        for (k, (label, colour)) in [("invalid", INVALID), ("failed", FAILED)]
-            .into_iter()
-            .enumerate()
-        {
-            let y = 10 + 18 * k as i32;
-            legend.draw(&Rectangle::new([(12, y), (26, y + 12)], colour.filled()))?;
-            legend.draw(&Text::new(label, (32, y), (FONT, 12)))?;
+        let (bar, below) = bar.split_vertically(bar_height.saturating_sub(legend_height));
+        draw_colour_bar(&bar.margin(10, 10, 10, 10), &self.metric, &scale)?;
+        let mut y = 6;
+        for ((_, swatch), text) in legend.iter().zip(&lines) {
+            match swatch {
+                Swatch::Fill(c) => {
+                    below.draw(&Rectangle::new([(12, y), (26, y + 12)], c.filled()))?;
+                }
+                Swatch::Hatch => {
+                    below.draw(&Rectangle::new(
+                        [(12, y), (26, y + 12)],
+                        BLACK.stroke_width(1),
+                    ))?;
+                    for k in 0..3 {
+                        let o = 4 * k;
+                        below.draw(&PathElement::new(
+                            vec![(12 + o, y + 12), (16 + o, y)],
+                            BLACK.stroke_width(1),
+                        ))?;
+                    }
+                }
+            }
+            for (k, line) in text.iter().enumerate() {
+                below.draw(&Text::new(
+                    line.clone(),
+                    (32, y + 16 * k as i32),
+                    font.clone(),
+                ))?;
+            }
+            y += 16 * text.len() as i32 + 6;
         }
         Ok(())
     }
 }
 
-fn band_colour(lo_edge: f64, hi_edge: f64, lo: f64, hi: f64) -> RGBColor {
-    viridis((0.5 * (lo_edge + hi_edge) - lo) / (hi - lo))
-}
-
-/// The band edges: the levels, widened to the colour range.
-fn band_edges(levels: &[f64], lo: f64, hi: f64) -> Vec<f64> {
-    let mut t: Vec<f64> = levels.to_vec();
-    if t.first().is_none_or(|&f| f > lo) {
-        t.insert(0, lo);
-    }
-    if t.last().is_none_or(|&l| l < hi) {
-        t.push(hi);
-    }
-    // The contour crate's upper band edge is exclusive: lift the top so the maximum is inside.
-    if let Some(last) = t.last_mut() {
-        *last += (hi - lo).abs().max(1e-300) * 1e-9;
-    }
-    t
+/// How a legend entry is drawn.
+enum Swatch {
+    /// A filled square of a colour.
+    Fill(RGBColor),
+    /// A hatched square.
+    Hatch,
 }
 
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &ContourPanel,
-    levels: &[f64],
-    lo: f64,
-    hi: f64,
+    scale: &Scale,
     mark_minimum: Option<&str>,
     large: bool,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    let g = &panel.grid;
+    // The values as given (for labels), and the grid in the chart's coordinates (log₁₀ of a
+    // logarithmic axis's values) for everything drawn.
+    let given = &panel.grid;
+    let log = [
+        given.log[0] && given.x.1.iter().all(|&v| v > 0.0),
+        given.log[1] && given.y.1.iter().all(|&v| v > 0.0),
+    ];
+    let to_chart = |v: f64, k: usize| if log[k] { v.log10() } else { v };
+    let drawn = Grid {
+        x: (
+            given.x.0.clone(),
+            given.x.1.iter().map(|&v| to_chart(v, 0)).collect(),
+        ),
+        y: (
+            given.y.0.clone(),
+            given.y.1.iter().map(|&v| to_chart(v, 1)).collect(),
+        ),
+        titles: given.titles.clone(),
+        cells: given.cells.clone(),
+        log: [false; 2],
+    };
+    let g = &drawn;
     let (xs, ys) = (&g.x.1, &g.y.1);
     let (nx, ny) = (xs.len(), ys.len());
     let span = |v: &[f64]| {
@@ -309,24 +479,44 @@ where
         .x_label_area_size(if large { 50 } else { 36 })
         .y_label_area_size(if large { 70 } else { 52 })
         .build_cartesian_2d(x0..x1, y0..y1)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
+    let number = |v: &f64| short(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.disable_mesh()
         .x_desc(g.titles[0].as_str())
         .y_desc(g.titles[1].as_str())
         .label_style((FONT, font))
         .axis_desc_style((FONT, font + 1))
-        .draw()?;
+        .x_label_formatter(&number)
+        .y_label_formatter(&number);
+    if log[0] {
+        mesh.x_labels(0);
+    }
+    if log[1] {
+        mesh.y_labels(0);
+    }
+    mesh.draw()?;
+    for (k, side) in [(0, super::Side::X), (1, super::Side::Y)] {
+        if log[k] {
+            let v = if k == 0 { &given.x.1 } else { &given.y.1 };
+            let (a, b) = span(v);
+            super::draw_log_ticks(&chart, area, side, (a, b), font)?;
+        }
+    }
     let to_axes = |(px, py): (f64, f64)| (interp(xs, px), interp(ys, py));
     let (w, h) = ((nx - 1) as f64, (ny - 1) as f64);
     // Contour coordinates put grid value (i, j) at (i + 0.5, j + 0.5); padding shifts by one.
     let to_index = |c: &GeoCoord| (c.x - 1.5, c.y - 1.5);
+    let (levels, lo, hi) = (&scale.levels, scale.lo, scale.hi);
     if nx >= 2 && ny >= 2 && !levels.is_empty() {
         let (px, py, values) = g.padded_values();
         let builder = contour::ContourBuilder::new(px, py, true);
-        let edges = band_edges(levels, lo, hi);
-        for band in builder.isobands(&values, &edges)? {
-            let colour = band_colour(band.min_v(), band.max_v(), lo, hi);
+        let mut edges = scale.edges();
+        // The contour crate's upper band edge is exclusive: lift the top so the maximum is in.
+        if let Some(last) = edges.last_mut() {
+            *last += (hi - lo).abs().max(1e-300) * 1e-9;
+        }
+        for (k, band) in builder.isobands(&values, &edges)?.iter().enumerate() {
+            let colour = scale.colours.get(k).copied().unwrap_or(WHITE);
             for poly in band.geometry().0.iter() {
                 let outer: Vec<(f64, f64)> = poly.exterior().0.iter().map(to_index).collect();
                 let holes: Vec<Vec<(f64, f64)>> = poly
@@ -346,19 +536,24 @@ where
             .copied()
             .filter(|l| *l > lo && *l < hi)
             .collect();
+        let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
         for (level, pieces) in g.isolines(&inside)? {
             let mut longest: &[(f64, f64)] = &[];
+            // A difference's zero line is the one that matters: drawn bold.
+            let stroke = if scale.diverging && level == 0.0 {
+                BLACK.stroke_width(3)
+            } else {
+                BLACK.mix(0.7).stroke_width(1)
+            };
             for piece in &pieces {
                 if piece.len() > longest.len() {
                     longest = piece;
                 }
-                chart.draw_series(std::iter::once(PathElement::new(
-                    piece.clone(),
-                    BLACK.mix(0.7).stroke_width(1),
-                )))?;
+                chart.draw_series(std::iter::once(PathElement::new(piece.clone(), stroke)))?;
             }
             // The label goes at the first point from the middle of the longest piece outwards
-            // where its box stays inside the plotting area.
+            // where its box stays inside the plotting area and clear of the labels placed
+            // before it (dense levels near the optimum would stack them); else it is left out.
             let text = short(level);
             let style = (FONT, font - 1).into_font().color(&BLACK);
             let area = chart.plotting_area();
@@ -366,12 +561,17 @@ where
                 .estimate_text_size(&text, &style)
                 .unwrap_or((8 * text.len() as u32, font));
             let (xr, yr) = area.get_pixel_range();
+            let (tw, th) = (tw as i32, th as i32);
             let fits = |p: &(f64, f64)| {
                 let (px, py) = chart.backend_coord(p);
-                px - 2 >= xr.start
-                    && px + tw as i32 + 2 < xr.end
+                let inside = px - 2 >= xr.start
+                    && px + tw + 2 < xr.end
                     && py - 2 >= yr.start
-                    && py + th as i32 + 2 < yr.end
+                    && py + th + 2 < yr.end;
+                let clear = placed.iter().all(|&(x0, y0, x1, y1)| {
+                    px + tw + 4 < x0 || px - 4 > x1 || py + th + 4 < y0 || py - 4 > y1
+                });
+                inside && clear
             };
             let mid = longest.len() / 2;
             let spot = (0..longest.len())
@@ -379,6 +579,8 @@ where
                 .filter_map(|i| longest.get(i))
                 .find(|p| fits(p));
             if let Some(&at) = spot {
+                let (px, py) = chart.backend_coord(&at);
+                placed.push((px, py, px + tw, py + th));
                 chart.draw_series(std::iter::once(Text::new(text, at, style)))?;
             }
         }
@@ -411,20 +613,61 @@ where
             )))?;
         }
     }
-    let minimum = g.minimum().filter(|_| mark_minimum.is_some());
+    // Hatched cells: diagonal strokes over the cell, half-way to its neighbours.
+    for ix in 0..nx {
+        for iy in 0..ny {
+            if !panel.hatched.get(ix * ny + iy).copied().unwrap_or(false) {
+                continue;
+            }
+            let ((ax, bx), (ay, by)) = (half(xs, ix), half(ys, iy));
+            let (p0, p1) = (
+                chart.backend_coord(&(ax, ay)),
+                chart.backend_coord(&(bx, by)),
+            );
+            let (x0, x1) = (p0.0.min(p1.0), p0.0.max(p1.0));
+            let (y0, y1) = (p0.1.min(p1.1), p0.1.max(p1.1));
+            let root = chart.plotting_area().strip_coord_spec();
+            let (ox, oy) = chart.plotting_area().get_base_pixel();
+            let mut k = x0 - (y1 - y0);
+            while k < x1 {
+                // The stroke from (k, y1) up to (k + (y1 − y0), y0), clipped to the cell.
+                let (mut sx, mut sy, mut ex, mut ey) = (k, y1, k + (y1 - y0), y0);
+                if sx < x0 {
+                    sy -= x0 - sx;
+                    sx = x0;
+                }
+                if ex > x1 {
+                    ey += ex - x1;
+                    ex = x1;
+                }
+                if ex > sx {
+                    root.draw(&PathElement::new(
+                        vec![(sx - ox, sy - oy), (ex - ox, ey - oy)],
+                        BLACK.mix(0.45).stroke_width(1),
+                    ))?;
+                }
+                k += 11;
+            }
+        }
+    }
+    // The minimum and further marks: their labels in the given values, drawn where the chart's
+    // coordinates put them.
+    let at_chart = |(x, y): (f64, f64)| (to_chart(x, 0), to_chart(y, 1));
+    let minimum = given.minimum().filter(|_| mark_minimum.is_some());
     // A further mark on the minimum's own point is said in the minimum's label instead.
     let (same, apart): (Vec<_>, Vec<_>) = panel
         .marks
         .iter()
         .partition(|(at, _)| minimum.is_some_and(|(x, y, _)| *at == (x, y)));
+    let mut taken: Vec<(i32, i32)> = Vec::new();
     if let Some((x, y, v)) = minimum {
         let mut label = format!(
             "{} {} at {}={}, {}={}",
             mark_minimum.unwrap_or("min"),
             short(v),
-            g.x.0,
+            given.x.0,
             short(x),
-            g.y.0,
+            given.y.0,
             short(y)
         );
         for (_, also) in &same {
@@ -433,13 +676,12 @@ where
                 also.split(" at ").next().unwrap_or(also)
             ));
         }
-        super::draw_marker(&mut chart, (x, y), label, font, RED, &[])?;
+        taken = super::draw_marker(&mut chart, at_chart((x, y)), label, font, RED, &[])?;
     }
-    for (at, label) in apart {
-        // Kept clear of the minimum's marker and the label beside it.
-        let near: Vec<(i32, i32)> = g
-            .minimum()
-            .map(|(x, y, _)| chart.backend_coord(&(x, y)))
+    for (k, (at, label)) in apart.into_iter().enumerate() {
+        // Kept clear of the minimum's marker and the labels beside the marks before it.
+        let near: Vec<(i32, i32)> = minimum
+            .map(|(x, y, _)| chart.backend_coord(&at_chart((x, y))))
             .map(|(px, py)| {
                 (-300..=300)
                     .step_by(10)
@@ -447,13 +689,24 @@ where
                     .collect()
             })
             .unwrap_or_default();
-        super::draw_marker(&mut chart, *at, label.clone(), font, BLACK_MARK, &near)?;
+        let colour = MARK_COLOURS[k % MARK_COLOURS.len()];
+        let mut clear = near;
+        clear.extend(taken.iter().copied());
+        let label_box = super::draw_marker(
+            &mut chart,
+            at_chart(*at),
+            label.clone(),
+            font,
+            colour,
+            &clear,
+        )?;
+        taken.extend(label_box);
     }
     Ok(())
 }
 
-/// The colour of a further mark: black, apart from the minimum's red.
-const BLACK_MARK: RGBColor = RGBColor(20, 20, 20);
+/// The colours of further marks, in order: black, then dark orange (the minimum is red).
+const MARK_COLOURS: [RGBColor; 2] = [RGBColor(20, 20, 20), RGBColor(170, 70, 0)];
 
 /// The contour crate's coordinate type.
 type GeoCoord = geo_types::Coord<f64>;
@@ -461,44 +714,60 @@ type GeoCoord = geo_types::Coord<f64>;
 fn draw_colour_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     metric: &str,
-    levels: &[f64],
-    lo: f64,
-    hi: f64,
+    scale: &Scale,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
-    if levels.is_empty() {
+    if scale.levels.is_empty() {
         return Ok(());
     }
-    // The caption wraps to the bar's width ("Maximum pitch rate" over "(rad/s)").
-    let font: TextStyle = (FONT, 13).into();
+    // The caption wraps to the bar's width ("Maximum pitch rate" over "(rad/s)"), smaller
+    // where one word is wider than that.
     let width = area.dim_in_pixel().0;
-    let lines = super::wrap(&titled(metric), width, |s| {
-        area.estimate_text_size(s, &font)
-            .map_or(7 * s.len() as u32, |(w, _)| w)
-    });
+    let (font, lines) = super::fit_text(area, &titled(metric), width, 13, FontStyle::Normal);
     let (caption, area) = area.split_vertically(8 + 17 * lines.len() as u32);
     for (k, line) in lines.into_iter().enumerate() {
         caption.draw(&Text::new(line, (0, 17 * k as i32), font.clone()))?;
     }
-    let mut chart = ChartBuilder::on(&area)
-        .y_label_area_size(0)
-        .right_y_label_area_size(70)
-        .build_cartesian_2d(0.0..1.0, lo..hi)?
-        .set_secondary_coord(0.0..1.0, lo..hi);
-    let edges = band_edges(levels, lo, hi);
-    chart.draw_series(edges.windows(2).map(|e| {
-        Rectangle::new(
-            [(0.0, e[0]), (1.0, e[1].min(hi))],
-            band_colour(e[0], e[1], lo, hi).filled(),
-        )
-    }))?;
-    chart
-        .configure_secondary_axes()
-        .y_labels(levels.len())
-        .label_style((FONT, 12))
-        .y_label_formatter(&|v| short(*v))
-        .draw()?;
+    // One equal block per band, however narrow in value, with every edge labelled: the bands
+    // near the optimum are as tall as the others.
+    let edges = scale.edges();
+    let n = edges.len() - 1;
+    let (aw, ah) = area.dim_in_pixel();
+    let (bar_w, top, bottom) = (30i32, 6i32, ah as i32 - 6);
+    let y_of = |k: usize| bottom - (bottom - top) * k as i32 / n.max(1) as i32;
+    for k in 0..n {
+        area.draw(&Rectangle::new(
+            [(0, y_of(k + 1)), (bar_w, y_of(k))],
+            scale.colours.get(k).copied().unwrap_or(WHITE).filled(),
+        ))?;
+    }
+    area.draw(&Rectangle::new(
+        [(0, top), (bar_w, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    // A tick and a label at every edge, the labels thinned only where they would overlap.
+    let label_font: TextStyle = (FONT, 11).into();
+    let room = (bottom - top).max(1) as usize;
+    let step = ((n + 1) * 14).div_ceil(room).max(1);
+    for (k, e) in edges.iter().enumerate() {
+        let y = y_of(k);
+        area.draw(&PathElement::new(
+            vec![(bar_w, y), (bar_w + 5, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        if k % step == 0 || k == n {
+            let text = short(*e);
+            let style = label_font
+                .clone()
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Left,
+                    plotters::style::text_anchor::VPos::Center,
+                ));
+            let _ = aw;
+            area.draw(&Text::new(text, (bar_w + 8, y), style))?;
+        }
+    }
     Ok(())
 }

@@ -6,12 +6,14 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 /// One line: (x, y) with gaps where y is missing.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Series {
     /// Legend label.
     pub label: String,
     /// The points; None where the point is invalid or failed.
     pub points: Vec<(f64, Option<f64>)>,
+    /// A short note beside each point (the best d at each L), or none.
+    pub notes: Vec<String>,
 }
 
 /// A line chart.
@@ -31,8 +33,10 @@ pub struct LineFigure {
     pub y: String,
     /// The lines.
     pub series: Vec<Series>,
-    /// Mark the least value of the first series.
+    /// Mark each series' least value.
     pub mark_minimum: bool,
+    /// Lay x out logarithmically (its values all positive), ticks on 1, 2 and 5 × 10ᵏ.
+    pub x_log: bool,
 }
 
 impl LineFigure {
@@ -51,7 +55,19 @@ impl Figure for LineFigure {
         DB::ErrorType: 'static,
     {
         let body = super::draw_header(root, &self.title, &self.subtitle)?;
-        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        // On a logarithmic x the chart's coordinate is log₁₀ x; labels say x.
+        let log = self.x_log
+            && self
+                .series
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .all(|p| p.0 > 0.0);
+        let fx = |x: f64| if log { x.log10() } else { x };
+        let pts = || {
+            self.series
+                .iter()
+                .flat_map(|s| s.points.iter().map(move |&(x, y)| (fx(x), y)))
+        };
         let (x0, x1) = pts().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
             (a.min(p.0), b.max(p.0))
         });
@@ -86,18 +102,34 @@ impl Figure for LineFigure {
                 false => String::new(),
             }
         };
+        let number = |v: &f64| short(*v);
         let mut mesh = chart.configure_mesh();
         mesh.x_desc(self.x_title.as_str())
             .y_desc(titled(&self.y))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 15))
             .light_line_style(RGBColor(240, 240, 240))
-            .max_light_lines(2);
+            .max_light_lines(1)
+            .x_label_formatter(&number)
+            .y_label_formatter(&number);
         if !self.x_labels.is_empty() {
             mesh.x_labels(self.x_labels.len())
                 .x_label_formatter(&category);
         }
+        if log {
+            // Ticks and grid lines at 1, 2, 5 × 10ᵏ, drawn below.
+            mesh.x_labels(0).disable_x_mesh();
+        }
         mesh.draw()?;
+        if log {
+            super::draw_log_ticks(
+                &chart,
+                &body,
+                super::Side::X,
+                (10f64.powf(x0), 10f64.powf(x1)),
+                14,
+            )?;
+        }
         let mut occupied = Vec::new();
         for (k, s) in self.series.iter().enumerate() {
             let colour = series_color(k);
@@ -105,7 +137,7 @@ impl Figure for LineFigure {
             let mut runs: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
             for &(x, y) in &s.points {
                 match y {
-                    Some(y) => runs.last_mut().expect("non-empty").push((x, y)),
+                    Some(y) => runs.last_mut().expect("non-empty").push((fx(x), y)),
                     None => runs.push(Vec::new()),
                 }
             }
@@ -127,18 +159,35 @@ impl Figure for LineFigure {
                 }
             }
         }
-        // Points without a result (invalid or failed) are marked on the bottom edge.
+        // Each point's note, just above it (the best d at each L).
+        for s in &self.series {
+            for (&(x, y), note) in s.points.iter().zip(&s.notes) {
+                if let (Some(y), false) = (y, note.is_empty()) {
+                    let style = TextStyle::from((FONT, 11).into_font())
+                        .color(&RGBColor(60, 60, 60))
+                        .pos(plotters::style::text_anchor::Pos::new(
+                            plotters::style::text_anchor::HPos::Center,
+                            plotters::style::text_anchor::VPos::Bottom,
+                        ));
+                    chart.draw_series(std::iter::once(
+                        EmptyElement::at((fx(x), y)) + Text::new(note.clone(), (0, -6), style),
+                    ))?;
+                }
+            }
+        }
+        // Points without a result (invalid or failed) are marked just above the bottom edge,
+        // clear of the tick labels.
         let missing: Vec<f64> = self
             .series
             .iter()
-            .flat_map(|s| s.points.iter().filter(|p| p.1.is_none()).map(|p| p.0))
+            .flat_map(|s| s.points.iter().filter(|p| p.1.is_none()).map(|p| fx(p.0)))
             .collect();
         if !missing.is_empty() {
             let grey = RGBColor(120, 120, 120);
             let base = y0 - pad;
             chart
                 .draw_series(missing.iter().map(|&x| {
-                    EmptyElement::at((x, base)) + Cross::new((0, -6), 5, grey.stroke_width(2))
+                    EmptyElement::at((x, base)) + Cross::new((0, -12), 5, grey.stroke_width(2))
                 }))?
                 .label("no result (invalid or failed)")
                 .legend(move |(x, y)| Cross::new((x + 10, y), 5, grey.stroke_width(2)));
@@ -152,6 +201,7 @@ impl Figure for LineFigure {
                     .filter_map(|&(x, y)| Some((x, y?)))
                     .min_by(|a, b| a.1.total_cmp(&b.1));
                 if let Some((x, y)) = least {
+                    let at = (fx(x), y);
                     let label = match self.series.len() {
                         1 => format!("min {} at {}={}", short(y), self.x, self.x_text(x)),
                         _ => format!(
@@ -162,7 +212,9 @@ impl Figure for LineFigure {
                             self.x_text(x)
                         ),
                     };
-                    super::draw_marker(&mut chart, (x, y), label, 14, series_color(k), &occupied)?;
+                    let label_box =
+                        super::draw_marker(&mut chart, at, label, 14, series_color(k), &occupied)?;
+                    occupied.extend(label_box);
                 }
             }
         }

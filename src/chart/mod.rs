@@ -3,11 +3,12 @@
 //! uses an embedded DejaVu Sans, so a machine without any font package draws the same PNG.
 
 mod backend;
-mod bars;
+pub mod bars;
 mod contour;
 pub mod figures;
 mod geometry;
 mod history;
+pub mod levels;
 mod line;
 
 pub use backend::{GlyphText, TextBox, text_boxes};
@@ -104,22 +105,7 @@ where
     DB::ErrorType: 'static,
 {
     let width = root.dim_in_pixel().0.saturating_sub(40);
-    let fit = |text: &str, size: u32, style: FontStyle| -> (TextStyle<'static>, Vec<String>) {
-        // FontDesc::style keeps the regular face's metrics: name the style when building it.
-        let font = |size: u32| -> TextStyle<'static> { (FONT, size, style).into_font().into() };
-        let measure = |f: &TextStyle, s: &str| {
-            root.estimate_text_size(s, f)
-                .map_or(s.len() as u32 * size, |(w, _)| w)
-        };
-        let big = font(size);
-        let lines = wrap(text, width, |s| measure(&big, s));
-        let widest = lines.iter().map(|l| measure(&big, l)).max().unwrap_or(0);
-        if widest <= width {
-            return (big, lines);
-        }
-        let smaller = (size * width / widest).max(8);
-        (font(smaller), lines)
-    };
+    let fit = |text: &str, size: u32, style: FontStyle| fit_text(root, text, width, size, style);
     let (title_font, titles) = fit(title, 24, FontStyle::Bold);
     let (sub_font, subs) = fit(subtitle, 13, FontStyle::Normal);
     let title_step = title_font.font.get_size() as i32 + 6;
@@ -140,6 +126,40 @@ where
         ))?;
     }
     Ok(body)
+}
+
+/// `text` wrapped to `width` pixels at `size` in `style`, and the font it is drawn in: a word
+/// too wide for a line (a long spec name) sets the whole text smaller, down to 8 px, so no text
+/// runs off its area.
+pub fn fit_text<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    width: u32,
+    size: u32,
+    style: FontStyle,
+) -> (TextStyle<'static>, Vec<String>) {
+    // FontDesc::style keeps the regular face's metrics: name the style when building it.
+    let font = |size: u32| -> TextStyle<'static> { (FONT, size, style).into_font().into() };
+    let measure = |f: &TextStyle, s: &str| {
+        area.estimate_text_size(s, f)
+            .map_or(s.len() as u32 * size, |(w, _)| w)
+    };
+    let big = font(size);
+    let mut lines = wrap(text, width, |s| measure(&big, s));
+    // A line still too wide (one long name) breaks after its hyphens and underscores.
+    if lines.iter().any(|l| measure(&big, l) > width) {
+        let spaced = text.replace('-', "- ").replace('_', "_ ");
+        lines = wrap(&spaced, width, |s| measure(&big, s))
+            .into_iter()
+            .map(|l| l.replace("- ", "-").replace("_ ", "_"))
+            .collect();
+    }
+    let widest = lines.iter().map(|l| measure(&big, l)).max().unwrap_or(0);
+    if widest <= width {
+        return (big, lines);
+    }
+    let smaller = (size * width / widest).max(8);
+    (font(smaller), lines)
 }
 
 /// `text` broken into lines no wider than `width` pixels (as `measure` says), at the spaces
@@ -183,7 +203,8 @@ pub fn wrap(text: &str, width: u32, measure: impl Fn(&str) -> u32) -> Vec<String
 /// Draws a cross at a data point with a label beside it on a white box (an optimum), in
 /// `colour`. The label takes the corner around the point (up-right, up-left, down-right,
 /// down-left) that stays inside the plotting area and covers the fewest of the pixels in
-/// `occupied` (the data drawn), so it neither runs off an edge nor hides a curve.
+/// `occupied` (the data drawn), so it neither runs off an edge nor hides a curve. Returns the
+/// pixels the label's box covers (a grid of them), for later labels to keep clear of.
 pub fn draw_marker<DB: DrawingBackend>(
     chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     at: (f64, f64),
@@ -191,7 +212,7 @@ pub fn draw_marker<DB: DrawingBackend>(
     size: u32,
     colour: RGBColor,
     occupied: &[(i32, i32)],
-) -> DrawResult
+) -> Result<Vec<(i32, i32)>, Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
@@ -218,7 +239,11 @@ where
         )
         + Text::new(label, (dx, dy), font);
     chart.draw_series(std::iter::once(element))?;
-    Ok(())
+    let (x0, y0) = (point.0 + dx, point.1 + dy);
+    Ok((x0..=x0 + w)
+        .step_by(4)
+        .flat_map(|x| (y0..=y0 + h).step_by(4).map(move |y| (x, y)))
+        .collect())
 }
 
 /// Where a label of `size` (w, h) pixels goes relative to a marker at pixel `point`, within the
@@ -302,6 +327,65 @@ pub fn trace<DB: DrawingBackend>(
     }
     out.extend(px.last());
     out
+}
+
+/// Which axis of a chart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The horizontal axis.
+    X,
+    /// The vertical axis.
+    Y,
+}
+
+/// Draws a logarithmic axis's ticks, light grid lines and labels at 1, 2 and 5 × 10ᵏ between
+/// `lo` and `hi` (values), for a chart whose coordinate on that side is log₁₀ of the value;
+/// labels go outside the plotting area, into `outer` (the area the chart was built on).
+pub fn draw_log_ticks<DB: DrawingBackend>(
+    chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    outer: &DrawingArea<DB, Shift>,
+    side: Side,
+    (lo, hi): (f64, f64),
+    size: u32,
+) -> DrawResult
+where
+    DB::ErrorType: 'static,
+{
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    let plot = chart.plotting_area();
+    let (xr, yr) = plot.get_pixel_range();
+    let (bx, by) = outer.get_base_pixel();
+    let (xs, ys) = (chart.x_range(), chart.y_range());
+    let pos = match side {
+        Side::X => Pos::new(HPos::Center, VPos::Top),
+        Side::Y => Pos::new(HPos::Right, VPos::Center),
+    };
+    let font = TextStyle::from((FONT, size).into_font()).pos(pos);
+    for v in levels::log_ticks(lo, hi) {
+        let l = v.log10();
+        let (line, at) = match side {
+            Side::X => (vec![(l, ys.start), (l, ys.end)], (l, ys.start)),
+            Side::Y => (vec![(xs.start, l), (xs.end, l)], (xs.start, l)),
+        };
+        plot.draw(&PathElement::new(
+            line,
+            RGBColor(225, 225, 225).stroke_width(1),
+        ))?;
+        let (px, py) = chart.backend_coord(&at);
+        let (tick, label) = match side {
+            Side::X => (
+                vec![(px - bx, yr.end - by), (px - bx, yr.end - by + 5)],
+                (px - bx, yr.end - by + 8),
+            ),
+            Side::Y => (
+                vec![(xr.start - bx - 5, py - by), (xr.start - bx, py - by)],
+                (xr.start - bx - 8, py - by),
+            ),
+        };
+        outer.draw(&PathElement::new(tick, BLACK.stroke_width(1)))?;
+        outer.draw(&Text::new(crate::text::short(v), label, font.clone()))?;
+    }
+    Ok(())
 }
 
 /// A perceptual colour for t in [0, 1] (viridis).

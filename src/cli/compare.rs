@@ -55,7 +55,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
         std::fs::create_dir_all(dir)?;
         let text = serde_json::to_string_pretty(&cmp)? + "\n";
         std::fs::write(dir.join(COMPARISON_JSON), text)?;
-        for f in crate::chart::figures::draw_comparison(&base, &cmp, dir)? {
+        for f in crate::chart::figures::draw_comparison(&base, &other, &cmp, dir)? {
             eprintln!("chart: {}", f.display());
         }
     }

@@ -1,6 +1,6 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
-use crate::chart::{LineFigure, Series, save};
+use crate::chart::save;
 use crate::optimum::robust::rank_by_statistic;
 use crate::optimum::{
     Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
@@ -90,34 +90,14 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     }
     let text = serde_json::to_string_pretty(&json)? + "\n";
     std::fs::write(table.dir.join(format!("{name}.json")), &text)?;
-    if !opt.best_d_per_l.is_empty() {
-        let fig = LineFigure {
-            title: format!(
-                "{}: least {} over d, for each L",
-                table.plan.name(),
-                args.metric
-            ),
-            subtitle: match edge_warning(&opt.best.on_edge) {
-                w if w.is_empty() => format!(
-                    "the best d at each L is in {name}.json; fixed: {}",
-                    table.plan.fixed_description()
-                ),
-                w => format!("best {w}; fixed: {}", table.plan.fixed_description()),
-            },
-            x: crate::optimum::TRADE_OFF.0.into(),
-            x_title: table.plan.factor_title(crate::optimum::TRADE_OFF.0),
-            x_labels: Vec::new(),
-            y: args.metric.clone(),
-            series: vec![Series {
-                label: "best d".into(),
-                points: opt
-                    .best_d_per_l
-                    .iter()
-                    .map(|t| (t.l, Some(t.value)))
-                    .collect(),
-            }],
-            mark_minimum: true,
-        };
+    let chart = crate::chart::figures::best_d_per_l(
+        &table.plan,
+        &opt,
+        &args.metric,
+        &args.constraints,
+        &name,
+    );
+    if let Some(fig) = chart {
         save(
             &fig,
             &table.dir.join(match name.as_str() {

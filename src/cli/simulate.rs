@@ -254,8 +254,10 @@ fn plot_histories(
             series: vec![crate::chart::Series {
                 label: "r(x)".into(),
                 points,
+                notes: Vec::new(),
             }],
             mark_minimum: false,
+            x_log: false,
         };
         for f in crate::chart::save(&rail, &dir.join("rail"))? {
             eprintln!("chart: {}", f.display());

@@ -36,13 +36,29 @@ pub enum AnalysisError {
 /// over its design grid, its deterministic optimum, a Sobol study's indices, and the
 /// percentiles of one design's distribution.
 pub fn chart_data<'a>(table: &'a ResultsTable, metric: &str) -> Result<ChartData<'a>, TableError> {
+    chart_data_with(table, metric, table.plan.chart().clone())
+}
+
+/// [`chart_data`] with the levels `chart` asks for instead of the spec's.
+pub fn chart_data_with<'a>(
+    table: &'a ResultsTable,
+    metric: &str,
+    chart: crate::study::plan::ChartSettings,
+) -> Result<ChartData<'a>, TableError> {
     let plan = &table.plan;
     let dir = &table.dir;
     let over_grid = plan.axes().iter().any(|a| a.values.len() >= 2);
     let ranked = plan.kind().get().ranking() == Ranking::Statistics;
     let mut statistics = Vec::new();
     let mut nominal_best = None;
+    let mut pull_off = std::collections::BTreeMap::new();
     if ranked && over_grid && plan.has(Analysis::Summary) {
+        pull_off = crate::study::store::summary::read_statistic(
+            dir,
+            plan.designs(),
+            metric,
+            "pull_off_fraction",
+        )?;
         for stat in CHARTED_STATISTICS {
             let v =
                 crate::study::store::summary::read_statistic(dir, plan.designs(), metric, stat)?;
@@ -78,6 +94,8 @@ pub fn chart_data<'a>(table: &'a ResultsTable, metric: &str) -> Result<ChartData
         sensitivity,
         sorted,
         percentiles,
+        pull_off,
+        chart,
     })
 }
 
@@ -120,8 +138,23 @@ pub fn finish<E: Evaluator + Sync>(
 
 /// Draws the charts of `metric` of the results in DIR into `out`; returns the files written.
 pub fn draw(dir: &Path, metric: &str, out: &Path) -> Result<Vec<PathBuf>, AnalysisError> {
+    draw_with(dir, metric, out, None)
+}
+
+/// [`draw`], with the levels `chart` asks for (None: the spec's).
+pub fn draw_with(
+    dir: &Path,
+    metric: &str,
+    out: &Path,
+    chart: Option<crate::study::plan::ChartSettings>,
+) -> Result<Vec<PathBuf>, AnalysisError> {
     let columns = crate::chart::figures::chart_columns(metric);
     let table = ResultsTable::for_charts(dir, &columns)?;
-    let data = chart_data(&table, metric)?;
+    let chart = chart.unwrap_or_else(|| table.plan.chart().clone());
+    chart.check().map_err(|e| TableError::Read {
+        path: dir.to_path_buf(),
+        message: format!("--levels: {}", e.message),
+    })?;
+    let data = chart_data_with(&table, metric, chart)?;
     Ok(crate::chart::figures::draw_into(&data, out)?)
 }

@@ -8,6 +8,16 @@ use serde::{Deserialize, Serialize};
 /// The categorical axis over motor files: `"axes": {"motor": {"values": ["a.eng", "b.eng"]}}`.
 pub const MOTOR_AXIS: &str = "motor";
 
+/// How a chart lays an axis out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AxisScale {
+    /// Evenly in value.
+    Linear,
+    /// Evenly in the logarithm (positive values only).
+    Log,
+}
+
 /// One swept parameter and its values.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
@@ -18,6 +28,10 @@ pub struct Axis {
     /// A categorical axis's category names (the motors of a motor axis); empty for a numeric one.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub labels: Vec<String>,
+    /// How charts lay it out, when the spec says: else logarithmic where its values span more
+    /// than a decade.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<AxisScale>,
 }
 
 impl Axis {
@@ -58,7 +72,11 @@ impl Axis {
     pub fn check(&self) -> Result<(), String> {
         if self.name == MOTOR_AXIS || self.is_categorical() {
             let counting = self.values.iter().enumerate().all(|(i, &v)| v == i as f64);
-            if self.name != MOTOR_AXIS || !counting || self.labels.len() != self.values.len() {
+            if self.name != MOTOR_AXIS
+                || !counting
+                || self.labels.len() != self.values.len()
+                || self.scale.is_some()
+            {
                 return Err(format!(
                     "axis `{}`: a motor axis has one label per value, its values 0, 1, 2, …",
                     self.name
@@ -71,7 +89,14 @@ impl Axis {
             };
         }
         let def = param(&self.name).ok_or_else(|| crate::model::unknown_parameter(&self.name))?;
-        check_values(&self.values, def).map_err(|m| format!("axis `{}`: {m}", self.name))
+        check_values(&self.values, def).map_err(|m| format!("axis `{}`: {m}", self.name))?;
+        if self.scale == Some(AxisScale::Log) && self.values.iter().any(|&v| v <= 0.0) {
+            return Err(format!(
+                "axis `{}`: a logarithmic axis takes values > 0 only",
+                self.name
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -163,6 +188,7 @@ mod tests {
             name: name.into(),
             values,
             labels: labels.into_iter().map(String::from).collect(),
+            scale: None,
         };
         assert!(axis("L", vec![6.0, 7.0], vec![]).check().is_ok());
         assert!(
@@ -178,6 +204,13 @@ mod tests {
             (axis("N", vec![2.5], vec![]), "whole number"),
             (axis("motor", vec![0.0, 2.0], vec!["a", "b"]), "0, 1, 2"),
             (axis("L", vec![0.0], vec!["a"]), "motor axis"),
+            (
+                Axis {
+                    scale: Some(AxisScale::Log),
+                    ..axis("rail_phase", vec![0.0, 1.0], vec![])
+                },
+                "logarithmic axis takes values > 0",
+            ),
         ] {
             let e = a.check().unwrap_err();
             assert!(e.contains(want), "{a:?}: {e}");
@@ -192,11 +225,13 @@ mod tests {
                     name: "L".into(),
                     values: vec![6.0, 7.0, 8.0],
                     labels: vec![],
+                    scale: None,
                 },
                 Axis {
                     name: "d".into(),
                     values: vec![3.0, 3.5],
                     labels: vec![],
+                    scale: None,
                 },
             ],
         };

@@ -12,7 +12,7 @@ pub mod list;
 pub mod sampling;
 pub mod sobol;
 
-pub use grid::{Axis, Grid, MOTOR_AXIS};
+pub use grid::{Axis, AxisScale, Grid, MOTOR_AXIS};
 pub use list::PointList;
 pub use sampling::{Distribution, Method, Sampling, Uncertain};
 pub use sobol::{Block, Sobol};

@@ -65,6 +65,69 @@ pub struct Parts {
     pub rail_profile: Option<Arc<MeasuredRail>>,
     /// The angles the spec wrote in degrees: stored in radians, shown in degrees.
     pub degrees: Vec<ParamRef>,
+    /// How the charts show the results.
+    pub chart: ChartSettings,
+}
+
+/// How a study's charts show its results: contour levels given outright, or a range the levels
+/// are chosen over (so that twin studies share one colour scale); by default chosen from the
+/// data, denser towards the best value.
+#[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChartSettings {
+    /// Exactly these contour levels (increasing).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub levels: Vec<f64>,
+    /// Levels chosen over this range, [low, high], whatever the data's own.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range: Option<[f64; 2]>,
+    /// With a range: the values the levels are dense near besides its best end (the optima of
+    /// twin studies drawn on one scale, each resolved on its own chart).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dense_near: Vec<f64>,
+}
+
+impl ChartSettings {
+    /// Whether nothing is set (the charts choose from the data).
+    pub fn is_default(&self) -> bool {
+        *self == ChartSettings::default()
+    }
+
+    /// Why the settings cannot be drawn, if they cannot: levels finite and increasing, a range
+    /// with low < high, not both.
+    pub fn check(&self) -> Result<(), PlanError> {
+        if !self.levels.is_empty() && self.range.is_some() {
+            return Err(error("chart", "give `levels` or `range`, not both"));
+        }
+        if let Some(k) = (0..self.levels.len()).find(|&k| {
+            !self.levels[k].is_finite() || (k > 0 && self.levels[k] <= self.levels[k - 1])
+        }) {
+            return Err(error(
+                format!("chart.levels[{k}]"),
+                "levels are finite numbers, each greater than the one before",
+            ));
+        }
+        if let Some([lo, hi]) = self.range
+            && !(lo.is_finite() && hi.is_finite() && lo < hi)
+        {
+            return Err(error(
+                "chart.range",
+                format!("[{lo}, {hi}]: expected [low, high] with low < high"),
+            ));
+        }
+        if !self.dense_near.is_empty() {
+            let Some([lo, hi]) = self.range else {
+                return Err(error("chart.dense_near", "goes with a `range`"));
+            };
+            if let Some(v) = self.dense_near.iter().find(|v| !(lo..=hi).contains(*v)) {
+                return Err(error(
+                    "chart.dense_near",
+                    format!("{v} is outside the range [{lo}, {hi}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A validated study.
@@ -78,6 +141,7 @@ impl Plan {
     /// Checks the parts together and makes the plan; `max_points` caps its runs.
     pub fn new(parts: Parts, max_points: u64) -> Result<Plan, PlanError> {
         check_name(&parts.name).map_err(|m| error("name", m))?;
+        parts.chart.check()?;
         for def in crate::model::PARAMS {
             let v = (def.get)(&parts.base);
             if !def.admits(v) {
@@ -255,6 +319,11 @@ impl Plan {
         &self.parts
     }
 
+    /// How the charts show the results.
+    pub fn chart(&self) -> &ChartSettings {
+        &self.parts.chart
+    }
+
     /// Whether the spec wrote parameter `name` in degrees (it is shown in degrees).
     pub fn in_degrees(&self, name: &str) -> bool {
         self.parts.degrees.iter().any(|p| p.name() == name)
@@ -416,10 +485,17 @@ impl Plan {
         }
     }
 
-    /// A hash of everything that determines the results (not timing): a resume or a merge
-    /// refuses results written under another hash.
+    /// A hash of everything that determines the results (not timing, not how the charts are
+    /// drawn): a resume or a merge refuses results written under another hash.
     pub fn fingerprint(&self) -> String {
-        let mut text = serde_json::to_string(self).expect("a plan serializes");
+        let results = Plan {
+            parts: Parts {
+                chart: ChartSettings::default(),
+                ..self.parts.clone()
+            },
+            points: self.points,
+        };
+        let mut text = serde_json::to_string(&results).expect("a plan serializes");
         text.push_str(env!("CARGO_PKG_VERSION"));
         hash(&text)
     }

@@ -3,7 +3,7 @@
 //! passes, so a hand-edited or damaged sweep.json is an error that names what is wrong, never a
 //! plan that panics later.
 
-use super::{Parts, Plan};
+use super::{ChartSettings, Parts, Plan};
 use crate::evaluate::GuidewayChoice;
 use crate::model::{Conventions, MeasuredRail, ParamRef, Params, ThrustCurve};
 use crate::study::design::{
@@ -35,6 +35,8 @@ struct PlanRecord {
     sampling: Option<SamplingRecord>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     degrees: Vec<ParamRef>,
+    #[serde(default, skip_serializing_if = "ChartSettings::is_default")]
+    chart: ChartSettings,
     points: u64,
 }
 
@@ -109,6 +111,7 @@ impl Serialize for Plan {
             motors: p.motors.clone(),
             sampling,
             degrees: p.degrees.clone(),
+            chart: p.chart.clone(),
             points: self.points,
         }
         .serialize(s)
@@ -180,6 +183,7 @@ impl TryFrom<PlanRecord> for Plan {
                 motors: r.motors,
                 rail_profile: r.rail_profile,
                 degrees: r.degrees,
+                chart: r.chart,
             },
             u64::MAX,
         )

@@ -73,6 +73,7 @@ pub fn axes(spec: &SpecFile, file: &Path, max_points: u64) -> Result<Axes, Refus
             name: name.clone(),
             values,
             labels: Vec::new(),
+            scale: a.scale,
         });
     }
     let total = out
@@ -101,6 +102,7 @@ fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>)
             to: None,
             count: None,
             step: None,
+            scale: None,
         } if !v.is_empty() => v,
         _ => {
             return Err(Refusal::at(
@@ -143,6 +145,7 @@ fn motor_axis(a: &AxisSpec, file: &Path) -> Result<(Axis, Vec<Arc<ThrustCurve>>)
         name: MOTOR_AXIS.to_string(),
         values: (0..curves.len()).map(|i| i as f64).collect(),
         labels,
+        scale: None,
     };
     Ok((axis, curves))
 }

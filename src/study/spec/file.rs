@@ -50,6 +50,9 @@ pub struct SpecFile {
     /// How many samples of them, drawn how, from which seed.
     #[serde(default)]
     pub samples: Option<SamplesSpec>,
+    /// How the charts show the results: contour levels.
+    #[serde(default)]
+    pub chart: Option<crate::study::plan::ChartSettings>,
 }
 
 /// How samples are drawn, as written.
@@ -231,6 +234,10 @@ pub struct AxisSpec {
     /// Spacing of values from `from` to `to`.
     #[serde(default)]
     pub step: Option<Written>,
+    /// `"log"` or `"linear"`: how charts lay the axis out (by default logarithmic where its
+    /// values span more than a decade).
+    #[serde(default)]
+    pub scale: Option<crate::study::design::AxisScale>,
 }
 
 /// A JSON object kept in written order that refuses duplicate keys.

@@ -124,6 +124,7 @@ impl Plan {
                 motors: axes.motors,
                 rail_profile: inputs.rail_profile,
                 degrees,
+                chart: spec.chart.unwrap_or_default(),
             },
             max_points,
         )
