@@ -21,8 +21,8 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let launch = Launch::new(black_box(&p), Options::default()).unwrap();
             let mut summary = SummaryObserver::default();
-            simulate_on(Isa::Portable, &launch, &mut summary).unwrap();
-            summary.finish(launch.t_front_off, 0, p.dt, p.n)
+            let end = simulate_on(Isa::Portable, &launch, &mut summary).unwrap();
+            summary.finish(&launch, end)
         })
     });
     let paper = Options {

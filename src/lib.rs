@@ -43,18 +43,9 @@ pub enum SimError {
 /// Runs one launch and returns its summary.
 pub fn simulate(params: &Params, options: Options) -> Result<Summary, SimError> {
     let launch = Launch::new(params, options)?;
-    let mut obs = SummaryObserver::default();
+    let mut obs = SummaryObserver::for_launch(&launch);
     let end = solver::simulate(&launch, &mut obs)?;
-    Ok(finish(&obs, &launch, end))
-}
-
-/// The summary of a finished run, with the step and the modes it used.
-fn finish(obs: &SummaryObserver, launch: &Launch, end: solver::RunEnd) -> Summary {
-    let modes = match launch.options.guideway {
-        model::Guideway::Elastic => launch.params.n,
-        model::Guideway::Rigid => 0,
-    };
-    obs.finish(launch.t_front_off, end.steps, end.max_step, modes)
+    Ok(obs.finish(&launch, end))
 }
 
 /// Runs one launch and returns its summary and its full time history.
@@ -63,7 +54,7 @@ pub fn simulate_with_history(
     options: Options,
 ) -> Result<(Summary, History), SimError> {
     let launch = Launch::new(params, options)?;
-    let mut obs = (SummaryObserver::default(), History::default());
+    let mut obs = (SummaryObserver::for_launch(&launch), History::default());
     let end = solver::simulate(&launch, &mut obs)?;
-    Ok((finish(&obs.0, &launch, end), obs.1))
+    Ok((obs.0.finish(&launch, end), obs.1))
 }

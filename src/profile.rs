@@ -1,6 +1,7 @@
 //! Measured rail profiles: a CSV of the running surface's offset from straight, columns `x` and
-//! `r` (m, r positive towards the rail), read into the model's [`MeasuredRail`] (a natural
-//! cubic spline, C²). This module owns the format; refusals name the file and line.
+//! `r` (m, r positive towards the rail) and optionally `r_lateral` (m, the lateral offset),
+//! read into the model's [`MeasuredRail`] (natural cubic splines, C²). This module owns the
+//! format; refusals name the file and line.
 
 use crate::model::MeasuredRail;
 use std::path::Path;
@@ -36,11 +37,28 @@ pub fn load(path: &Path) -> Result<MeasuredRail, ProfileError> {
     })
 }
 
-/// A profile from CSV text, or the line at fault and why.
+/// A profile from CSV text, or the line at fault and why. An `r_lateral` column (m, positive
+/// towards the yaw plane's +t), when the header names one, is the lateral running surface at
+/// the same x.
 pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, String)> {
-    let rows = crate::input::numeric_columns(text, ["x", "r"], "`x` (m) and `r` (m)")?;
-    let (mut xs, mut rs): (Vec<f64>, Vec<f64>) = (Vec::new(), Vec::new());
-    for (n, [x, r]) in rows {
+    let lateral = text
+        .lines()
+        .next()
+        .is_some_and(|h| h.split(',').any(|c| c.trim() == "r_lateral"));
+    let rows: Vec<(usize, [f64; 3])> = if lateral {
+        crate::input::numeric_columns(
+            text,
+            ["x", "r", "r_lateral"],
+            "`x` (m), `r` (m) and `r_lateral` (m)",
+        )?
+    } else {
+        crate::input::numeric_columns(text, ["x", "r"], "`x` (m) and `r` (m)")?
+            .into_iter()
+            .map(|(n, [x, r])| (n, [x, r, 0.0]))
+            .collect()
+    };
+    let (mut xs, mut rs, mut ts): (Vec<f64>, Vec<f64>, Vec<f64>) = Default::default();
+    for (n, [x, r, t]) in rows {
         if let Some(&before) = xs.last()
             && x <= before
         {
@@ -51,6 +69,7 @@ pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, Str
         }
         xs.push(x);
         rs.push(r);
+        ts.push(t);
     }
     if xs.len() < 4 {
         return Err((
@@ -61,7 +80,8 @@ pub fn parse(text: &str, name: &str) -> Result<MeasuredRail, (Option<usize>, Str
             ),
         ));
     }
-    Ok(MeasuredRail::new(name, xs, rs))
+    let rail = MeasuredRail::new(name, xs, rs);
+    Ok(if lateral { rail.with_lateral(ts) } else { rail })
 }
 
 #[cfg(test)]
@@ -79,5 +99,26 @@ mod tests {
         assert_eq!(l, Some(1));
         let (_, m) = parse("x,r\n0,0\n1,0\n", "p").unwrap_err();
         assert!(m.contains("at least 4"), "{m}");
+        assert!(p.lateral.is_none());
+    }
+
+    /// An `r_lateral` column is the lateral surface at the same x; a bad cell in it is refused
+    /// with its line.
+    #[test]
+    fn a_lateral_column_is_read_beside_r() {
+        let p = parse(
+            "x,r,r_lateral\n0,0,0\n1,0.001,-0.002\n2,0,0\n3,-0.001,0.002\n",
+            "p",
+        )
+        .unwrap();
+        let lateral = p.lateral.as_ref().unwrap();
+        assert_eq!(
+            (&lateral.x, &lateral.r),
+            (&p.x, &vec![0.0, -0.002, 0.0, 0.002])
+        );
+        assert_eq!(lateral.at(1.0).0, -0.002);
+        let (l, m) = parse("x,r,r_lateral\n0,0,0\n1,0,x\n", "p").unwrap_err();
+        assert_eq!(l, Some(3));
+        assert!(m.contains("r_lateral `x`"), "{m}");
     }
 }

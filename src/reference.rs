@@ -25,6 +25,7 @@ pub fn json() -> Value {
                 "unit": d.unit,
                 "kind": d.kind,
                 "default": (d.get)(&base),
+                "follows": d.follows.map(|f| f.name),
                 "min": bound(d.min),
                 "max": bound(d.max),
                 "range": d.range_text(),
@@ -59,6 +60,14 @@ fn number(x: f64) -> String {
     }
 }
 
+/// A parameter's default as the docs write it: a number, or "as EI" for one that follows EI.
+fn default_cell(d: &crate::model::ParamDef, base: &Params) -> String {
+    match d.follows {
+        Some(f) => format!("as {}", f.name),
+        None => number((d.get)(base)),
+    }
+}
+
 fn range_cell(d: &crate::model::ParamDef) -> String {
     match d.relation {
         "" => d.range_text(),
@@ -77,7 +86,7 @@ pub fn markdown() -> String {
             "| `{}` | {} | {} | {} | {} |\n",
             d.name,
             d.unit,
-            number((d.get)(&base)),
+            default_cell(d, &base),
             range_cell(d),
             d.description
         );
@@ -95,19 +104,20 @@ pub fn text() -> String {
     let mut s = String::from(
         "parameters (Table 1 defaults; set with --set NAME=VALUE or a spec's base/axes):\n",
     );
+    let width = PARAMS.iter().map(|d| d.name.len()).max().unwrap_or(8);
     for d in PARAMS {
         s += &format!(
-            "  {:<8} {:<6} {:>8}  {:<50} {}\n",
+            "  {:<width$} {:<6} {:>8}  {:<50} {}\n",
             d.name,
             d.unit,
-            number((d.get)(&base)),
+            default_cell(d, &base),
             range_cell(d),
             d.description
         );
     }
     s += "\nmetrics (results.csv columns; --metric and --where take these names):\n";
     for m in METRICS {
-        s += &format!("  {:<22} {:<6} {}\n", m.name, m.unit, m.description);
+        s += &format!("  {:<24} {:<6} {}\n", m.name, m.unit, m.description);
     }
     s
 }

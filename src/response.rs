@@ -33,6 +33,23 @@ pub struct Summary {
     pub dt_used: f64,
     /// Guideway modes the run used (0 on the rigid guideway).
     pub modes_used: usize,
+    /// max |ψ̄̇| over [0, t_R], rad/s (0 when plane t does not run).
+    pub max_yaw_rate: f64,
+    /// ψ̄̇ at t_R, rad/s.
+    pub yaw_rate_at_tipoff: f64,
+    /// ψ̄ at t_R, rad.
+    pub yaw_at_tipoff: f64,
+    /// max of the total angular rate ω = sqrt(θ̄̇² + ψ̄̇²) over [0, t_R], rad/s.
+    pub max_angular_rate: f64,
+    /// ω at t_R, rad/s.
+    pub angular_rate_at_tipoff: f64,
+    /// Largest |lateral rear contact force| (plane t's R, then R*), N.
+    pub max_lateral_rear_force: f64,
+    /// Largest |lateral front contact force| over the two-shoe phase, N.
+    pub max_lateral_front_force: f64,
+    /// 1 when a shoe's normal force reverses (takes the sign opposite to its static one), else
+    /// 0: see [`reverses`].
+    pub pull_off: f64,
 }
 
 /// What evaluating one design measured: the engine's summary (elastic, or rigid when only the
@@ -94,7 +111,9 @@ impl MetricDef {
     }
 }
 
-/// Every metric, in results.csv order. The objective a sweep ranks by default is the first.
+/// Every metric, in results.csv order. The objective a sweep ranks by default is the first. A new
+/// metric goes after the last of its kind: a study's summary bootstraps every metric in this
+/// order from one stream, so one inserted earlier would move the intervals of those after it.
 pub const METRICS: &[MetricDef] = &[
     MetricDef {
         name: "max_pitch_rate",
@@ -205,6 +224,78 @@ pub const METRICS: &[MetricDef] = &[
         get: |m| Some(m.summary.modes_used as f64),
     },
     MetricDef {
+        name: "max_yaw_rate",
+        unit: "rad/s",
+        title: "Maximum yaw rate",
+        description: "largest absolute yaw rate (the lateral plane's rate, nose towards +t positive) over the whole launch, 0 <= t <= t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_yaw_rate),
+    },
+    MetricDef {
+        name: "yaw_rate_at_tipoff",
+        unit: "rad/s",
+        title: "Yaw rate at tip-off",
+        description: "yaw rate when the rear shoe leaves the rail (t = t_R)",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.yaw_rate_at_tipoff),
+    },
+    MetricDef {
+        name: "yaw_at_tipoff",
+        unit: "rad",
+        title: "Yaw at tip-off",
+        description: "yaw angle (nose towards +t positive: the right with the rail on top) at t = t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.yaw_at_tipoff),
+    },
+    MetricDef {
+        name: "max_angular_rate",
+        unit: "rad/s",
+        title: "Maximum angular rate",
+        description: "largest total angular rate sqrt(pitch rate^2 + yaw rate^2) over 0 <= t <= t_R (max_pitch_rate when nothing acts laterally)",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_angular_rate),
+    },
+    MetricDef {
+        name: "angular_rate_at_tipoff",
+        unit: "rad/s",
+        title: "Angular rate at tip-off",
+        description: "total angular rate sqrt(pitch rate^2 + yaw rate^2) at t = t_R",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.angular_rate_at_tipoff),
+    },
+    MetricDef {
+        name: "max_lateral_rear_force",
+        unit: "N",
+        title: "Peak lateral rear force",
+        description: "largest absolute lateral contact force on the rear shoe (the yaw plane's R, then R*)",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_lateral_rear_force),
+    },
+    MetricDef {
+        name: "max_lateral_front_force",
+        unit: "N",
+        title: "Peak lateral front force",
+        description: "largest absolute lateral contact force on the front shoe over the two-shoe phase",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.max_lateral_front_force),
+    },
+    MetricDef {
+        name: PULL_OFF,
+        unit: "1",
+        title: "Pull-off",
+        description: "1 when a shoe's normal force reverses, taking the sign opposite to its static one (on top of the rail: it would have to pull on the rail; slung under it: push), else 0; a shoe with no normal force at rest (the rail at the side) cannot reverse",
+        sense: Sense::Lower,
+        needs_rigid: false,
+        get: |m| Some(m.summary.pull_off),
+    },
+    MetricDef {
         name: "rigid_max_pitch_rate",
         unit: "rad/s",
         title: "Rigid-guideway maximum pitch rate",
@@ -227,6 +318,38 @@ pub const METRICS: &[MetricDef] = &[
 /// The metric a sweep ranks by unless told otherwise.
 pub const OBJECTIVE: &MetricDef = &METRICS[0];
 
+/// The name of the pull-off metric (see [`reverses`]): what a study's pull-off fraction and an
+/// optimum's `--where 'pull_off=0'` read.
+pub const PULL_OFF: &str = "pull_off";
+
+/// Whether a run's metrics (by name, as `value` reads them) record a pull-off: the one test
+/// every reader of results applies (a study's `pull_off_fraction`). None when the metric is
+/// missing.
+pub fn pulled_off(value: impl Fn(&str) -> Option<f64>) -> Option<bool> {
+    value(PULL_OFF).map(|v| v != 0.0)
+}
+
+/// Whether a shoe whose normal force at rest is `at_rest` and ranged over `[least, most]` during
+/// the launch reversed it: the force took the sign opposite to the static one. On top of the
+/// rail (at rest > 0, the paper's) that is a force below 0, the shoe pulling on the rail, as
+/// before the two planes existed; slung under it (at rest < 0, the shoe hanging) a force above
+/// 0. A shoe with no normal force at rest (the rail at the vehicle's side, no normal load) has
+/// no side to leave: whatever loads it in n, either way, its captive fit takes, and nothing
+/// counts as a reversal (its lateral load is reported as max_lateral_*_force).
+pub fn reverses(at_rest: f64, least: f64, most: f64) -> bool {
+    (at_rest > 0.0 && least < 0.0) || (at_rest < 0.0 && most > 0.0)
+}
+
+/// The metrics whose charts a sweep draws: the objective, and the total and yaw rates when
+/// plane t ran at some point (`lateral`).
+pub fn charted(lateral: bool) -> Vec<&'static str> {
+    let mut m = vec![OBJECTIVE.name];
+    if lateral {
+        m.extend(["max_angular_rate", "max_yaw_rate"]);
+    }
+    m
+}
+
 /// The metric called `name`, if there is one.
 pub fn metric(name: &str) -> Option<&'static MetricDef> {
     METRICS.iter().find(|m| m.name == name)
@@ -248,6 +371,14 @@ impl Summary {
     }
 }
 
+/// The total angular rate ω = sqrt(θ̄̇² + ψ̄̇²) of a pitch rate and a yaw rate, rad/s (a plain
+/// square root, not `hypot`: it is taken every step of a two-plane run, and rates are far from
+/// overflow).
+#[inline(always)]
+pub fn total_rate(pitch_rate: f64, yaw_rate: f64) -> f64 {
+    (pitch_rate * pitch_rate + yaw_rate * yaw_rate).sqrt()
+}
+
 /// Accumulates a [`Summary`] from samples.
 #[derive(Debug, Clone, Copy)]
 pub struct SummaryObserver {
@@ -255,7 +386,18 @@ pub struct SummaryObserver {
     max_cg: f64,
     min_rear: f64,
     min_front: f64,
+    max_rear: f64,
+    max_front: f64,
+    /// Whether the largest forces are needed: only a shoe hanging at rest (negative static
+    /// force) reverses by a force above zero; on top of the rail the least forces tell it.
+    track_max: bool,
     last: Option<Sample>,
+    /// Plane t's, when it runs: max |ψ̄̇|, max ω, max |lateral R|, max |lateral F|, last sample.
+    max_yaw_rate: f64,
+    max_angular_rate: f64,
+    max_lateral: [f64; 2],
+    /// ψ̄ and ψ̄̇ of plane t's last sample.
+    last_yaw: Option<(f64, f64)>,
 }
 
 impl Default for SummaryObserver {
@@ -265,7 +407,14 @@ impl Default for SummaryObserver {
             max_cg: 0.0,
             min_rear: f64::INFINITY,
             min_front: f64::INFINITY,
+            max_rear: f64::NEG_INFINITY,
+            max_front: f64::NEG_INFINITY,
+            track_max: true,
             last: None,
+            max_yaw_rate: 0.0,
+            max_angular_rate: 0.0,
+            max_lateral: [0.0; 2],
+            last_yaw: None,
         }
     }
 }
@@ -276,27 +425,66 @@ impl Observer for SummaryObserver {
         self.max_pitch_rate = self.max_pitch_rate.max(s.pitch_rate.abs());
         self.max_cg = self.max_cg.max(s.cg.abs());
         self.min_rear = self.min_rear.min(s.rear_force);
+        if self.track_max {
+            self.max_rear = self.max_rear.max(s.rear_force);
+        }
         if let Some(f) = s.front_force {
             self.min_front = self.min_front.min(f);
+            if self.track_max {
+                self.max_front = self.max_front.max(f);
+            }
         }
         self.last = Some(*s);
+    }
+
+    #[inline(always)]
+    fn observe_planes(&mut self, pitch: &Sample, yaw: &Sample) {
+        self.observe(pitch);
+        self.max_yaw_rate = self.max_yaw_rate.max(yaw.pitch_rate.abs());
+        self.max_angular_rate = self
+            .max_angular_rate
+            .max(total_rate(pitch.pitch_rate, yaw.pitch_rate));
+        self.max_lateral[0] = self.max_lateral[0].max(yaw.rear_force.abs());
+        if let Some(f) = yaw.front_force {
+            self.max_lateral[1] = self.max_lateral[1].max(f.abs());
+        }
+        self.last_yaw = Some((yaw.pitch, yaw.pitch_rate));
     }
 }
 
 impl SummaryObserver {
-    /// The summary of a finished run that took `steps` steps of at most `dt_used` on
-    /// `modes_used` modes.
-    pub fn finish(
-        &self,
-        t_front_off: f64,
-        steps: usize,
-        dt_used: f64,
-        modes_used: usize,
-    ) -> Summary {
+    /// An observer for `launch`: it follows only what the launch's pull-off verdict needs (the
+    /// default observer follows everything; both give the same summary).
+    pub fn for_launch(launch: &crate::model::Launch) -> Self {
+        SummaryObserver {
+            track_max: launch.static_forces().iter().any(|&f| f < 0.0),
+            ..SummaryObserver::default()
+        }
+    }
+
+    /// The summary of a finished run of `launch` that ended as `end`.
+    pub fn finish(&self, launch: &crate::model::Launch, end: crate::solver::RunEnd) -> Summary {
         let last = self.last.expect("a run observes at least its first sample");
         debug_assert_eq!(last.phase, Phase::TipOff);
+        let modes_used = match launch.options.guideway {
+            crate::model::Guideway::Elastic => launch.params.n,
+            crate::model::Guideway::Rigid => 0,
+        };
+        // Without plane t, ω is |θ̄̇| exactly.
+        let (yaw_rate, yaw, max_angular, angular) = match self.last_yaw {
+            Some((yaw, rate)) => (
+                rate,
+                yaw,
+                self.max_angular_rate,
+                total_rate(last.pitch_rate, rate),
+            ),
+            None => (0.0, 0.0, self.max_pitch_rate, last.pitch_rate.abs()),
+        };
+        let [rear, front] = launch.static_forces();
+        let pull_off = reverses(rear, self.min_rear, self.max_rear)
+            || reverses(front, self.min_front, self.max_front);
         Summary {
-            t_front_off,
+            t_front_off: launch.t_front_off,
             t_rear_off: last.t,
             max_pitch_rate: self.max_pitch_rate,
             pitch_rate_at_tipoff: last.pitch_rate,
@@ -305,8 +493,16 @@ impl SummaryObserver {
             exit_speed: last.zeta_rate,
             min_rear_force: self.min_rear,
             min_front_force: self.min_front,
-            steps,
-            dt_used,
+            max_yaw_rate: self.max_yaw_rate,
+            yaw_rate_at_tipoff: yaw_rate,
+            yaw_at_tipoff: yaw,
+            max_angular_rate: max_angular,
+            angular_rate_at_tipoff: angular,
+            max_lateral_rear_force: self.max_lateral[0],
+            max_lateral_front_force: self.max_lateral[1],
+            pull_off: f64::from(u8::from(pull_off)),
+            steps: end.steps,
+            dt_used: end.max_step,
             modes_used,
         }
     }
@@ -317,11 +513,18 @@ impl SummaryObserver {
 pub struct History {
     /// The rows, in time order (t_F appears twice: end of two-shoe, start of tip-off).
     pub samples: Vec<Sample>,
+    /// Plane t's rows beside them, one for one, when plane t runs (else empty).
+    pub yaw: Vec<Sample>,
 }
 
 impl Observer for History {
     fn observe(&mut self, s: &Sample) {
         self.samples.push(*s);
+    }
+
+    fn observe_planes(&mut self, pitch: &Sample, yaw: &Sample) {
+        self.samples.push(*pitch);
+        self.yaw.push(*yaw);
     }
 }
 
@@ -341,10 +544,29 @@ pub const HISTORY_COLUMNS: [&str; 12] = [
     "contact",
 ];
 
+/// The columns a history adds when plane t runs, after [`HISTORY_COLUMNS`]: plane t's CG
+/// displacement and velocity, yaw, yaw rate, yaw acceleration in tip-off and lateral shoe
+/// forces, and the total angular rate. A planar history has none of them (its file keeps the
+/// bytes it had before the two planes).
+pub const LATERAL_COLUMNS: [&str; 8] = [
+    "lateral_cg",
+    "lateral_cg_rate",
+    "yaw",
+    "yaw_rate",
+    "yaw_acc",
+    "lateral_rear_force",
+    "lateral_front_force",
+    "angular_rate",
+];
+
+/// A value, or empty where a quantity does not exist in that phase.
+fn cell(v: Option<f64>) -> String {
+    v.map(|v| v.to_string()).unwrap_or_default()
+}
+
 impl History {
     /// One row as strings (empty where a quantity does not exist in that phase).
     pub fn row(s: &Sample) -> [String; 12] {
-        let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
         [
             s.t.to_string(),
             s.phase.name().to_string(),
@@ -354,17 +576,84 @@ impl History {
             s.cg_rate.to_string(),
             s.pitch.to_string(),
             s.pitch_rate.to_string(),
-            opt(s.pitch_acc),
+            cell(s.pitch_acc),
             s.rear_force.to_string(),
-            opt(s.front_force),
+            cell(s.front_force),
             if s.front_force.is_some() { "R,F" } else { "R*" }.to_string(),
         ]
+    }
+
+    /// The history's columns: [`HISTORY_COLUMNS`], and [`LATERAL_COLUMNS`] when plane t ran.
+    pub fn columns(&self) -> Vec<&'static str> {
+        let mut c = HISTORY_COLUMNS.to_vec();
+        if !self.yaw.is_empty() {
+            c.extend(LATERAL_COLUMNS);
+        }
+        c
+    }
+
+    /// Row i in [`History::columns`] order.
+    pub fn record(&self, i: usize) -> Vec<String> {
+        let s = &self.samples[i];
+        let mut row = History::row(s).to_vec();
+        if let Some(y) = self.yaw.get(i) {
+            row.extend([
+                y.cg.to_string(),
+                y.cg_rate.to_string(),
+                y.pitch.to_string(),
+                y.pitch_rate.to_string(),
+                cell(y.pitch_acc),
+                y.rear_force.to_string(),
+                cell(y.front_force),
+                total_rate(s.pitch_rate, y.pitch_rate).to_string(),
+            ]);
+        }
+        row
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A reversal is a force of the sign opposite to the static one: below zero for a shoe
+    /// pressing on the rail at rest, above zero for one hanging from it, never for one with no
+    /// normal force at rest; the pull-off metric reads it back.
+    #[test]
+    fn a_force_reversal_is_measured_against_the_static_sign() {
+        assert!(reverses(100.0, -1.0, 200.0));
+        assert!(!reverses(100.0, 0.0, 200.0));
+        assert!(reverses(-100.0, -300.0, 1.0));
+        assert!(!reverses(-100.0, -300.0, 0.0));
+        assert!(!reverses(0.0, -50.0, 50.0));
+        assert_eq!(pulled_off(|n| (n == PULL_OFF).then_some(1.0)), Some(true));
+        assert_eq!(pulled_off(|n| (n == PULL_OFF).then_some(0.0)), Some(false));
+        assert_eq!(pulled_off(|_| None), None);
+        assert_eq!(charted(false), [OBJECTIVE.name]);
+        for m in charted(true) {
+            assert!(metric(m).is_some(), "{m}");
+        }
+    }
+
+    /// The observer made for a launch and the default one give the same summary.
+    #[test]
+    fn the_observer_for_a_launch_follows_what_the_default_does() {
+        for roll in [0.0, 180.0] {
+            let p = crate::model::Params {
+                n: 4,
+                rail_roll: f64::to_radians(roll),
+                ..Default::default()
+            };
+            let launch = crate::model::Launch::new(&p, Default::default()).unwrap();
+            let mut both = (
+                SummaryObserver::for_launch(&launch),
+                SummaryObserver::default(),
+            );
+            let end = crate::solver::simulate(&launch, &mut both).unwrap();
+            let (a, b) = both;
+            assert_eq!(a.finish(&launch, end), b.finish(&launch, end), "{roll}");
+        }
+    }
 
     /// Every metric is complete, named once, and every field of [`Summary`] is a metric.
     #[test]

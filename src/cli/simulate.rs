@@ -3,7 +3,7 @@
 use crate::evaluate::Setup;
 use crate::input::{ParamSource, parse_assignment};
 use crate::model::{Conventions, Drive, Guideway, Options, Params};
-use crate::response::{HISTORY_COLUMNS, History, METRICS, Measured, Sense, Summary};
+use crate::response::{History, METRICS, Measured, Summary};
 use anyhow::Context;
 use std::path::PathBuf;
 
@@ -117,16 +117,23 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
         _ => None,
     };
+    let notes = params.notes();
     if args.json {
         let mut value = serde_json::to_value(summary)?;
         if let (Some(r), serde_json::Value::Object(map)) = (&report, &mut value) {
             map.insert("motor".into(), serde_json::to_value(r)?);
+        }
+        if let (false, serde_json::Value::Object(map)) = (notes.is_empty(), &mut value) {
+            map.insert("notes".into(), serde_json::to_value(&notes)?);
         }
         println!("{}", serde_json::to_string(&value)?);
     } else {
         print_summary(&params, &options, &summary);
         if let Some(r) = report {
             print_motor(&r);
+        }
+        for n in &notes {
+            println!("  note: {n}");
         }
     }
     Ok(0)
@@ -239,7 +246,7 @@ pub fn write_history(
 ) -> anyhow::Result<()> {
     anyhow::ensure!(stride >= 1, "--stride must be at least 1");
     let mut w = csv::Writer::from_path(path)?;
-    w.write_record(HISTORY_COLUMNS)?;
+    w.write_record(history.columns())?;
     let last = history.samples.len().saturating_sub(1);
     let mut prev_phase = None;
     for (i, s) in history.samples.iter().enumerate() {
@@ -250,7 +257,7 @@ pub fn write_history(
                 .is_some_and(|n| n.phase != s.phase);
         prev_phase = Some(s.phase);
         if i % stride == 0 || i == last || switch {
-            w.write_record(History::row(s))?;
+            w.write_record(history.record(i))?;
         }
     }
     w.flush()?;
@@ -282,15 +289,11 @@ fn print_summary(p: &Params, o: &Options, s: &Summary) {
         };
         println!("  {:<26} {value} {unit:<6} {}", m.title, m.name);
     }
-    for m in METRICS
-        .iter()
-        .filter(|m| m.sense == Sense::Higher && m.unit == "N")
-    {
-        if (m.get)(&measured).is_some_and(|v| v < 0.0) {
-            println!(
-                "  warning: {} is negative: that shoe would have to pull on the rail",
-                m.name
-            );
-        }
+    if crate::response::pulled_off(|n| measured.value(n)) == Some(true) {
+        println!(
+            "  warning: {} = 1: a shoe's normal force takes the sign opposite to its static one \
+             (on top of the rail, the shoe would have to pull on the rail; slung under it, push)",
+            crate::response::PULL_OFF
+        );
     }
 }

@@ -54,15 +54,17 @@ impl Excitation {
 }
 
 impl Launch {
-    /// Whether the launch has no excitation beyond the paper's (aligned thrust, straight rail):
-    /// then every [`Excitation`] is zero and the loads are the per-phase constants.
+    /// Whether the launch has no excitation in this plane beyond the paper's (no transverse
+    /// thrust, no arm, the thrust along the rail, a straight rail, no crosswind): then every
+    /// [`Excitation`] is zero and the loads are the per-phase constants.
     #[inline(always)]
     pub fn steady(&self) -> bool {
-        let p = &self.params;
-        p.thrust_angle == 0.0
-            && p.thrust_arm == 0.0
-            && p.thrust_direction == ThrustDirection::Rail
+        let dv = &self.derived;
+        dv.thrust_sin == 0.0
+            && dv.arm == 0.0
+            && self.params.thrust_direction == ThrustDirection::Rail
             && self.surface.is_flat()
+            && self.plane.wind == 0.0
     }
 
     /// Whether the thrust acts along the vehicle's axis, so that its normal component follows
@@ -146,7 +148,7 @@ impl Launch {
 
     /// The excitation at [`LANES`] instants t of `phase` at once, the vehicle's state there
     /// (ζ, ζ̇, ζ̈) given, on vectors `V`: f_T = P sin δ (and P cos δ per radian of pitch along
-    /// the body), M_T = P e, and the running surface under the shoes on the rail with its exact
+    /// the body), M_T = P e, the crosswind's F_j and F_j x_cp, and the running surface under the shoes on the rail with its exact
     /// total derivatives along them (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″). In the tip-off phase the
     /// front shoe has left the rail: nothing reads a surface under it, and it has none.
     #[inline(always)]
@@ -165,7 +167,7 @@ impl Launch {
         let thrust = V::from_array(thrust);
         let mut x = ExcitationLanes {
             force: thrust * s(self.derived.thrust_sin),
-            moment: thrust * s(p.thrust_arm),
+            moment: thrust * s(self.derived.arm),
             thrust_normal: if self.body_thrust() {
                 thrust * s(self.derived.thrust_cos)
             } else {
@@ -173,6 +175,13 @@ impl Launch {
             },
             ..ExcitationLanes::zero()
         };
+        if self.plane.wind != 0.0 {
+            // The crosswind's normal force at the centre of pressure: a force and a moment
+            // that follow the airspeed, hence ζ̇.
+            let wind = s(self.plane.wind) * self.wind.airspeed_lanes(zd);
+            x.force += wind;
+            x.moment += wind * s(self.wind.cp);
+        }
         if !self.surface.is_flat() {
             let on = match phase {
                 Phase::TwoShoe => 2,

@@ -43,6 +43,8 @@ pub trait Vector:
     fn neg_mul_add(self, b: Self, c: Self) -> Self;
     /// |self| lane by lane (the sign bit cleared).
     fn abs(self) -> Self;
+    /// √self lane by lane, correctly rounded (IEEE 754), so every copy gives the same bits.
+    fn sqrt(self) -> Self;
     /// Per lane with 0 ≤ u < end: ⌊u⌋ and u − ⌊u⌋ (exact); per other lane: `end` and 0. How a
     /// table finds the intervals its points lie in (end past its last one).
     fn floor_within(self, end: u32) -> ([u32; LANES], Self);
@@ -129,6 +131,10 @@ impl Vector for Lanes {
     #[inline(always)]
     fn abs(self) -> Self {
         Lanes(self.0.abs())
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Lanes::new(self.0.to_array().map(f64::sqrt))
     }
     #[inline(always)]
     fn floor_within(self, end: u32) -> ([u32; LANES], Self) {
@@ -243,6 +249,10 @@ mod avx {
         #[inline(always)]
         fn abs(self) -> Self {
             Avx(unsafe { _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0) })
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            Avx(unsafe { _mm256_sqrt_pd(self.0) })
         }
         #[inline(always)]
         fn gather6(rows: [&[f64; 6]; 4]) -> [Self; 6] {

@@ -11,6 +11,7 @@ mod lanes;
 mod modes;
 pub mod motion;
 mod params;
+mod plane;
 mod rail;
 mod table;
 mod thrust;
@@ -26,9 +27,10 @@ pub use modes::{
 };
 pub use motion::{Drive, Kinematics, State};
 pub use params::{
-    Bound, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, SelfWeight,
+    Bound, Follows, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, SelfWeight,
     ThrustDirection, param, param_list, param_names, suggest,
 };
+pub use plane::{Axis, Plane, Wind, quarter_sin_cos};
 pub use rail::{Components, MeasuredRail, Surface};
 pub use thrust::{MotorReport, ThrustCurve};
 pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
@@ -117,7 +119,13 @@ pub struct Options {
     pub rail_profile: Option<std::sync::Arc<MeasuredRail>>,
 }
 
-/// One fully resolved launch: parameters, motion, exit times, modes and derived constants.
+/// One fully resolved launch in one bending plane: parameters, motion, exit times (shared by
+/// both planes), and this plane's modes, derived constants, loads and running surface.
+///
+/// Each plane is the paper's planar model (docs/model.md, "Two planes"), so a plane is a
+/// `Launch`: the one [`Launch::new`] returns is plane n (pitch), and carries plane t (yaw) in
+/// [`Launch::lateral`] when anything acts in it. Plane t is built from the same motion and event
+/// times, so the two planes' steps and samples line up one for one.
 #[derive(Debug, Clone)]
 pub struct Launch {
     /// The parameters it was built from.
@@ -126,16 +134,25 @@ pub struct Launch {
     pub options: Options,
     /// Rear-shoe motion along the rail.
     pub kinematics: Kinematics,
-    /// Guideway modes.
+    /// Guideway modes (with this plane's stiffness).
     pub modes: Modes,
-    /// Constants of eq. (8) and the phases' load factors.
+    /// Constants of eq. (8) and the phases' load factors (with this plane's gravity, inertia and
+    /// thrust).
     pub derived: Derived,
     /// Time the front shoe leaves the rail, s.
     pub t_front_off: f64,
     /// Time the rear shoe leaves the rail (tip-off time), s.
     pub t_rear_off: f64,
-    /// The rail's running surface.
+    /// The rail's running surface in this plane.
     pub surface: Surface,
+    /// This plane's share of the inputs.
+    pub plane: Plane,
+    /// The crosswind (shared; its share in this plane is [`Plane::wind`]).
+    pub wind: Wind,
+    /// Plane t, when anything acts in it (gravity with the rail rolled, a lateral misalignment,
+    /// a lateral running surface, a crosswind's lateral component); `None` on plane t itself,
+    /// and when plane t would stay at rest exactly: then it is not run at all.
+    pub lateral: Option<Box<Launch>>,
 }
 
 impl Launch {
@@ -144,7 +161,7 @@ impl Launch {
         params.validate()?;
         let p = params;
         let weight = p.m * p.g * p.theta_e.sin();
-        let axial = p.thrust_scale * p.thrust_angle.cos();
+        let axial = p.thrust_scale * p.axial_share();
         match &options.drive {
             Drive::Thrust => {
                 if p.p_max * axial <= weight {
@@ -235,17 +252,87 @@ impl Launch {
                 });
             }
         }
-        let surface = Surface::new(p, options.rail_profile.clone());
-        Ok(Launch {
+        let pitch = Plane::of(p, Axis::Pitch);
+        let mut launch = Launch {
             params: *p,
-            options,
             kinematics,
             modes: Modes::new(p),
-            derived: Derived::new(p),
+            derived: Derived::in_plane(p, &pitch),
             t_front_off,
             t_rear_off,
-            surface,
-        })
+            surface: Surface::in_plane(p, &pitch, options.rail_profile.clone()),
+            plane: pitch,
+            wind: Wind::of(p),
+            options,
+            lateral: None,
+        };
+        let yaw = Plane::of(p, Axis::Yaw);
+        let surface = Surface::in_plane(p, &yaw, launch.options.rail_profile.clone());
+        let quiet = yaw.gbar == 0.0
+            && yaw.thrust_sin == 0.0
+            && yaw.arm == 0.0
+            && yaw.wind == 0.0
+            && surface.is_flat();
+        if !quiet {
+            launch.lateral = Some(Box::new(Launch {
+                params: *p,
+                options: launch.options.clone(),
+                kinematics: launch.kinematics.clone(),
+                modes: Modes::with_rigidity(p, yaw.ei),
+                derived: Derived::in_plane(p, &yaw),
+                t_front_off,
+                t_rear_off,
+                surface,
+                plane: yaw,
+                wind: launch.wind,
+                lateral: None,
+            }));
+        }
+        Ok(launch)
+    }
+
+    /// Plane n and, when it runs, plane t.
+    pub fn planes(&self) -> impl Iterator<Item = &Launch> {
+        std::iter::once(self).chain(self.lateral.as_deref())
+    }
+
+    /// The crosswind's normal force on the vehicle in this plane at speed ζ̇ along the rail,
+    /// F_j = ½ ρ S C_Nα |V_air| W_j, N (it acts at the centre of pressure).
+    pub fn wind_force(&self, zd: f64) -> f64 {
+        self.plane.wind * self.wind.airspeed(zd)
+    }
+
+    /// The excitation of the static state at t = 0: the wind's load at rest and no thrust
+    /// (docs/model.md, "Crosswind"); zero without a wind.
+    fn at_rest(&self) -> Excitation {
+        let force = self.wind_force(0.0);
+        Excitation {
+            force,
+            moment: force * self.wind.cp,
+            ..Excitation::NONE
+        }
+    }
+
+    /// The load weights of the static state at t = 0 (eq. 16): the vehicle's weight, and the
+    /// crosswind's load at rest when there is one; without a wind, eq. (16)'s exactly, whatever
+    /// the thrust does at t = 0.
+    pub fn static_loads(&self) -> [f64; 2] {
+        if self.plane.wind == 0.0 {
+            self.coupling(Phase::TwoShoe).1
+        } else {
+            self.loads(Phase::TwoShoe, &self.at_rest())
+        }
+    }
+
+    /// The shoes' contact forces (R0, F0) at rest in this plane, N: m (r2 (ḡ + F/m) − F x_cp/(m
+    /// d)) and m (r1 (ḡ + F/m) + F x_cp/(m d)) with F the wind's load at rest. Their signs are
+    /// what a force reversal (a pull-off) is measured against.
+    pub fn static_forces(&self) -> [f64; 2] {
+        let (dv, p) = (&self.derived, &self.params);
+        let x = self.at_rest();
+        let g = dv.gbar + x.force / p.m;
+        let mt = x.moment / (p.m * p.d);
+        [p.m * (dv.r2 * g - mt), p.m * (dv.r1 * g + mt)]
     }
 
     /// 1 when the shoe accelerations carry the ζ̈·u′ term (consistent), else 0.
@@ -519,6 +606,7 @@ impl Launch {
     }
 
     /// The rail under the shoes of a rigid guideway: it never moves.
+    #[inline(always)]
     pub fn rigid_shoe_motion(&self, t: f64) -> ShoeMotion {
         ShoeMotion {
             state: self.kinematics.at(t),

@@ -96,13 +96,19 @@ pub struct Modes {
 impl Modes {
     /// The first `p.n` modes of the guideway `p`, with the shoes `p.d` apart.
     pub fn new(p: &Params) -> Self {
+        Modes::with_rigidity(p, p.ei)
+    }
+
+    /// [`Modes::new`] in a plane of flexural rigidity `ei` (the shapes are the same in both
+    /// planes; the frequencies and the truncated modes' flexibility follow the stiffness).
+    pub fn with_rigidity(p: &Params, ei: f64) -> Self {
         let base = std::f64::consts::PI / p.l;
         let padded = p.n.div_ceil(LANES) * LANES;
         let k: Vec<f64> = (1..=padded)
             .map(|i| if i <= p.n { i as f64 * base } else { 0.0 })
             .collect();
         let k2: Vec<f64> = k.iter().map(|k| k * k).collect();
-        let c = (p.ei / p.rho_a).sqrt();
+        let c = (ei / p.rho_a).sqrt();
         let omega = k2.iter().map(|k2| k2 * c).collect();
         let (sd, cd): (Vec<f64>, Vec<f64>) = k.iter().map(|k| (k * p.d).sin_cos()).unzip();
         let ik2: Vec<f64> = k2
@@ -127,7 +133,7 @@ impl Modes {
             groups,
             tail_mask,
             residual: Residual {
-                scale: 4.0 / (p.ei * p.l),
+                scale: 4.0 / (ei * p.l),
                 l: p.l,
                 d: p.d,
                 kept_same: ik2.iter().sum(),

@@ -264,7 +264,7 @@ impl Kinematics {
     pub fn new(p: &super::Params, drive: &Drive, conventions: Conventions) -> Self {
         let hold_down = conventions == Conventions::Consistent;
         // The axial part of a misaligned thrust drives the motion.
-        let axial = p.thrust_scale * p.thrust_angle.cos();
+        let axial = p.thrust_scale * p.axial_share();
         match drive {
             Drive::Thrust => Self::thrust(
                 p.zeta_r,
@@ -359,8 +359,9 @@ impl Kinematics {
         }
     }
 
-    /// The state at time t (s).
-    #[inline]
+    /// The state at time t (s). Inlined where it is called: the rigid guideway reads it every
+    /// step, and a state returned from a call and read back whole stalls on store forwarding.
+    #[inline(always)]
     pub fn at(&self, t: f64) -> State {
         let [z, zd, zdd] = match &self.law {
             Law::Curve { segments, .. } => {

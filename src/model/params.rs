@@ -85,9 +85,53 @@ pub struct Params {
     pub rail_components: usize,
     /// Random rail: seed of the cosines' phases (default 0).
     pub rail_seed: u64,
-    /// `Sag` (1) adds the rail's static sag under its own weight to the running surface (default
-    /// `Weightless` (0), the paper's rail).
+    /// `Sag` (1) adds the rail's static sag under its own weight to the running surface, in
+    /// both bending planes (default `Weightless` (0), the paper's rail).
     pub rail_self_weight: SelfWeight,
+    /// The rail's roll φ about its axis, rad: 0 puts the vehicle on top of the rail (the
+    /// paper's), π/2 the rail on the vehicle's right, π slings the vehicle under it (any finite
+    /// angle; default 0). Gravity's normal component is g cos θ_E cos φ in plane n (pitch) and
+    /// −g cos θ_E sin φ in plane t (yaw).
+    pub rail_roll: f64,
+    /// The guideway's lateral flexural rigidity (plane t), N·m² (> 0 when given; `None`, the
+    /// default, is "as EI": the parameter table reads it as EI's value).
+    #[serde(rename = "EI_lateral")]
+    pub ei_lateral: Option<f64>,
+    /// The vehicle's yaw moment of inertia about its CG, kg·m² (> 0 when given; `None`, the
+    /// default, is "as J").
+    #[serde(rename = "J_yaw")]
+    pub j_yaw: Option<f64>,
+    /// Lateral thrust misalignment δ_t, rad, positive turning the thrust towards +t (the right
+    /// with the rail on top); |δ_t| < π/2, default 0. The axial force is P cos δ cos δ_t.
+    pub thrust_angle_lateral: f64,
+    /// Lateral thrust misalignment: arm e_t, m, positive for a nose-towards-+t (yaw) moment
+    /// P e_t about the CG (default 0).
+    pub thrust_arm_lateral: f64,
+    /// Lateral running surface: amplitude of r_t(x) = A sin(2πx/λ + φ), m, positive towards +t
+    /// (default 0).
+    pub rail_lateral_amplitude: f64,
+    /// Lateral running surface: its wavelength λ, m (> 0; default 1).
+    pub rail_lateral_wavelength: f64,
+    /// Lateral running surface: its phase at x = 0, rad (default 0).
+    pub rail_lateral_phase: f64,
+    /// Random lateral rail: the PSD level S0, m³/rad (≥ 0; default 0, none). It takes the
+    /// vertical profile's exponent, wavelengths and count; its phases come from its own stream
+    /// of rail_seed, so the two profiles are independent.
+    pub rail_lateral_psd: f64,
+    /// Crosswind: speed of the (horizontal) wind, m/s (≥ 0; default 0).
+    pub wind_speed: f64,
+    /// Crosswind: the direction the wind comes from, rad, measured from the launch azimuth
+    /// towards the right (0: a head wind, π/2: from the right; default 0).
+    pub wind_from: f64,
+    /// Crosswind: density of the air, kg/m³ (≥ 0; default 1.225, sea level).
+    pub air_density: f64,
+    /// The vehicle's aerodynamic reference area S, m² (≥ 0; default 0: no aerodynamic load).
+    pub aero_area: f64,
+    /// The vehicle's normal-force slope C_Nα per radian of angle of attack, 1/rad (≥ 0;
+    /// default 2, slender-body theory's value for any nose; fins add to it).
+    pub aero_cn_alpha: f64,
+    /// The centre of pressure's distance ahead of the CG, m (negative behind it; default 0).
+    pub aero_cp: f64,
 }
 
 /// Which way the thrust acts (the parameter `thrust_direction`; written 0/1 in sweep.json, named
@@ -188,6 +232,21 @@ impl Default for Params {
             rail_components: 64,
             rail_seed: 0,
             rail_self_weight: SelfWeight::Weightless,
+            rail_roll: 0.0,
+            ei_lateral: None,
+            j_yaw: None,
+            thrust_angle_lateral: 0.0,
+            thrust_arm_lateral: 0.0,
+            rail_lateral_amplitude: 0.0,
+            rail_lateral_wavelength: 1.0,
+            rail_lateral_phase: 0.0,
+            rail_lateral_psd: 0.0,
+            wind_speed: 0.0,
+            wind_from: 0.0,
+            air_density: 1.225,
+            aero_area: 0.0,
+            aero_cn_alpha: 2.0,
+            aero_cp: 0.0,
         }
     }
 }
@@ -338,6 +397,38 @@ impl Params {
         param(name).map(|d| (d.get)(self))
     }
 
+    /// The axial share of a misaligned thrust, cos δ cos δ_t: the thrust along the rail is
+    /// P cos δ cos δ_t (it drives the motion and holds the vehicle down).
+    pub fn axial_share(&self) -> f64 {
+        self.thrust_angle.cos() * self.thrust_angle_lateral.cos()
+    }
+
+    /// What a valid parameter set asks for that has no effect, for a summary to say: a wind
+    /// given without an aerodynamic load.
+    pub fn notes(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.wind_speed > 0.0 {
+            let zero: Vec<&str> = [
+                ("aero_area", self.aero_area),
+                ("aero_cn_alpha", self.aero_cn_alpha),
+                ("air_density", self.air_density),
+            ]
+            .iter()
+            .filter(|(_, v)| *v == 0.0)
+            .map(|(n, _)| *n)
+            .collect();
+            if !zero.is_empty() {
+                out.push(format!(
+                    "wind_speed = {} m/s, but {} = 0: no aerodynamic load acts (give aero_area, \
+                     the vehicle's reference area, for the wind to load it)",
+                    self.wind_speed,
+                    zero.join(" = ")
+                ));
+            }
+        }
+        out
+    }
+
     /// Distance from the front shoe to the upper end at t = 0, m: always L − zeta_R − d.
     pub fn zeta_f(&self) -> f64 {
         self.l - self.zeta_r - self.d
@@ -347,7 +438,15 @@ impl Params {
     /// the motion (see [`crate::model::Launch::new`] for the thrust and phase-length checks).
     pub fn validate(&self) -> Result<(), ParamError> {
         for def in PARAMS {
-            let value = (def.get)(self);
+            // A follower's range is its own value's, when it has one (the one it follows is
+            // checked on its own).
+            let value = match def.follows {
+                Some(f) => match (f.given)(self) {
+                    Some(v) => v,
+                    None => continue,
+                },
+                None => (def.get)(self),
+            };
             if !def.admits(value) {
                 return Err(def.out_of_range(value));
             }
@@ -418,11 +517,75 @@ mod tests {
         let p = Params::default();
         p.validate().unwrap();
         assert!((p.zeta_f() - 4.2).abs() < 1e-12);
-        for name in param_names() {
-            let v = p.get(name).unwrap();
+        for def in PARAMS {
+            let v = (def.get)(&p);
             let mut q = p;
-            q.set(name, v).unwrap();
-            assert_eq!(p, q, "{name}");
+            q.set(def.name, v).unwrap();
+            // A follower given the value it was following reads the same, now as its own.
+            match def.follows {
+                None => assert_eq!(p, q, "{}", def.name),
+                Some(f) => {
+                    assert_eq!((f.given)(&q), Some(v), "{}", def.name);
+                    assert!(PARAMS.iter().all(|o| (o.get)(&p) == (o.get)(&q)));
+                }
+            }
+        }
+    }
+
+    /// EI_lateral and J_yaw are "as EI" and "as J" until given: they follow what they follow,
+    /// and once given keep their own value; a given value is range-checked, an inherited one is
+    /// the followed parameter's (J = 0 is a point-mass vehicle, J_yaw = 0 given is refused).
+    #[test]
+    fn followers_take_the_value_they_follow_until_given() {
+        let mut p = Params::default();
+        p.set("EI", 3e7).unwrap();
+        p.set("J", 0.0).unwrap();
+        assert_eq!(
+            (p.get("EI_lateral"), p.get("J_yaw")),
+            (Some(3e7), Some(0.0))
+        );
+        p.validate().unwrap();
+        p.set("EI_lateral", 5e6).unwrap();
+        p.set("EI", 1e7).unwrap();
+        assert_eq!(p.get("EI_lateral"), Some(5e6));
+        for (name, value, want) in [
+            (
+                "EI_lateral",
+                0.0,
+                "EI_lateral = 0: a finite number > 0 N·m²",
+            ),
+            (
+                "EI_lateral",
+                -1.0,
+                "EI_lateral = -1: a finite number > 0 N·m²",
+            ),
+            ("J_yaw", 0.0, "J_yaw = 0: a finite number > 0 kg·m²"),
+        ] {
+            let mut q = Params::default();
+            q.set(name, value).unwrap();
+            let msg = q.validate().unwrap_err().to_string();
+            assert_eq!(msg, want);
+        }
+        let names: Vec<_> = PARAMS
+            .iter()
+            .filter_map(|d| d.follows.map(|f| (d.name, f.name)))
+            .collect();
+        assert_eq!(names, [("EI_lateral", "EI"), ("J_yaw", "J")]);
+    }
+
+    /// The crosswind's inputs refuse negative values, naming the field and the valid range.
+    #[test]
+    fn negative_wind_and_aerodynamic_inputs_are_refused() {
+        for (name, unit) in [
+            ("wind_speed", " m/s"),
+            ("aero_area", " m²"),
+            ("aero_cn_alpha", " 1/rad"),
+            ("air_density", " kg/m³"),
+        ] {
+            let mut q = Params::default();
+            q.set(name, -0.5).unwrap();
+            let msg = q.validate().unwrap_err().to_string();
+            assert_eq!(msg, format!("{name} = -0.5: a finite number >= 0{unit}"));
         }
     }
 
@@ -457,17 +620,22 @@ mod tests {
                 "{}: get reads what set wrote",
                 def.name
             );
+            // Its own field, and the value in force of whatever follows it unless given.
             let changed: Vec<&str> = PARAMS
                 .iter()
                 .filter(|o| (o.get)(&p) != (o.get)(&base))
                 .map(|o| o.name)
                 .collect();
-            assert_eq!(
-                changed,
-                [def.name],
-                "{}: set touches only its field",
-                def.name
-            );
+            let want: Vec<&str> = PARAMS
+                .iter()
+                .filter(|o| {
+                    o.name == def.name
+                        || o.follows
+                            .is_some_and(|f| f.name == def.name && (f.given)(&base).is_none())
+                })
+                .map(|o| o.name)
+                .collect();
+            assert_eq!(changed, want, "{}: set touches only its field", def.name);
         }
     }
 

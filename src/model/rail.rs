@@ -6,9 +6,9 @@
 //! step itself, so they are summed once at knots and read back from a table
 //! ([`super::table`]).
 
-use super::SelfWeight;
 use super::table::{Table, horner};
 use super::trig::sin_cos_lanes;
+use super::{Axis, Plane, SelfWeight};
 use super::{LANES, Lanes, Params, Vector, lane0};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
@@ -36,6 +36,9 @@ pub struct MeasuredRail {
     /// The knots' cells: the first knot at or after x_0 + i w, and 1/w.
     cells: Vec<u32>,
     inv_w: f64,
+    /// The lateral running surface measured at the same x (a profile's optional `r_lateral`
+    /// column), as its own spline: plane t's surface.
+    pub lateral: Option<Arc<MeasuredRail>>,
 }
 
 /// A measured rail as stored (the pieces and cells follow from it).
@@ -45,17 +48,36 @@ struct Profile {
     x: Vec<f64>,
     r: Vec<f64>,
     m: Vec<f64>,
+    /// The lateral column and its moments, when measured.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    r_lateral: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    m_lateral: Option<Vec<f64>>,
 }
 
 impl From<Profile> for MeasuredRail {
     fn from(p: Profile) -> Self {
-        MeasuredRail::with_moments(p.name, p.x, p.r, p.m)
+        let lateral = p.r_lateral.zip(p.m_lateral).map(|(r, m)| {
+            Arc::new(MeasuredRail::with_moments(
+                p.name.clone(),
+                p.x.clone(),
+                r,
+                m,
+            ))
+        });
+        MeasuredRail {
+            lateral,
+            ..MeasuredRail::with_moments(p.name, p.x, p.r, p.m)
+        }
     }
 }
 
 impl From<MeasuredRail> for Profile {
     fn from(m: MeasuredRail) -> Self {
+        let lateral = m.lateral.as_deref();
         Profile {
+            r_lateral: lateral.map(|l| l.r.clone()),
+            m_lateral: lateral.map(|l| l.m.clone()),
             name: m.name,
             x: m.x,
             r: m.r,
@@ -86,6 +108,16 @@ impl MeasuredRail {
             }
         }
         MeasuredRail::with_moments(name.to_string(), x, r, m)
+    }
+
+    /// This profile with a lateral running surface r_lateral measured at the same x (its own
+    /// natural cubic spline; as many values as knots, checked by the caller).
+    pub fn with_lateral(self, r_lateral: Vec<f64>) -> Self {
+        let lateral = MeasuredRail::new(&self.name, self.x.clone(), r_lateral);
+        MeasuredRail {
+            lateral: Some(Arc::new(lateral)),
+            ..self
+        }
     }
 
     /// The spline of knots (x, r) with moments m: its pieces and cells.
@@ -133,6 +165,7 @@ impl MeasuredRail {
             pieces,
             cells,
             inv_w,
+            lateral: None,
         }
     }
 
@@ -199,14 +232,27 @@ impl Components {
     /// The random profile of `p`, reproducible from `rail_seed` on any machine: phase k is
     /// 2π · (the k-th `next_u64` of ChaCha8Rng::seed_from_u64(rail_seed), top 53 bits) / 2⁵³.
     pub fn new(p: &Params) -> Self {
+        Components::in_plane(p, Axis::Pitch)
+    }
+
+    /// The random profile of one plane: plane n's of level rail_psd from stream 0 of rail_seed
+    /// (the one [`Components::new`] gives), plane t's of level rail_lateral_psd, with the same
+    /// exponent, wavelengths and count, from stream 1 (`set_stream(1)`): another sequence of
+    /// the same seed, so the two profiles are independent and each seed fixes both.
+    pub fn in_plane(p: &Params, axis: Axis) -> Self {
+        let (level, stream) = match axis {
+            Axis::Pitch => (p.rail_psd, 0),
+            Axis::Yaw => (p.rail_lateral_psd, 1),
+        };
         let k = p.rail_components.max(1);
         let (lo, hi) = (TAU / p.rail_lambda_max, TAU / p.rail_lambda_min);
         let band = (hi - lo) / k as f64;
         let mut rng = ChaCha8Rng::seed_from_u64(p.rail_seed);
+        rng.set_stream(stream);
         let omega: Vec<f64> = (0..k).map(|i| lo + (i as f64 + 0.5) * band).collect();
         let amplitude = omega
             .iter()
-            .map(|&w| (2.0 * p.rail_psd * w.powf(-p.rail_psd_exponent) * band).sqrt())
+            .map(|&w| (2.0 * level * w.powf(-p.rail_psd_exponent) * band).sqrt())
             .collect();
         let phase = (0..k)
             .map(|_| TAU * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
@@ -249,16 +295,48 @@ pub struct Surface {
 }
 
 impl Surface {
-    /// The surface of `p`, with a measured profile when one is given.
+    /// The (plane n) surface of `p`, with a measured profile when one is given.
     pub fn new(p: &Params, measured: Option<Arc<MeasuredRail>>) -> Self {
-        let sine = (p.rail_amplitude != 0.0)
-            .then(|| (p.rail_amplitude, TAU / p.rail_wavelength, p.rail_phase));
-        let random = (p.rail_psd > 0.0).then(|| {
+        Surface::in_plane(p, &Plane::of(p, Axis::Pitch), measured)
+    }
+
+    /// The running surface of one plane of `p`: plane n's from the rail_* irregularities and a
+    /// measured profile's r, plane t's from the rail_lateral_* ones and its r_lateral; the
+    /// rail's sag under its own weight in either, bent by that plane's share of the weight over
+    /// its own stiffness.
+    pub fn in_plane(p: &Params, plane: &Plane, measured: Option<Arc<MeasuredRail>>) -> Self {
+        let (amplitude, wavelength, phase, level) = match plane.axis {
+            Axis::Pitch => (
+                p.rail_amplitude,
+                p.rail_wavelength,
+                p.rail_phase,
+                p.rail_psd,
+            ),
+            Axis::Yaw => (
+                p.rail_lateral_amplitude,
+                p.rail_lateral_wavelength,
+                p.rail_lateral_phase,
+                p.rail_lateral_psd,
+            ),
+        };
+        let sine = (amplitude != 0.0).then(|| (amplitude, TAU / wavelength, phase));
+        let random = (level > 0.0).then(|| {
             let h = p.rail_lambda_min / 32.0;
-            Table::new(&Components::new(p), -2.0 * h, p.l + 2.0 * h, h)
+            Table::new(
+                &Components::in_plane(p, plane.axis),
+                -2.0 * h,
+                p.l + 2.0 * h,
+                h,
+            )
         });
-        let sag = (p.rail_self_weight == SelfWeight::Sag)
-            .then(|| (p.rho_a * p.g * p.theta_e.cos() / (24.0 * p.ei), p.l));
+        // ρA g cos θ_E, then the plane's share (exact for plane n of an unrolled rail).
+        let weight = p.rho_a * p.g * p.theta_e.cos() * plane.weight_share;
+        let sag = (p.rail_self_weight == SelfWeight::Sag && weight != 0.0)
+            .then(|| (weight / (24.0 * plane.ei), p.l));
+        let measured = match plane.axis {
+            Axis::Pitch => measured,
+            Axis::Yaw => measured.and_then(|m| m.lateral.clone()),
+        };
         Surface {
             sine,
             random,
@@ -384,6 +462,55 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(42);
         let first = TAU * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
         assert_eq!(a.phase[0], first);
+    }
+
+    /// The lateral random profile has the vertical one's amplitudes and wavenumbers (same
+    /// exponent, wavelengths, count) at its own level, and its phases from stream 1 of the same
+    /// seed: another sequence, fixed by the seed.
+    #[test]
+    fn the_lateral_profile_takes_its_own_stream_of_the_seed() {
+        let p = Params {
+            rail_lateral_psd: 4e-7,
+            ..random()
+        };
+        let (n, t) = (
+            Components::in_plane(&p, Axis::Pitch),
+            Components::in_plane(&p, Axis::Yaw),
+        );
+        assert_eq!(n, Components::new(&p));
+        assert_eq!(n.omega, t.omega);
+        for (a, b) in n.amplitude.iter().zip(&t.amplitude) {
+            assert!((b / a - 2.0).abs() < 1e-12);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        rng.set_stream(1);
+        assert_eq!(
+            t.phase[0],
+            TAU * (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        );
+        let same = n.phase.iter().zip(&t.phase).filter(|(a, b)| a == b).count();
+        assert_eq!(same, 0);
+        assert_eq!(t, Components::in_plane(&p, Axis::Yaw));
+    }
+
+    /// A measured profile with a lateral column keeps it through sweep.json (its splines are
+    /// rebuilt from the stored knots and moments), and one without writes no lateral fields.
+    #[test]
+    fn a_measured_profile_keeps_its_lateral_column_when_stored() {
+        let x: Vec<f64> = (0..=20).map(|i| i as f64 * 0.5).collect();
+        let r: Vec<f64> = x.iter().map(|x| 1e-3 * (0.9 * x).sin()).collect();
+        let t: Vec<f64> = x.iter().map(|x| 2e-3 * (0.4 * x).cos()).collect();
+        let plain = MeasuredRail::new("m", x.clone(), r.clone());
+        let text = serde_json::to_string(&plain).unwrap();
+        assert!(!text.contains("lateral"), "{text}");
+        let both = plain.with_lateral(t);
+        let back: MeasuredRail =
+            serde_json::from_str(&serde_json::to_string(&both).unwrap()).unwrap();
+        assert_eq!(back, both);
+        assert_eq!(
+            back.lateral.as_ref().unwrap().at(3.3),
+            both.lateral.unwrap().at(3.3)
+        );
     }
 
     /// The sag is the textbook deflection: 5 w L⁴/(384 EI) at mid-span, zero at the supports,

@@ -3,7 +3,7 @@
 //! [`Tracker`] follows a run rather than a pure function per instant.
 
 use super::ThrustDirection;
-use super::{Conventions, Excitation, Params, Phase, State};
+use super::{Axis, Conventions, Excitation, Params, Phase, Plane, State};
 
 /// Constants of eq. (8) and the load factors of eqs. (11) and (20).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,19 +32,28 @@ pub struct Derived {
     pub rho_m_star: f64,
     /// ρ_M* ḡ.
     pub rho_f_star: f64,
-    /// sin(thrust_angle): the transverse share of the thrust.
+    /// The transverse share of the thrust in this plane: sin δ cos δ_t (pitch) or sin δ_t (yaw).
     pub thrust_sin: f64,
-    /// cos δ, the normal thrust per unit of pitch when the thrust is along the body.
+    /// cos δ cos δ_t, the axial share: the normal thrust per unit of pitch (or yaw) when the
+    /// thrust is along the body.
     pub thrust_cos: f64,
+    /// The thrust line's arm about the CG in this plane, m: M_T = P arm.
+    pub arm: f64,
 }
 
 impl Derived {
-    /// The constants of a parameter set.
+    /// The constants of a parameter set in its pitch plane (plane n; with an unrolled rail,
+    /// the paper's).
     pub fn new(p: &Params) -> Self {
+        Derived::in_plane(p, &Plane::of(p, Axis::Pitch))
+    }
+
+    /// The constants of one plane of a parameter set: that plane's ḡ, inertia and thrust.
+    pub fn in_plane(p: &Params, plane: &Plane) -> Self {
         let r1 = p.d1 / p.d;
         let r2 = 1.0 - r1;
-        let gbar = p.g * p.theta_e.cos();
-        let j = p.j / (p.m * p.d * p.d);
+        let gbar = plane.gbar;
+        let j = plane.inertia / (p.m * p.d * p.d);
         let (j1, j2, j3) = (j - r1 * r2, j + r1 * r1, j + r2 * r2);
         let rho_m = 2.0 * p.m / (p.rho_a * p.l);
         let rho_m_star = rho_m * j / j2;
@@ -61,8 +70,9 @@ impl Derived {
             rho_f: rho_m * gbar,
             rho_m_star,
             rho_f_star: rho_m_star * gbar,
-            thrust_sin: p.thrust_angle.sin(),
-            thrust_cos: p.thrust_angle.cos(),
+            thrust_sin: plane.thrust_sin,
+            thrust_cos: p.axial_share(),
+            arm: plane.arm,
         }
     }
 
@@ -158,9 +168,13 @@ pub struct Tracker {
 }
 
 impl Tracker {
-    /// A tracker for one launch.
+    /// A tracker for one launch in its pitch plane.
     pub fn new(p: &Params, conventions: Conventions, t_front_off: f64) -> Self {
-        let dv = Derived::new(p);
+        Tracker::in_plane(p, Derived::new(p), conventions, t_front_off)
+    }
+
+    /// A tracker for one plane of a launch, with that plane's constants `dv`.
+    pub fn in_plane(p: &Params, dv: Derived, conventions: Conventions, t_front_off: f64) -> Self {
         Tracker {
             dv,
             m: p.m,

@@ -70,14 +70,23 @@ pub enum SolveError {
 
 /// Receives each row of a run's response as it is computed.
 pub trait Observer {
-    /// Called at t = 0, after every step, and once more at t_F for the start of tip-off.
+    /// Called at t = 0, after every step, and once more at t_F for the start of tip-off, with
+    /// plane n's (pitch) response, when plane t does not run.
     fn observe(&mut self, sample: &Sample);
+    /// The same instants when plane t runs: plane n's response and plane t's beside it (plane
+    /// t's pitch fields are its yaw ψ̄, ψ̄̇, ψ̈*, its forces the lateral shoe forces).
+    fn observe_planes(&mut self, pitch: &Sample, yaw: &Sample);
 }
 
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn observe(&mut self, s: &Sample) {
         self.0.observe(s);
         self.1.observe(s);
+    }
+
+    fn observe_planes(&mut self, pitch: &Sample, yaw: &Sample) {
+        self.0.observe_planes(pitch, yaw);
+        self.1.observe_planes(pitch, yaw);
     }
 }
 
@@ -139,129 +148,250 @@ pub fn simulate_on<O: Observer>(
     launch: &Launch,
     obs: &mut O,
 ) -> Result<RunEnd, SolveError> {
+    // The planar run and the two-plane one are separate functions, each with its whole step
+    // inlined: one function holding both would share (and spill) one register allocation.
+    let lateral = launch.lateral.as_deref();
     #[cfg(target_arch = "x86_64")]
     if isa == Isa::Avx2 && avx2_fma() {
         // SAFETY: the CPU has just been checked to support AVX2 and FMA.
-        return unsafe { run_avx2(launch, obs) };
+        return unsafe {
+            match lateral {
+                None => run_avx2::<O, false>(launch, None, obs),
+                Some(_) => run_avx2::<O, true>(launch, lateral, obs),
+            }
+        };
     }
     let _ = isa;
-    run::<Lanes, O>(launch, obs)
+    match lateral {
+        None => run::<O, false>(launch, None, obs),
+        Some(_) => run::<O, true>(launch, lateral, obs),
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn run_avx2<O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
-    run::<Avx, O>(launch, obs)
+fn run_avx2<O: Observer, const LATERAL: bool>(
+    launch: &Launch,
+    lateral: Option<&Launch>,
+    obs: &mut O,
+) -> Result<RunEnd, SolveError> {
+    run_planes::<Avx, O, LATERAL>(launch, lateral, obs)
 }
 
-/// Turns the rail's motion at t into the vehicle's response and hands it to `obs`; a response
-/// that is not finite ends the run, naming the first mode that went wrong.
-#[inline(always)]
-fn emit<O: Observer>(
-    (tracker, obs): (&mut Tracker, &mut O),
-    st: &Stepper,
-    phase: Phase,
-    t: f64,
-    motion: &ShoeMotion,
-    excitation: &Excitation,
-) -> Result<(), SolveError> {
-    let sample = tracker.sample(phase, t, motion, excitation);
-    // Any non-finite coordinate reaches these sums; find which only when one does.
-    if !(sample.cg.is_finite() && sample.pitch_rate.is_finite() && sample.rear_force.is_finite()) {
-        let mode = st.non_finite_mode().unwrap_or(0);
-        return Err(SolveError::NonFinite { t, mode });
-    }
-    obs.observe(&sample);
-    Ok(())
+#[inline(never)]
+fn run<O: Observer, const LATERAL: bool>(
+    launch: &Launch,
+    lateral: Option<&Launch>,
+    obs: &mut O,
+) -> Result<RunEnd, SolveError> {
+    run_planes::<Lanes, O, LATERAL>(launch, lateral, obs)
 }
 
-#[inline(always)]
-fn run<V: Vector, O: Observer>(launch: &Launch, obs: &mut O) -> Result<RunEnd, SolveError> {
-    let p = &launch.params;
-    let elastic = launch.options.guideway == Guideway::Elastic;
-    let steady = launch.steady();
-    let mut tracker = Tracker::new(p, launch.options.conventions, launch.t_front_off);
-    let mut st = Stepper::new(launch, Alpha::new(RHO_INF));
-    let shoes = |st: &Stepper, t: f64| {
-        if elastic {
-            launch.rail_motion(&st.state, t)
-        } else {
-            launch.rigid_shoe_motion(t)
+/// One plane of a run: its launch, vehicle tracker, modal state and planned motion.
+struct PlaneRun<'a> {
+    launch: &'a Launch,
+    tracker: Tracker,
+    st: Stepper,
+    batch: Batch,
+    elastic: bool,
+    steady: bool,
+    body: bool,
+}
+
+impl<'a> PlaneRun<'a> {
+    fn new(launch: &'a Launch) -> Self {
+        let p = &launch.params;
+        let conventions = launch.options.conventions;
+        let mut run = PlaneRun {
+            launch,
+            tracker: Tracker::in_plane(p, launch.derived, conventions, launch.t_front_off),
+            st: Stepper::new(launch, Alpha::new(RHO_INF)),
+            batch: Batch::default(),
+            elastic: launch.options.guideway == Guideway::Elastic,
+            steady: launch.steady(),
+            body: launch.body_thrust(),
+        };
+        if run.elastic {
+            run.st.start(launch);
         }
-    };
-    let body = launch.body_thrust();
-    if elastic {
-        st.start(launch);
+        if run.body {
+            // The pitch the first step's loads see: the static one at t = 0.
+            let pitch = launch.pitch_of(&run.shoes(0.0), 0.0);
+            run.tracker.seed(0.0, pitch);
+        }
+        run
     }
-    if body {
-        // The pitch the first step's loads see: the static one at t = 0.
-        tracker.seed(0.0, launch.pitch_of(&shoes(&st, 0.0), 0.0));
+
+    /// The rail's motion under the shoes at t from the current state.
+    fn shoes(&self, t: f64) -> ShoeMotion {
+        if self.elastic {
+            self.launch.rail_motion(&self.st.state, t)
+        } else {
+            self.launch.rigid_shoe_motion(t)
+        }
     }
+
+    /// Prepares the steps of length h of `phase`, which starts at t0.
+    fn begin(&mut self, phase: Phase, t0: f64, h: f64) {
+        if self.elastic {
+            if phase == Phase::TipOff {
+                self.st
+                    .restart(self.launch, phase, t0, self.tracker.predict(t0));
+            }
+            self.st.set_step(self.launch, phase, h);
+        }
+    }
+
+    /// Plans the steps `first..last` of `phase` (see [`Batch::plan`]).
+    #[inline(always)]
+    fn plan<V: Vector>(
+        &mut self,
+        phase: Phase,
+        range: (usize, usize),
+        time: impl Fn(usize) -> f64,
+    ) {
+        if self.elastic {
+            let lead = self.st.lead();
+            self.batch.plan::<V>(self.launch, phase, range, lead, time);
+        }
+    }
+
+    /// Step i of `phase` from time(i): the vehicle's response at its start.
+    #[inline(always)]
+    fn step<V: Vector>(
+        &mut self,
+        phase: Phase,
+        i: usize,
+        time: impl Fn(usize) -> f64,
+    ) -> Result<Sample, SolveError> {
+        let launch = self.launch;
+        if self.elastic {
+            let mut step = self.batch.motion(i);
+            if self.body {
+                // The thrust's normal part at the pitch extrapolated to the step's
+                // intermediate time (the vehicle's pitch is not a beam coordinate).
+                let pitch = self.tracker.predict(time(i) + self.st.lead());
+                let w = self.batch.pitch_load(i);
+                step.load = [step.load[0] + w[0] * pitch, step.load[1] + w[1] * pitch];
+            }
+            let motion = self.st.step_with::<V>(launch, &step);
+            let live;
+            let x = if self.steady {
+                &Excitation::NONE
+            } else {
+                live = self.batch.excitation(i);
+                &live
+            };
+            self.sample(phase, time(i), &motion, x)
+        } else {
+            let t = time(i);
+            let live;
+            let x = if self.steady {
+                &Excitation::NONE
+            } else {
+                live = launch.excitation(phase, t);
+                &live
+            };
+            self.sample(phase, t, &launch.rigid_shoe_motion(t), x)
+        }
+    }
+
+    /// [`PlaneRun::step`] with the response handed to `obs` where it is made (a sample
+    /// returned by value and read back costs a short step a few percent).
+    #[inline(always)]
+    fn step_into<V: Vector, O: Observer>(
+        &mut self,
+        phase: Phase,
+        i: usize,
+        time: impl Fn(usize) -> f64,
+        obs: &mut O,
+    ) -> Result<(), SolveError> {
+        let sample = self.step::<V>(phase, i, time)?;
+        obs.observe(&sample);
+        Ok(())
+    }
+
+    /// The vehicle's response at the end t1 of `phase`, after its last step.
+    fn end(&mut self, phase: Phase, t1: f64) -> Result<Sample, SolveError> {
+        let x = self.launch.excitation(phase, t1);
+        let motion = self.shoes(t1);
+        self.sample(phase, t1, &motion, &x)
+    }
+
+    /// Turns the rail's motion at t into the vehicle's response; a response that is not finite
+    /// ends the run, naming the first mode that went wrong.
+    #[inline(always)]
+    fn sample(
+        &mut self,
+        phase: Phase,
+        t: f64,
+        motion: &ShoeMotion,
+        excitation: &Excitation,
+    ) -> Result<Sample, SolveError> {
+        let sample = self.tracker.sample(phase, t, motion, excitation);
+        // Any non-finite coordinate reaches these sums; find which only when one does.
+        if !(sample.cg.is_finite()
+            && sample.pitch_rate.is_finite()
+            && sample.rear_force.is_finite())
+        {
+            let mode = self.st.non_finite_mode().unwrap_or(0);
+            return Err(SolveError::NonFinite { t, mode });
+        }
+        Ok(sample)
+    }
+}
+
+/// Steps plane n and, with `LATERAL`, plane t beside it, through the same steps: the planes
+/// share the motion and every step time, so each instant's two samples go to the observer
+/// together. Without plane t this is the planar model's run, unchanged.
+#[inline(always)]
+fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
+    launch: &Launch,
+    lateral: Option<&Launch>,
+    obs: &mut O,
+) -> Result<RunEnd, SolveError> {
+    let p = &launch.params;
+    let mut pitch = PlaneRun::new(launch);
+    let mut yaw = lateral.filter(|_| LATERAL).map(PlaneRun::new);
     let (mut steps, mut max_step) = (0, 0.0f64);
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
     ];
-    let mut batch = Batch::default();
     for (phase, t0, t1) in phases {
         let n = steps_for(t1 - t0, p.dt);
         let h = (t1 - t0) / n as f64;
         // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
         let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
-        if elastic {
-            if phase == Phase::TipOff {
-                st.restart(launch, phase, t0, tracker.predict(t0));
-            }
-            st.set_step(launch, phase, h);
+        pitch.begin(phase, t0, h);
+        if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
+            y.begin(phase, t0, h);
         }
         // A step returns the rail's motion at its start (see Stepper::step): the sample at
         // time(i) comes from step i, and the phase's last is taken after its last step.
         for first in (0..n).step_by(BATCH) {
             let last = (first + BATCH).min(n);
-            if elastic {
-                batch.plan::<V>(launch, phase, (first, last), st.lead(), time);
+            pitch.plan::<V>(phase, (first, last), time);
+            if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
+                y.plan::<V>(phase, (first, last), time);
             }
+            // No closures here: a closure's body does not inherit the AVX2 copy's target
+            // features, and its vector operations would run out of line.
             for i in first..last {
-                if elastic {
-                    let mut step = batch.motion(i);
-                    if body {
-                        // The thrust's normal part at the pitch extrapolated to the step's
-                        // intermediate time (the vehicle's pitch is not a beam coordinate).
-                        let pitch = tracker.predict(time(i) + st.lead());
-                        let w = batch.pitch_load(i);
-                        step.load = [step.load[0] + w[0] * pitch, step.load[1] + w[1] * pitch];
+                match yaw.as_mut() {
+                    Some(y) if LATERAL => {
+                        let s = pitch.step::<V>(phase, i, time)?;
+                        obs.observe_planes(&s, &y.step::<V>(phase, i, time)?);
                     }
-                    let motion = st.step_with::<V>(launch, &step);
-                    let live;
-                    let x = if steady {
-                        &Excitation::NONE
-                    } else {
-                        live = batch.excitation(i);
-                        &live
-                    };
-                    emit((&mut tracker, obs), &st, phase, time(i), &motion, x)?;
-                } else {
-                    let t = time(i);
-                    let live;
-                    let x = if steady {
-                        &Excitation::NONE
-                    } else {
-                        live = launch.excitation(phase, t);
-                        &live
-                    };
-                    emit(
-                        (&mut tracker, obs),
-                        &st,
-                        phase,
-                        t,
-                        &launch.rigid_shoe_motion(t),
-                        x,
-                    )?;
+                    _ => pitch.step_into::<V, O>(phase, i, time, obs)?,
                 }
             }
         }
-        let x = launch.excitation(phase, t1);
-        emit((&mut tracker, obs), &st, phase, t1, &shoes(&st, t1), &x)?;
+        let s = pitch.end(phase, t1)?;
+        match yaw.as_mut() {
+            Some(y) if LATERAL => obs.observe_planes(&s, &y.end(phase, t1)?),
+            _ => obs.observe(&s),
+        }
         steps += n;
         max_step = max_step.max(h);
     }

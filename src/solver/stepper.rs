@@ -124,8 +124,9 @@ impl Stepper {
 
     /// Sets Y to the static deflection of eq. (16), Ẏ = 0, and Ÿ from the equation of motion.
     pub fn start(&mut self, launch: &Launch) {
-        // The static deflection under the vehicle's weight alone, whatever the excitation.
-        let weight = launch.coupling(Phase::TwoShoe).1;
+        // The static deflection under the vehicle's weight (and a crosswind's load at rest),
+        // whatever the rest of the excitation.
+        let weight = launch.static_loads();
         self.ops
             .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0), weight);
         for i in 0..launch.modes.len() {

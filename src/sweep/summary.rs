@@ -1,8 +1,8 @@
 //! The dispersion summary of a sampling study: for each design point and each metric, how many
 //! samples were ok, invalid or failed, their mean, spread, extremes and percentiles (linear
 //! interpolation between order statistics, numpy's default), a 95 % bootstrap interval on p95
-//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe would pull
-//! off the rail. It is computed from results.csv after the samples have run, one design point at
+//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe's normal
+//! force reverses (the `pull_off` metric). It is computed from results.csv after the samples have run, one design point at
 //! a time (rows are sorted by index, a design's samples consecutive).
 
 use super::results::{DesignSummary, StudySummary, SweepMeta};
@@ -128,11 +128,7 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         let ok: Vec<_> = rows.iter().filter(|r| r.status == Status::Ok).collect();
         let pull_off = ok
             .iter()
-            .filter(|r| {
-                ["min_rear_force", "min_front_force"]
-                    .iter()
-                    .any(|f| table.value(r, f).is_some_and(|v| v < 0.0))
-            })
+            .filter(|r| crate::response::pulled_off(|m| table.value(r, m)) == Some(true))
             .count() as f64
             / ok.len().max(1) as f64;
         let fields = plan.design_fields(design);
