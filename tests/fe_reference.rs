@@ -2,11 +2,13 @@
 //! elements, consistent mass, modal damping ξ in the FE model's own modes), the vehicle's shoes as
 //! moving constraints on the deflected rail with total-derivative kinematics (ÿ = N q̈ + 2ẋ N′ q̇ +
 //! ẋ² N″ q + ẍ N′ q), Newton–Euler for the rigid vehicle, and the tip-off phase pivoting on the
-//! rear shoe — integrated with a fine classical Runge–Kutta step. None of the paper's modal
-//! matrices (eqs. 12–24) or the engine's operators, integrator or vehicle formulas is used; only
-//! the prescribed motion ζ(t) and its exit times, which do not depend on the guideway, are taken
-//! from the engine. It is the test that would catch a missing physical term, which a dense
-//! reference of the same equations cannot.
+//! rear shoe — integrated with a fine classical Runge–Kutta step. Each bending plane (pitch, yaw)
+//! is a beam of its own, with its own gravity, loads and running surface written out from the
+//! frame of docs/model.md ("Two planes"), and the two rates are combined sample by sample. None
+//! of the paper's modal matrices (eqs. 12–24) or the engine's operators, integrator or vehicle
+//! formulas is used; only the prescribed motion ζ(t) and its exit times, which do not depend on
+//! the guideway, are taken from the engine. It is the test that would catch a missing physical
+//! term, which a dense reference of the same equations cannot.
 
 mod common;
 
@@ -159,17 +161,123 @@ impl Beam {
     }
 }
 
-/// What the reference reports: max |θ̄̇| over the launch, θ̄̇ at t_R, least rear and front force.
-#[derive(Debug, Clone, Copy)]
+/// What the reference reports: max |θ̄̇| over the launch, θ̄̇ at t_R, least rear and front force,
+/// and the rate at every sample (for a second plane's to be combined with, sample by sample).
+#[derive(Debug, Clone)]
 struct Reference {
     max_pitch_rate: f64,
     pitch_rate_at_tipoff: f64,
     min_rear_force: f64,
     min_front_force: f64,
+    rates: Vec<f64>,
 }
 
-/// Runs the launch of `p` (consistent convention: its motion and exit times) on `ne` elements.
+/// One bending plane as the FE model sees it, written out here from the frame of docs/model.md
+/// ("Two planes"), not taken from the engine: its stiffness, its inertia, gravity's component,
+/// the thrust's transverse share, the thrust line's arm, the wind's component and the running
+/// surface.
+#[derive(Debug, Clone, Copy)]
+struct PlaneInput {
+    ei: f64,
+    inertia: f64,
+    gbar: f64,
+    /// The exact transverse share of the thrust at a pitch (or yaw) θ of the vehicle: along the
+    /// rail the direction u = cos δ cos δ_t e1 + sin δ cos δ_t n + sin δ_t t; along the body u
+    /// turned by θ in this plane's (e1, j).
+    lateral: bool,
+    arm: f64,
+    /// W_vec · j, m/s.
+    wind: f64,
+    /// A sinusoidal running surface (A, λ, phase).
+    rail: (f64, f64, f64),
+}
+
+/// The wind seen from the frame: W_vec = W (−cos ψ_w, sin ψ_w, 0) in (down-range, left, up),
+/// e1 = (cos θ_E, 0, sin θ_E), n = cos φ e3 + sin φ e2, t = cos φ e2 − sin φ e3.
+fn frame(p: &Params) -> ([f64; 3], [f64; 3], [f64; 3], [f64; 3]) {
+    let (th, phi, psi, w) = (p.theta_e, p.rail_roll, p.wind_from, p.wind_speed);
+    let e1 = [th.cos(), 0.0, th.sin()];
+    let e2 = [0.0, -1.0, 0.0];
+    let e3 = [th.sin(), 0.0, -th.cos()];
+    let n = std::array::from_fn(|i| phi.cos() * e3[i] + phi.sin() * e2[i]);
+    let t = std::array::from_fn(|i| phi.cos() * e2[i] - phi.sin() * e3[i]);
+    (e1, n, t, [-w * psi.cos(), w * psi.sin(), 0.0])
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+impl PlaneInput {
+    /// Plane n (pitch) or plane t (yaw) of `p`.
+    fn of(p: &Params, lateral: bool) -> Self {
+        let (_, n, t, wv) = frame(p);
+        // Gravity (0, 0, −g) on the plane's direction.
+        let gbar = -p.g * if lateral { t[2] } else { n[2] };
+        if lateral {
+            PlaneInput {
+                ei: p.ei_lateral.unwrap_or(p.ei),
+                inertia: p.j_yaw.unwrap_or(p.j),
+                gbar,
+                lateral,
+                arm: p.thrust_arm_lateral,
+                wind: dot(wv, t),
+                rail: (
+                    p.rail_lateral_amplitude,
+                    p.rail_lateral_wavelength,
+                    p.rail_lateral_phase,
+                ),
+            }
+        } else {
+            PlaneInput {
+                ei: p.ei,
+                inertia: p.j,
+                gbar,
+                lateral,
+                arm: p.thrust_arm,
+                wind: dot(wv, n),
+                rail: (p.rail_amplitude, p.rail_wavelength, p.rail_phase),
+            }
+        }
+    }
+
+    /// The thrust's transverse share in this plane with the vehicle turned by `pitch` in it.
+    fn thrust_share(&self, p: &Params, pitch: f64) -> f64 {
+        let (dn, dt) = (p.thrust_angle, p.thrust_angle_lateral);
+        if self.lateral {
+            // (e1, t) components (cos δ cos δ_t, sin δ_t), turned by the yaw.
+            dt.sin() * pitch.cos() + dn.cos() * dt.cos() * pitch.sin()
+        } else {
+            (dn + pitch).sin() * dt.cos()
+        }
+    }
+
+    /// r, r′, r″ of the plane's running surface at x.
+    fn surface(&self, x: f64) -> (f64, f64, f64) {
+        let (a, lambda, phase) = self.rail;
+        let k = std::f64::consts::TAU / lambda;
+        let (s, c) = (k * x + phase).sin_cos();
+        (a * s, a * k * c, -a * k * k * s)
+    }
+}
+
+/// The aerodynamic normal force in a plane whose wind component is `w_j`, at speed ζ̇ along
+/// the rail: ½ ρ S C_Nα |W_vec − ζ̇ e1| w_j.
+fn aero_force(p: &Params, w_j: f64, zd: f64) -> f64 {
+    let (e1, _, _, wv) = frame(p);
+    let air: [f64; 3] = std::array::from_fn(|i| wv[i] - zd * e1[i]);
+    0.5 * p.air_density * p.aero_area * p.aero_cn_alpha * dot(air, air).sqrt() * w_j
+}
+
+/// Runs the launch of `p` (consistent convention: its motion and exit times) on `ne` elements,
+/// in its pitch plane.
 fn run(p: &Params, ne: usize) -> Reference {
+    run_plane(p, &PlaneInput::of(p, false), ne, 0.0)
+}
+
+/// [`run`] in one plane of `p`, with steps short enough for a frequency of `omega` too (so
+/// that two planes of different stiffness take the same steps).
+fn run_plane(p: &Params, plane: &PlaneInput, ne: usize, omega: f64) -> Reference {
     let launch = Launch::new(
         p,
         Options {
@@ -178,8 +286,14 @@ fn run(p: &Params, ne: usize) -> Reference {
         },
     )
     .unwrap();
-    let beam = Beam::new(p, ne);
-    let veh = NewtonEuler::new(p);
+    let beam = Beam::new(&Params { ei: plane.ei, ..*p }, ne);
+    // The vehicle with this plane's inertia and gravity: NewtonEuler reads ḡ as g cos θ_E.
+    let veh = NewtonEuler::new(&Params {
+        j: plane.inertia,
+        g: plane.gbar,
+        theta_e: 0.0,
+        ..*p
+    });
     let none = Excitation::default();
     let body = p.thrust_direction == ThrustDirection::Body;
     let n = beam.dofs();
@@ -194,14 +308,19 @@ fn run(p: &Params, ne: usize) -> Reference {
             vec![st.z]
         };
         let shapes: Vec<Vec<(usize, f64, f64, f64)>> = xs.iter().map(|&x| beam.shape(x)).collect();
+        // The shoes ride on y = u + r: the surface's total acceleration ζ̈ r′ + ζ̇² r″ is known.
         let b: Vec<f64> = shapes
             .iter()
-            .map(|sh| {
+            .zip(&xs)
+            .map(|(sh, &x)| {
+                let (_, r1, r2) = plane.surface(x);
                 sh.iter()
                     .map(|&(i, _, n1, n2)| {
                         2.0 * st.zd * n1 * v[i] + (st.zd * st.zd * n2 + st.zdd * n1) * q[i]
                     })
-                    .sum()
+                    .sum::<f64>()
+                    + st.zdd * r1
+                    + st.zd * st.zd * r2
             })
             .collect();
         let ns = xs.len();
@@ -211,17 +330,18 @@ fn run(p: &Params, ne: usize) -> Reference {
         let pitch = match (body, two) {
             (false, _) => 0.0,
             (true, true) => {
-                let u = |sh: &[(usize, f64, f64, f64)]| -> f64 {
-                    sh.iter().map(|&(i, nv, _, _)| nv * q[i]).sum()
+                let y = |sh: &[(usize, f64, f64, f64)], x: f64| -> f64 {
+                    sh.iter().map(|&(i, nv, _, _)| nv * q[i]).sum::<f64>() + plane.surface(x).0
                 };
-                (u(&shapes[1]) - u(&shapes[0])) / p.d
+                (y(&shapes[1], xs[1]) - y(&shapes[0], xs[0])) / p.d
             }
             (true, false) => pitch,
         };
         let thrust = launch.thrust(t);
+        let wind = aero_force(p, plane.wind, st.zd);
         let ex = Excitation {
-            force: thrust * (p.thrust_angle + pitch).sin(),
-            moment: thrust * p.thrust_arm,
+            force: thrust * plane.thrust_share(p, pitch) + wind,
+            moment: thrust * plane.arm + wind * p.aero_cp,
             ..none
         };
         let (f0, fa) = veh.affine_under(ns, &ex);
@@ -274,22 +394,31 @@ fn run(p: &Params, ne: usize) -> Reference {
         } else {
             veh.pivot(shoe_acc[0], &ex).0
         };
-        // The shoes' rates ẏ_c = N q̇ + ẋ N′ q, for the pitch rate.
+        // The shoes' rates ẏ_c = N q̇ + ẋ N′ q + ẋ r′, for the pitch rate.
         let rates: Vec<f64> = shapes
             .iter()
-            .map(|sh| {
+            .zip(&xs)
+            .map(|(sh, &x)| {
                 sh.iter()
                     .map(|&(i, nv, n1, _)| nv * v[i] + st.zd * n1 * q[i])
-                    .sum()
+                    .sum::<f64>()
+                    + st.zd * plane.surface(x).1
             })
             .collect();
         (acc, forces, pitch_acc, rates)
     };
-    // The static deflection under the vehicle's weight at t = 0: K q = Σ N_cᵀ λ_c at rest.
+    // The static deflection under the vehicle's weight and the wind's load at rest at t = 0:
+    // K q = Σ N_cᵀ λ_c at rest.
     let q = {
         let mut f = DVector::zeros(n);
         let x0 = launch.kinematics.at(0.0).z;
-        let rest = veh.two_shoe([0.0, 0.0], &none);
+        let wind = aero_force(p, plane.wind, 0.0);
+        let at_rest = Excitation {
+            force: wind,
+            moment: wind * p.aero_cp,
+            ..none
+        };
+        let rest = veh.two_shoe([0.0, 0.0], &at_rest);
         for (x, load) in [(x0, rest[0]), (x0 + p.d, rest[1])] {
             for (i, nv, _, _) in beam.shape(x) {
                 f[i] += nv * load;
@@ -308,9 +437,10 @@ fn run(p: &Params, ne: usize) -> Reference {
         pitch_rate_at_tipoff: 0.0,
         min_rear_force: f64::INFINITY,
         min_front_force: f64::INFINITY,
+        rates: Vec::new(),
     };
     // RK4 is stable for ω h < 2.8: stay well inside it for the FE model's stiffest mode.
-    let h_max = (1e-5f64).min(1.0 / beam.omega_max);
+    let h_max = (1e-5f64).min(1.0 / beam.omega_max.max(omega));
     for (two, t0, t1) in [
         (true, 0.0, launch.t_front_off),
         (false, launch.t_front_off, launch.t_rear_off),
@@ -327,18 +457,20 @@ fn run(p: &Params, ne: usize) -> Reference {
                 s.pitch_rate
             };
             out.max_pitch_rate = out.max_pitch_rate.max(rate.abs());
+            out.rates.push(rate);
             rate
         };
         if !two {
             // The pitch at t_F from the shoes, where tip-off integrates on from.
             let st = launch.kinematics.at(t0);
-            let u = |x: f64| -> f64 {
+            let y = |x: f64| -> f64 {
                 beam.shape(x)
                     .iter()
                     .map(|&(i, nv, _, _)| nv * state.q[i])
-                    .sum()
+                    .sum::<f64>()
+                    + plane.surface(x).0
             };
-            state.pitch = (u(st.z + p.d) - u(st.z)) / p.d;
+            state.pitch = (y(st.z + p.d) - y(st.z)) / p.d;
         }
         state.pitch_rate = observe(t0, &state);
         for i in 0..steps {
@@ -592,4 +724,72 @@ fn default_forces_are_within_half_a_percent_of_the_fe_model() {
     let (n10, default) = (at(10), at(default_n));
     eprintln!("pull-off: FE {fe:.1} N, N = 10 {n10:.1} N, N = {default_n} {default:.1} N");
     assert!(fe < 0.0 && default < 0.0 && n10 > 0.0);
+}
+
+/// Both planes against the FE model, each plane run on its own FE beam (its own stiffness,
+/// gravity, loads and running surface) and the total rate formed sample by sample: the rail
+/// rolled by 30°, a laterally softer rail and a yaw inertia of its own, a crosswind from ahead
+/// and to the right, a misaligned thrust in both planes and a lateral sinusoid. Pitch, yaw and
+/// total rate within 5e-4.
+#[test]
+fn both_planes_agree_with_the_fe_model() {
+    let p = Params {
+        rail_roll: 30f64.to_radians(),
+        ei_lateral: Some(0.6 * 1.2e7),
+        j_yaw: Some(5200.0),
+        wind_speed: 10.0,
+        wind_from: 60f64.to_radians(),
+        aero_area: 0.196,
+        aero_cn_alpha: 10.0,
+        aero_cp: -1.0,
+        thrust_angle: 0.2f64.to_radians(),
+        thrust_arm: 0.002,
+        thrust_angle_lateral: 0.3f64.to_radians(),
+        thrust_arm_lateral: 0.003,
+        rail_lateral_amplitude: 0.001,
+        rail_lateral_wavelength: 1.7,
+        rail_lateral_phase: 0.4,
+        ..Params::default()
+    };
+    // The stiffer plane's highest frequency sets both planes' steps.
+    let omega = Beam::new(&p, 24).omega_max;
+    let (pitch, yaw) = (
+        run_plane(&p, &PlaneInput::of(&p, false), 24, omega),
+        run_plane(&p, &PlaneInput::of(&p, true), 24, omega),
+    );
+    assert_eq!(pitch.rates.len(), yaw.rates.len());
+    let total = pitch
+        .rates
+        .iter()
+        .zip(&yaw.rates)
+        .map(|(a, b)| a.hypot(*b))
+        .fold(0.0, f64::max);
+    let s = engine(&p);
+    eprintln!(
+        "both planes: pitch FE {:.6} engine {:.6} ({:.1e}); yaw FE {:.6} engine {:.6} ({:.1e}); \
+         total FE {total:.6} engine {:.6} ({:.1e})",
+        pitch.max_pitch_rate,
+        s.max_pitch_rate,
+        rel(s.max_pitch_rate, pitch.max_pitch_rate),
+        yaw.max_pitch_rate,
+        s.max_yaw_rate,
+        rel(s.max_yaw_rate, yaw.max_pitch_rate),
+        s.max_angular_rate,
+        rel(s.max_angular_rate, total)
+    );
+    for (name, got, want) in [
+        ("pitch", s.max_pitch_rate, pitch.max_pitch_rate),
+        ("yaw", s.max_yaw_rate, yaw.max_pitch_rate),
+        ("total", s.max_angular_rate, total),
+        ("yaw at t_R", s.yaw_rate_at_tipoff, yaw.pitch_rate_at_tipoff),
+    ] {
+        assert!(rel(got, want) < 5e-4, "{name}: engine {got} vs FE {want}");
+    }
+    // Each input matters here: the yaw is not the pitch, and without the wind it moves.
+    assert!(rel(s.max_yaw_rate, s.max_pitch_rate) > 0.1);
+    let calm = engine(&Params {
+        wind_speed: 0.0,
+        ..p
+    });
+    assert!(rel(calm.max_yaw_rate, s.max_yaw_rate) > 1e-2);
 }
