@@ -6,8 +6,9 @@
 //! within the round, and the median over rounds is reported (with the range), so drift during
 //! the call cancels.
 //!
-//! `cargo bench --bench imperfections` (about 10 s). Exits non-zero when a case with
-//! imperfections on exceeds 1.3× the plain run.
+//! `cargo bench --bench imperfections` (about 20 s). Exits non-zero when a case with
+//! imperfections on exceeds 1.3× the plain run, or one with a lateral load (both bending planes
+//! stepped) 2.2×.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -17,6 +18,8 @@ mod common;
 
 /// The cost target: a run with imperfections on costs at most this much the plain one.
 const TARGET: f64 = 1.3;
+/// A run with a lateral load (both bending planes stepped) costs at most this much the plain one.
+const LATERAL_TARGET: f64 = 2.2;
 const ROUNDS: usize = 15;
 const RUNS: usize = 40;
 
@@ -81,6 +84,52 @@ fn main() {
             o.clone(),
         ),
     ];
+    // Loads in the yaw plane: plane t is run beside plane n (the vehicle of the studies:
+    // S = 0.196 m², C_Nα = 10/rad, centre of pressure 1 m behind the CG).
+    let aero = Params {
+        aero_area: 0.196,
+        aero_cn_alpha: 10.0,
+        aero_cp: -1.0,
+        ..p
+    };
+    let lateral: Vec<(&str, Params, Options)> = vec![
+        (
+            "lateral misalignment",
+            Params {
+                thrust_angle_lateral: 0.003,
+                thrust_arm_lateral: 0.002,
+                ..p
+            },
+            o.clone(),
+        ),
+        (
+            "rail rolled 30 deg",
+            Params {
+                rail_roll: 30f64.to_radians(),
+                ..p
+            },
+            o.clone(),
+        ),
+        (
+            "crosswind 5 m/s from 45 deg",
+            Params {
+                wind_speed: 5.0,
+                wind_from: 45f64.to_radians(),
+                ..aero
+            },
+            o.clone(),
+        ),
+        (
+            "lateral random rail",
+            Params {
+                rail_lateral_psd: 1e-7,
+                ..p
+            },
+            o.clone(),
+        ),
+    ];
+    let planar = cases.len();
+    let cases: Vec<_> = cases.into_iter().chain(lateral).collect();
     let mut times = vec![Vec::with_capacity(ROUNDS); cases.len()];
     for _ in 0..ROUNDS {
         for (k, (_, params, options)) in cases.iter().enumerate() {
@@ -108,14 +157,19 @@ fn main() {
             "{name:<30} {:>10.3} {ratio:>7.3}× {lo:>7.3}–{hi:.3}",
             t * 1e3
         );
-        if ratio > TARGET {
+        if ratio > if k < planar { TARGET } else { LATERAL_TARGET } {
             over.push(*name);
         }
     }
     if over.is_empty() {
-        println!("every case within {TARGET}× the plain run");
+        println!(
+            "every case within {TARGET}× the plain run, with a lateral load within {LATERAL_TARGET}×"
+        );
     } else {
-        println!("over {TARGET}× the plain run: {}", over.join(", "));
+        println!(
+            "over {TARGET}× (with a lateral load {LATERAL_TARGET}×) the plain run: {}",
+            over.join(", ")
+        );
         std::process::exit(1);
     }
 }

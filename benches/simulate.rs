@@ -2,7 +2,8 @@
 //! (consistent) convention unless named: elastic on the copy of the solver this CPU runs (AVX2
 //! where it has it) and on the portable copy, with the paper's ten modes, the paper convention
 //! (at its ten modes), rigid, and with imperfections: a misaligned thrust, every imperfection at
-//! once (with and without a sinusoid besides), and each form of running surface alone.
+//! once (with and without a sinusoid besides), each form of running surface alone, and both
+//! bending planes (a lateral misalignment; a crosswind on a rolled rail).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -86,6 +87,27 @@ fn bench(c: &mut Criterion) {
     let measured = common::measured_profile(&p);
     c.bench_function("simulate/table1-rail-measured", |b| {
         b.iter(|| tipoff::simulate(black_box(&p), measured.clone()).unwrap())
+    });
+    // Both bending planes: a lateral misalignment, and a crosswind with the rail rolled.
+    let lateral = Params {
+        thrust_angle_lateral: 0.003,
+        thrust_arm_lateral: 0.002,
+        ..p
+    };
+    c.bench_function("simulate/table1-lateral", |b| {
+        b.iter(|| tipoff::simulate(black_box(&lateral), Options::default()).unwrap())
+    });
+    let blown = Params {
+        rail_roll: 0.5,
+        wind_speed: 5.0,
+        wind_from: 1.0,
+        aero_area: 0.196,
+        aero_cn_alpha: 10.0,
+        aero_cp: -1.0,
+        ..p
+    };
+    c.bench_function("simulate/table1-crosswind-rolled", |b| {
+        b.iter(|| tipoff::simulate(black_box(&blown), Options::default()).unwrap())
     });
     c.bench_function("simulate/table1-N10", |b| {
         b.iter(|| tipoff::simulate(black_box(&p10), Options::default()).unwrap())

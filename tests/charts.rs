@@ -475,6 +475,13 @@ fn reproduce_regenerates_the_shipped_results() {
         "sobol-table1/sensitivity.json",
         "robust-L-d/summary.csv",
         "design-L-d/optimum-max_pitch_rate-where-min_rear_force-ge-0-where-min_front_force-ge-0.json",
+        "dispersion-3d/results.csv",
+        "dispersion-3d/summary.csv",
+        "roll-design/results.csv",
+        "design-L-d-side/results.csv",
+        "design-L-d-side/optimum-max_angular_rate-refined.json",
+        "design-side-rail/comparison.json",
+        "crosswind-table1/results.csv",
         "table1-history/history-elastic.csv",
         "table1-history/history-rigid.csv",
         "table1-history/summary.json",
@@ -501,6 +508,12 @@ fn reproduce_regenerates_the_shipped_results() {
         "robust-L-d/max_pitch_rate-p99-contour",
         "dispersion-table1/max_pitch_rate-histogram",
         "sobol-table1/max_pitch_rate-sobol",
+        "dispersion-3d/max_angular_rate-histogram",
+        "dispersion-3d/max_yaw_rate-histogram",
+        "roll-design/max_angular_rate-lines",
+        "design-L-d-side/max_angular_rate-contour",
+        "design-side-rail/max_angular_rate-difference",
+        "crosswind-table1/max_yaw_rate-contour",
     ] {
         check_chart(&out.join(chart));
     }
@@ -605,10 +618,17 @@ fn no_chart_draws_text_outside_its_canvas() {
     );
     let fig = tipoff::chart::HistoryFigure {
         title: format!("Time histories of {long}"),
-        elastic: he.samples,
-        rigid: hr.samples,
+        elastic: he.samples.clone(),
+        rigid: hr.samples.clone(),
         t_front_off: e.t_front_off,
         t_rear_off: e.t_rear_off,
+        yaw: [Vec::new(), Vec::new()],
+    };
+    assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
+    // With the yaw plane's panels (any samples beside the pitch ones will do for the layout).
+    let fig = tipoff::chart::HistoryFigure {
+        yaw: [he.samples, hr.samples],
+        ..fig
     };
     assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
     // A best-d-per-L chart whose least value is its last point, with a long subtitle.

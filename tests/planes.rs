@@ -705,3 +705,31 @@ fn the_command_line_takes_the_new_parameters() {
     let (ok, _, _) = run(&["rail_roll=1e300"]);
     assert!(ok, "any finite roll");
 }
+
+/// With a rail as stiff sideways as up and down and a vehicle as stiff in yaw as in pitch, the
+/// roll only shares gravity between two copies of the planar model (θ̄̇ = cos φ Θ, ψ̄̇ = −sin φ Θ):
+/// the total rate is the planar one at every roll, while the pitch and yaw trade places.
+#[test]
+fn an_isotropic_rail_gives_the_same_total_rate_in_any_roll() {
+    let planar = simulate(&Params::default(), Options::default()).unwrap();
+    for roll in [15.0, 30.0, 45.0, 75.0, 120.0, 200.0, 310.0] {
+        let s = simulate(
+            &Params {
+                rail_roll: deg(roll),
+                ..Params::default()
+            },
+            Options::default(),
+        )
+        .unwrap();
+        let rel = (s.max_angular_rate / planar.max_pitch_rate - 1.0).abs();
+        assert!(
+            rel < 1e-12,
+            "{roll}: {} vs {}",
+            s.max_angular_rate,
+            planar.max_pitch_rate
+        );
+        let (c, sn) = (deg(roll).cos(), deg(roll).sin());
+        assert!((s.max_pitch_rate - c.abs() * planar.max_pitch_rate).abs() < 1e-12);
+        assert!((s.max_yaw_rate - sn.abs() * planar.max_pitch_rate).abs() < 1e-12);
+    }
+}

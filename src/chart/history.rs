@@ -19,24 +19,43 @@ pub struct HistoryFigure {
     pub t_front_off: f64,
     /// t_R, s.
     pub t_rear_off: f64,
+    /// The yaw plane's samples beside `elastic` and `rigid`, one for one, when it ran (else
+    /// empty): then the figure adds the yaw rate and the total angular rate.
+    pub yaw: [Vec<Sample>; 2],
 }
 
-type Pick = fn(&Sample) -> Option<f64>;
+/// A panel's value from a pitch sample and the yaw sample beside it, if any.
+type Pick = fn(&Sample, Option<&Sample>) -> Option<f64>;
 
-const PANELS: [(&str, &str, Pick); 6] = [
-    ("CG displacement ȳ", "m", |s| Some(s.cg)),
-    ("CG velocity dȳ/dt", "m/s", |s| Some(s.cg_rate)),
-    ("pitch angle θ", "rad", |s| Some(s.pitch)),
-    ("pitch rate dθ/dt", "rad/s", |s| Some(s.pitch_rate)),
-    ("rear contact force R (R* after t_F)", "N", |s| {
+const PANELS: [(&str, &str, Pick); 8] = [
+    ("CG displacement ȳ", "m", |s, _| Some(s.cg)),
+    ("CG velocity dȳ/dt", "m/s", |s, _| Some(s.cg_rate)),
+    ("pitch angle θ", "rad", |s, _| Some(s.pitch)),
+    ("pitch rate dθ/dt", "rad/s", |s, _| Some(s.pitch_rate)),
+    ("rear contact force R (R* after t_F)", "N", |s, _| {
         Some(s.rear_force)
     }),
-    ("front contact force F", "N", |s| s.front_force),
+    ("front contact force F", "N", |s, _| s.front_force),
+    ("yaw rate dψ/dt", "rad/s", |_, y| y.map(|y| y.pitch_rate)),
+    ("total angular rate ω", "rad/s", |s, y| {
+        y.map(|y| crate::response::total_rate(s.pitch_rate, y.pitch_rate))
+    }),
 ];
+
+impl HistoryFigure {
+    /// The panels it draws: the yaw panels only when the yaw plane ran.
+    fn panels(&self) -> &'static [(&'static str, &'static str, Pick)] {
+        if self.yaw.iter().all(|y| y.is_empty()) {
+            &PANELS[..6]
+        } else {
+            &PANELS
+        }
+    }
+}
 
 impl Figure for HistoryFigure {
     fn size(&self) -> (u32, u32) {
-        (1300, 1000)
+        (1300, 1000 + 300 * (self.panels().len() as u32 - 6) / 2)
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
@@ -49,8 +68,16 @@ impl Figure for HistoryFigure {
             .last()
             .map_or(self.t_rear_off, |s| s.t)
             .max(self.rigid.last().map_or(0.0, |s| s.t));
-        for (area, (name, unit, pick)) in body.split_evenly((3, 2)).iter().zip(PANELS) {
-            let values = || self.elastic.iter().chain(&self.rigid).filter_map(pick);
+        let panels = self.panels();
+        let runs = [(&self.elastic, &self.yaw[0]), (&self.rigid, &self.yaw[1])];
+        // Each run's (pitch sample, its yaw sample) pairs.
+        let pairs = |k: usize| {
+            let (s, y) = runs[k];
+            s.iter().enumerate().map(move |(i, s)| (s, y.get(i)))
+        };
+        let grid = body.split_evenly((panels.len() / 2, 2));
+        for (area, &(name, unit, pick)) in grid.iter().zip(panels) {
+            let values = || pairs(0).chain(pairs(1)).filter_map(|(s, y)| pick(s, y));
             let (lo, hi) = values().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
                 (a.min(v), b.max(v))
             });
@@ -73,19 +100,16 @@ impl Figure for HistoryFigure {
                 .max_light_lines(2)
                 .draw()?;
             let mut occupied = Vec::new();
-            for (k, (label, samples)) in [("elastic", &self.elastic), ("rigid", &self.rigid)]
-                .into_iter()
-                .enumerate()
-            {
+            for (k, label) in ["elastic", "rigid"].into_iter().enumerate() {
                 let colour = series_color(k);
                 // About 1500 points a line: finer than the pixels, and a small SVG.
-                let stride = samples.len().div_ceil(1500).max(1);
-                let last = samples.len().saturating_sub(1);
-                let pts: Vec<(f64, f64)> = samples
-                    .iter()
+                let len = runs[k].0.len();
+                let stride = len.div_ceil(1500).max(1);
+                let last = len.saturating_sub(1);
+                let pts: Vec<(f64, f64)> = pairs(k)
                     .enumerate()
                     .filter(|(i, _)| i % stride == 0 || *i == last)
-                    .filter_map(|(_, s)| Some((s.t, pick(s)?)))
+                    .filter_map(|(_, (s, y))| Some((s.t, pick(s, y)?)))
                     .collect();
                 occupied.extend(super::trace(&chart, &pts));
                 chart

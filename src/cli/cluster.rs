@@ -29,7 +29,7 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
             println!("nominal designs: {}", p.display());
         }
     }
-    let charts = crate::chart::figures::draw_sweep(&table, crate::response::OBJECTIVE.name)?;
+    let charts = super::sweep::draw_charts(&args.dir)?;
     let t = &merged.tally;
     println!(
         "{}: merged {} shards, {} points ({} ok, {} invalid, {} failed)",

@@ -4,7 +4,9 @@
 //! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
 //! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1
 //! and one at every design of an L–d grid, the optima (the design sweep's also with both shoes
-//! pressing on the rail), and the Table 1 time histories.
+//! pressing on the rail), the two-plane studies (a dispersion in pitch and yaw, the rail's roll at
+//! the design optimum, the design chart with the rail at the side, a crosswind at Table 1), and
+//! the Table 1 time histories.
 
 use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
@@ -36,6 +38,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "dispersion-table1",
         "sobol-table1",
         "robust-L-d",
+        "dispersion-3d",
+        "roll-design",
+        "design-L-d-side",
+        "crosswind-table1",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(
@@ -104,6 +110,28 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             out: Some(out),
         })?;
     }
+    // The side-mounted rail against the design chart, by the total rate, and its optimum.
+    let side = args.results.join("design-side-rail");
+    eprintln!(
+        "== design-L-d-side against design-L-d, into {}",
+        side.display()
+    );
+    compare::run(compare::CompareArgs {
+        base: args.results.join("design-L-d"),
+        other: args.results.join("design-L-d-side"),
+        metric: "max_angular_rate".into(),
+        out: Some(side),
+    })?;
+    eprintln!("== optimum of design-L-d-side by the total rate");
+    optimum::run(optimum::OptimumArgs {
+        dir: args.results.join("design-L-d-side"),
+        metric: "max_angular_rate".into(),
+        maximize: false,
+        constraints: Vec::new(),
+        top: 5,
+        refine: true,
+        json: false,
+    })?;
     let history: PathBuf = args.results.join("table1-history");
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {

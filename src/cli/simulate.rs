@@ -200,6 +200,7 @@ fn plot_histories(
         t_rear_off: runs[0].1.t_rear_off,
         elastic: runs[0].2.samples.clone(),
         rigid: runs[1].2.samples.clone(),
+        yaw: [runs[0].2.yaw.clone(), runs[1].2.yaw.clone()],
     };
     // The running surface along the path, when the rail is not straight.
     let launch = crate::model::Launch::new(params, options.clone())?;

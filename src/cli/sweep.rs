@@ -61,6 +61,27 @@ fn threads(n: Option<usize>) -> anyhow::Result<usize> {
     }
 }
 
+/// The charts of a finished sweep in `dir`: the objective's, and the total and yaw rates' when
+/// plane t ran at some point of it (any nonzero max_yaw_rate).
+pub(super) fn draw_charts(dir: &std::path::Path) -> anyhow::Result<Vec<std::path::PathBuf>> {
+    use crate::sweep::table::ResultsTable;
+    let yaw = "max_yaw_rate";
+    let (_, columns) = ResultsTable::header(dir)?;
+    let lateral = columns.iter().any(|c| c == yaw) && {
+        let t = ResultsTable::read_columns(dir, Some(&[yaw]))?;
+        t.rows
+            .iter()
+            .any(|r| t.value(r, yaw).is_some_and(|v| v != 0.0))
+    };
+    let mut charts = Vec::new();
+    for metric in crate::response::charted(lateral) {
+        let columns = crate::chart::figures::chart_columns(metric);
+        let table = ResultsTable::for_charts(dir, &columns)?;
+        charts.extend(crate::chart::figures::draw_sweep(&table, metric)?);
+    }
+    Ok(charts)
+}
+
 pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     let plan = Plan::from_file(&args.spec, args.max_points)?;
     let cfg = RunConfig {
@@ -93,9 +114,7 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     }
     // A shard is part of a grid: its charts are drawn by `tipoff merge`.
     let charts = if cfg.shard.is_none() {
-        let columns = crate::chart::figures::chart_columns(OBJECTIVE.name);
-        let table = crate::sweep::table::ResultsTable::for_charts(&cfg.dir, &columns)?;
-        crate::chart::figures::draw_sweep(&table, OBJECTIVE.name)?
+        draw_charts(&cfg.dir)?
     } else {
         Vec::new()
     };
