@@ -330,6 +330,34 @@ fn a_crosswind_at_constant_speed_on_the_rigid_guideway_has_its_closed_form() {
             }
         }
     }
+    // The same through `simulate --rigid --speed`, to the bit.
+    let p = aero(Params {
+        wind_speed: 12.0,
+        wind_from: deg(90.0),
+        aero_cp: -1.0,
+        ..Params::default()
+    });
+    let o = Options {
+        drive: Drive::Speed(v),
+        ..options(Conventions::Consistent, Guideway::Rigid)
+    };
+    let want = simulate(&p, o).unwrap().yaw_rate_at_tipoff;
+    let out = Command::new(cargo_bin!("tipoff"))
+        .args(["simulate", "--json", "--rigid", "--speed", "25"])
+        .args([
+            "--set",
+            "aero_area=0.196",
+            "--set",
+            "aero_cn_alpha=10",
+            "--set",
+            "aero_cp=-1",
+        ])
+        .args(["--set", "wind_speed=12", "--set", "wind_from=90deg"])
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["yaw_rate_at_tipoff"].as_f64(), Some(want));
+    assert!(want < 0.0);
 }
 
 /// Each lateral input alone moves the response the way the frame's signs say.
