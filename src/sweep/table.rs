@@ -247,6 +247,8 @@ impl ResultsTable {
             .iter()
             .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
             .filter(|d| (d.get)(&p.base) != (d.get)(&table1))
+            // A follower left to follow (EI_lateral as EI) is said by what it follows.
+            .filter(|d| d.follows.is_none_or(|f| (f.given)(&p.base).is_some()))
             .map(|d| {
                 format!(
                     "{}={}",
