@@ -295,10 +295,17 @@ fn no_chart_draws_text_outside_its_canvas() {
     );
     let fig = tipoff::chart::HistoryFigure {
         title: format!("Time histories of {long}"),
-        elastic: he.samples,
-        rigid: hr.samples,
+        elastic: he.samples.clone(),
+        rigid: hr.samples.clone(),
         t_front_off: e.t_front_off,
         t_rear_off: e.t_rear_off,
+        yaw: [Vec::new(), Vec::new()],
+    };
+    assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
+    // With the yaw plane's panels (any samples beside the pitch ones will do for the layout).
+    let fig = tipoff::chart::HistoryFigure {
+        yaw: [he.samples, hr.samples],
+        ..fig
     };
     assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
     // A best-d-per-L chart whose least value is its last point, with a long subtitle.

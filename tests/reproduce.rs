@@ -64,6 +64,12 @@ fn reproduce_regenerates_exactly_the_shipped_results() {
         "robust-L-d/max_pitch_rate-p99-contour",
         "dispersion-table1/max_pitch_rate-histogram",
         "sobol-table1/max_pitch_rate-sobol",
+        "dispersion-3d/max_angular_rate-histogram",
+        "dispersion-3d/max_yaw_rate-histogram",
+        "roll-design/max_angular_rate-lines",
+        "design-L-d-side/max_angular_rate-contour",
+        "design-side-rail/max_angular_rate-difference",
+        "crosswind-table1/max_yaw_rate-contour",
     ] {
         check_chart(&out.join(chart));
     }

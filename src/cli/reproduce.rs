@@ -4,7 +4,9 @@
 //! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
 //! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1
 //! and one at every design of an L–d grid, the optima (the design sweep's also with both shoes
-//! pressing on the rail), and the Table 1 time histories.
+//! pressing on the rail), the two-plane studies (a dispersion in pitch and yaw, the rail's roll at
+//! the design optimum, the design chart with the rail at the side, a crosswind at Table 1), and
+//! the Table 1 time histories.
 
 use super::{compare, optimum, simulate, sweep};
 use std::path::PathBuf;
@@ -36,6 +38,10 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "dispersion-table1",
         "sobol-table1",
         "robust-L-d",
+        "dispersion-3d",
+        "roll-design",
+        "design-L-d-side",
+        "crosswind-table1",
     ] {
         let spec = args.sweeps.join(format!("{name}.json"));
         anyhow::ensure!(
@@ -56,58 +62,70 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
             shard: None,
         })?);
     }
+    let dir = |name: &str| args.results.join(name);
+    let ask = |name: &str, metric: &str, constraints: &[&str], refine: bool| {
+        eprintln!("== optimum of {} by {metric}", dir(name).display());
+        optimum::run(optimum::OptimumArgs {
+            dir: dir(name),
+            metric: metric.into(),
+            maximize: false,
+            constraints: constraints.iter().map(|c| c.to_string()).collect(),
+            top: 5,
+            refine,
+            json: false,
+        })
+    };
+    let compare = |base: &str, other: &str, metric: &str, out: &str| {
+        eprintln!("== {other} against {base}, into {}", dir(out).display());
+        compare::run(compare::CompareArgs {
+            base: dir(base),
+            other: dir(other),
+            metric: metric.into(),
+            out: Some(dir(out)),
+            // The main job's own comparisons, written again.
+            force: true,
+        })
+    };
+    let objective = crate::response::OBJECTIVE.name;
     for name in ["fig14-L-d", "fig14-L-d-consistent", "design-L-d"] {
         for refine in [false, true] {
-            eprintln!("== optimum of {}", args.results.join(name).display());
-            optimum::run(optimum::OptimumArgs {
-                dir: args.results.join(name),
-                metric: crate::response::OBJECTIVE.name.into(),
-                maximize: false,
-                constraints: Vec::new(),
-                top: 5,
-                refine,
-                json: false,
-            })?;
+            ask(name, objective, &[], refine)?;
         }
     }
     // The design sweep's best with both shoes pressing on the rail throughout.
-    eprintln!("== optimum of design-L-d with both least forces >= 0");
-    optimum::run(optimum::OptimumArgs {
-        dir: args.results.join("design-L-d"),
-        metric: crate::response::OBJECTIVE.name.into(),
-        maximize: false,
-        constraints: vec!["min_rear_force>=0".into(), "min_front_force>=0".into()],
-        top: 5,
-        refine: false,
-        json: false,
-    })?;
-    let conventions = args.results.join("fig14-conventions");
-    eprintln!(
-        "== the two conventions over Figure 14's grid, into {}",
-        conventions.display()
-    );
-    compare::run(compare::CompareArgs {
-        base: args.results.join("fig14-L-d"),
-        other: args.results.join("fig14-L-d-consistent"),
-        metric: crate::response::OBJECTIVE.name.into(),
-        out: Some(conventions),
-        force: true,
-    })?;
-    // The two effects the paper leaves out, each against the design chart.
-    for (other, out) in [
-        ("design-L-d-body", "design-body-thrust"),
-        ("design-L-d-self-weight", "design-self-weight"),
-    ] {
-        let out = args.results.join(out);
-        eprintln!("== {other} against design-L-d, into {}", out.display());
-        compare::run(compare::CompareArgs {
-            base: args.results.join("design-L-d"),
-            other: args.results.join(other),
-            metric: crate::response::OBJECTIVE.name.into(),
-            out: Some(out),
-            force: true,
-        })?;
-    }
+    ask(
+        "design-L-d",
+        objective,
+        &["min_rear_force>=0", "min_front_force>=0"],
+        false,
+    )?;
+    // The two conventions over Figure 14's grid; the two effects the paper leaves out, each
+    // against the design chart; the side-mounted rail against it by the total rate.
+    compare(
+        "fig14-L-d",
+        "fig14-L-d-consistent",
+        objective,
+        "fig14-conventions",
+    )?;
+    compare(
+        "design-L-d",
+        "design-L-d-body",
+        objective,
+        "design-body-thrust",
+    )?;
+    compare(
+        "design-L-d",
+        "design-L-d-self-weight",
+        objective,
+        "design-self-weight",
+    )?;
+    compare(
+        "design-L-d",
+        "design-L-d-side",
+        "max_angular_rate",
+        "design-side-rail",
+    )?;
+    ask("design-L-d-side", "max_angular_rate", &[], true)?;
     let history: PathBuf = args.results.join("table1-history");
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {

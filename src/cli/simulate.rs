@@ -3,7 +3,7 @@
 use crate::evaluate::Setup;
 use crate::input::{ParamSource, parse_assignment};
 use crate::model::{Conventions, Drive, Guideway, Options, Params};
-use crate::response::{METRICS, Measured, Sense, Summary};
+use crate::response::{METRICS, Measured, Summary};
 use crate::study::store::history::{HISTORY_SUMMARY, check_dir, check_file, job_id, write_history};
 use anyhow::Context;
 use std::path::PathBuf;
@@ -148,16 +148,23 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
         Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
         _ => None,
     };
+    let notes = params.notes();
     if args.json {
         let mut value = serde_json::to_value(summary)?;
         if let (Some(r), serde_json::Value::Object(map)) = (&report, &mut value) {
             map.insert("motor".into(), serde_json::to_value(r)?);
+        }
+        if let (false, serde_json::Value::Object(map)) = (notes.is_empty(), &mut value) {
+            map.insert("notes".into(), serde_json::to_value(&notes)?);
         }
         println!("{}", serde_json::to_string(&value)?);
     } else {
         print_summary(&params, &options, &summary);
         if let Some(r) = report {
             print_motor(&r);
+        }
+        for n in &notes {
+            println!("  note: {n}");
         }
     }
     Ok(0)
@@ -230,6 +237,7 @@ fn plot_histories(
         t_rear_off: runs[0].1.t_rear_off,
         elastic: runs[0].2.samples.clone(),
         rigid: runs[1].2.samples.clone(),
+        yaw: [runs[0].2.yaw.clone(), runs[1].2.yaw.clone()],
     };
     // The running surface along the path, when the rail is not straight.
     let launch = crate::model::Launch::new(params, options.clone())?;
@@ -294,15 +302,11 @@ fn print_summary(p: &Params, o: &Options, s: &Summary) {
         };
         println!("  {:<26} {value} {unit:<6} {}", m.title, m.name);
     }
-    for m in METRICS
-        .iter()
-        .filter(|m| m.sense == Sense::Higher && m.unit == "N")
-    {
-        if (m.get)(&measured).is_some_and(|v| v < 0.0) {
-            println!(
-                "  warning: {} is negative: that shoe would have to pull on the rail",
-                m.name
-            );
-        }
+    if crate::response::pulled_off(|n| measured.value(n)) == Some(true) {
+        println!(
+            "  warning: {} = 1: a shoe's normal force takes the sign opposite to its static one \
+             (on top of the rail, the shoe would have to pull on the rail; slung under it, push)",
+            crate::response::PULL_OFF
+        );
     }
 }

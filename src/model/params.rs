@@ -6,6 +6,9 @@
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+mod defs;
+pub use defs::*;
+
 /// The parameters of one launch: guideway, vehicle, thrust and solver. A parameter missing when
 /// read back (a sweep.json written before it existed) takes its default, which is always the
 /// value that reproduces what older versions computed.
@@ -82,9 +85,53 @@ pub struct Params {
     pub rail_components: usize,
     /// Random rail: seed of the cosines' phases (default 0).
     pub rail_seed: u64,
-    /// `Sag` (1) adds the rail's static sag under its own weight to the running surface (default
-    /// `Weightless` (0), the paper's rail).
+    /// `Sag` (1) adds the rail's static sag under its own weight to the running surface, in
+    /// both bending planes (default `Weightless` (0), the paper's rail).
     pub rail_self_weight: SelfWeight,
+    /// The rail's roll φ about its axis, rad: 0 puts the vehicle on top of the rail (the
+    /// paper's), π/2 the rail on the vehicle's right, π slings the vehicle under it (any finite
+    /// angle; default 0). Gravity's normal component is g cos θ_E cos φ in plane n (pitch) and
+    /// −g cos θ_E sin φ in plane t (yaw).
+    pub rail_roll: f64,
+    /// The guideway's lateral flexural rigidity (plane t), N·m² (> 0 when given; `None`, the
+    /// default, is "as EI": the parameter table reads it as EI's value).
+    #[serde(rename = "EI_lateral")]
+    pub ei_lateral: Option<f64>,
+    /// The vehicle's yaw moment of inertia about its CG, kg·m² (> 0 when given; `None`, the
+    /// default, is "as J").
+    #[serde(rename = "J_yaw")]
+    pub j_yaw: Option<f64>,
+    /// Lateral thrust misalignment δ_t, rad, positive turning the thrust towards +t (the right
+    /// with the rail on top); |δ_t| < π/2, default 0. The axial force is P cos δ cos δ_t.
+    pub thrust_angle_lateral: f64,
+    /// Lateral thrust misalignment: arm e_t, m, positive for a nose-towards-+t (yaw) moment
+    /// P e_t about the CG (default 0).
+    pub thrust_arm_lateral: f64,
+    /// Lateral running surface: amplitude of r_t(x) = A sin(2πx/λ + φ), m, positive towards +t
+    /// (default 0).
+    pub rail_lateral_amplitude: f64,
+    /// Lateral running surface: its wavelength λ, m (> 0; default 1).
+    pub rail_lateral_wavelength: f64,
+    /// Lateral running surface: its phase at x = 0, rad (default 0).
+    pub rail_lateral_phase: f64,
+    /// Random lateral rail: the PSD level S0, m³/rad (≥ 0; default 0, none). It takes the
+    /// vertical profile's exponent, wavelengths and count; its phases come from its own stream
+    /// of rail_seed, so the two profiles are independent.
+    pub rail_lateral_psd: f64,
+    /// Crosswind: speed of the (horizontal) wind, m/s (≥ 0; default 0).
+    pub wind_speed: f64,
+    /// Crosswind: the direction the wind comes from, rad, measured from the launch azimuth
+    /// towards the right (0: a head wind, π/2: from the right; default 0).
+    pub wind_from: f64,
+    /// Crosswind: density of the air, kg/m³ (≥ 0; default 1.225, sea level).
+    pub air_density: f64,
+    /// The vehicle's aerodynamic reference area S, m² (≥ 0; default 0: no aerodynamic load).
+    pub aero_area: f64,
+    /// The vehicle's normal-force slope C_Nα per radian of angle of attack, 1/rad (≥ 0;
+    /// default 2, slender-body theory's value for any nose; fins add to it).
+    pub aero_cn_alpha: f64,
+    /// The centre of pressure's distance ahead of the CG, m (negative behind it; default 0).
+    pub aero_cp: f64,
 }
 
 /// Which way the thrust acts (the parameter `thrust_direction`; written 0/1 in sweep.json, named
@@ -185,6 +232,21 @@ impl Default for Params {
             rail_components: 64,
             rail_seed: 0,
             rail_self_weight: SelfWeight::Weightless,
+            rail_roll: 0.0,
+            ei_lateral: None,
+            j_yaw: None,
+            thrust_angle_lateral: 0.0,
+            thrust_arm_lateral: 0.0,
+            rail_lateral_amplitude: 0.0,
+            rail_lateral_wavelength: 1.0,
+            rail_lateral_phase: 0.0,
+            rail_lateral_psd: 0.0,
+            wind_speed: 0.0,
+            wind_from: 0.0,
+            air_density: 1.225,
+            aero_area: 0.0,
+            aero_cn_alpha: 2.0,
+            aero_cp: 0.0,
         }
     }
 }
@@ -193,630 +255,6 @@ impl Default for Params {
 pub const MAX_RAIL_KNOTS: f64 = 2e5;
 /// Most knots × components of a random rail's table.
 pub const MAX_RAIL_WORK: f64 = 2e7;
-
-/// Whether a parameter takes any real value or whole numbers only.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Kind {
-    /// Any finite real number in range.
-    Real,
-    /// Whole numbers only (a grid over it stays on whole numbers; refinement leaves it alone).
-    Integer,
-}
-
-/// One end of a parameter's valid range.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Bound {
-    /// No bound on this side (beyond being finite).
-    Free,
-    /// The value itself is allowed.
-    Closed(f64),
-    /// Only values strictly beyond it are allowed.
-    Open(f64),
-}
-
-/// One parameter: everything the CLI, specs, results, charts and docs need to know of it.
-#[derive(Debug, Clone, Copy)]
-pub struct ParamDef {
-    /// The ASCII name used everywhere (`--set NAME=…`, spec keys, CSV columns).
-    pub name: &'static str,
-    /// SI unit ("1" for a dimensionless number).
-    pub unit: &'static str,
-    /// Real or integer.
-    pub kind: Kind,
-    /// A readable title for charts and tables, e.g. "Guideway length".
-    pub title: &'static str,
-    /// What it is, in a sentence.
-    pub description: &'static str,
-    /// Lower end of the valid range.
-    pub min: Bound,
-    /// Upper end of the valid range.
-    pub max: Bound,
-    /// A constraint relating it to other parameters, checked by [`Params::validate`], for docs.
-    pub relation: &'static str,
-    /// Appended to a range error: why the range ends where it does.
-    pub note: &'static str,
-    /// Names of a whole-number parameter's values, by value (`rail` = 0, `body` = 1); a name is
-    /// accepted wherever the number is. Empty for a plain number.
-    pub choices: &'static [&'static str],
-    /// Reads it from a parameter set.
-    pub get: fn(&Params) -> f64,
-    /// Writes an already checked value into a parameter set.
-    pub set: fn(&mut Params, f64),
-}
-
-/// Most modes a run may use; more is refused up front rather than run for hours.
-pub const MAX_MODES: usize = 2000;
-/// Why the mode limit is where it is, and how to move it.
-const MODES_LIMIT: &str = "(the limit tipoff::model::MAX_MODES: Table 1 converges by N = 20; raise the constant and rebuild for more)";
-
-/// Most time steps a run may take.
-pub const MAX_STEPS: f64 = 1e8;
-
-const POS: Bound = Bound::Open(0.0);
-const NONNEG: Bound = Bound::Closed(0.0);
-const FREE: Bound = Bound::Free;
-
-/// Every parameter, in Table 1 order (the order of [`Params`]'s fields and of every listing).
-pub const PARAMS: &[ParamDef] = &[
-    ParamDef {
-        name: "EI",
-        unit: "N·m²",
-        kind: Kind::Real,
-        title: "Flexural rigidity",
-        description: "flexural rigidity of the guideway",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.ei,
-        set: |p, v| p.ei = v,
-    },
-    ParamDef {
-        name: "rho_A",
-        unit: "kg/m",
-        kind: Kind::Real,
-        title: "Guideway mass per length",
-        description: "mass per unit length of the guideway",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rho_a,
-        set: |p, v| p.rho_a = v,
-    },
-    ParamDef {
-        name: "xi",
-        unit: "1",
-        kind: Kind::Real,
-        title: "Damping ratio",
-        description: "modal damping ratio of the guideway, the same for every mode",
-        min: NONNEG,
-        max: Bound::Open(1.0),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.xi,
-        set: |p, v| p.xi = v,
-    },
-    ParamDef {
-        name: "L",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Guideway length",
-        description: "guideway length, the simply supported span",
-        min: POS,
-        max: FREE,
-        relation: "zeta_R + d < L",
-        note: "",
-        choices: &[],
-        get: |p| p.l,
-        set: |p, v| p.l = v,
-    },
-    ParamDef {
-        name: "theta_E",
-        unit: "rad",
-        kind: Kind::Real,
-        title: "Inclination",
-        description: "inclination of the guideway above the horizontal",
-        min: NONNEG,
-        max: Bound::Open(std::f64::consts::FRAC_PI_2),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.theta_e,
-        set: |p, v| p.theta_e = v,
-    },
-    ParamDef {
-        name: "m",
-        unit: "kg",
-        kind: Kind::Real,
-        title: "Vehicle mass",
-        description: "vehicle mass",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.m,
-        set: |p, v| p.m = v,
-    },
-    ParamDef {
-        name: "J",
-        unit: "kg·m²",
-        kind: Kind::Real,
-        title: "Pitch inertia",
-        description: "vehicle pitch moment of inertia about its CG",
-        min: NONNEG,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.j,
-        set: |p, v| p.j = v,
-    },
-    ParamDef {
-        name: "d",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Shoe spacing",
-        description: "distance between the rear and the front shoe",
-        min: POS,
-        max: FREE,
-        relation: "zeta_R + d < L",
-        note: "",
-        choices: &[],
-        get: |p| p.d,
-        set: |p, v| p.d = v,
-    },
-    ParamDef {
-        name: "d1",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Rear shoe to CG",
-        description: "distance from the rear shoe to the vehicle's CG",
-        min: NONNEG,
-        max: FREE,
-        relation: "d1 <= d",
-        note: "",
-        choices: &[],
-        get: |p| p.d1,
-        set: |p, v| p.d1 = v,
-    },
-    ParamDef {
-        name: "zeta_R",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Rear shoe start",
-        description: "rear-shoe position at t = 0, from the lower end of the guideway",
-        min: NONNEG,
-        max: FREE,
-        relation: "zeta_R + d < L",
-        note: "",
-        choices: &[],
-        get: |p| p.zeta_r,
-        set: |p, v| p.zeta_r = v,
-    },
-    ParamDef {
-        name: "t_b",
-        unit: "s",
-        kind: Kind::Real,
-        title: "Thrust build-up time",
-        description: "time over which the thrust ramps linearly from 0 to P_max",
-        min: NONNEG,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.t_b,
-        set: |p, v| p.t_b = v,
-    },
-    ParamDef {
-        name: "P_max",
-        unit: "N",
-        kind: Kind::Real,
-        title: "Thrust",
-        description: "thrust after build-up",
-        min: POS,
-        max: FREE,
-        relation: "P_max > m g sin(theta_E)",
-        note: "",
-        choices: &[],
-        get: |p| p.p_max,
-        set: |p, v| p.p_max = v,
-    },
-    ParamDef {
-        name: "g",
-        unit: "m/s²",
-        kind: Kind::Real,
-        title: "Gravity",
-        description: "gravitational acceleration",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.g,
-        set: |p, v| p.g = v,
-    },
-    ParamDef {
-        name: "dt",
-        unit: "s",
-        kind: Kind::Real,
-        title: "Time step",
-        description: "time step of the integrator (a phase shorter than dt is taken in one shorter step)",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.dt,
-        set: |p, v| p.dt = v,
-    },
-    ParamDef {
-        name: "N",
-        unit: "1",
-        kind: Kind::Integer,
-        title: "Modes",
-        description: "number of guideway modes in the modal superposition (not in Table 1: the \
-                      paper used 10, which converges the pitch rate; 24 converges the forces)",
-        min: Bound::Closed(1.0),
-        max: Bound::Closed(MAX_MODES as f64),
-        relation: "",
-        note: MODES_LIMIT,
-        choices: &[],
-        get: |p| p.n as f64,
-        set: |p, v| p.n = v as usize,
-    },
-    ParamDef {
-        name: "thrust_angle",
-        unit: "rad",
-        kind: Kind::Real,
-        title: "Thrust misalignment angle",
-        description: "angle between thrust line and vehicle axis (positive: thrust turned towards the rail); gives f_T = P sin(thrust_angle), the axial force is P cos(thrust_angle)",
-        min: Bound::Open(-std::f64::consts::FRAC_PI_2),
-        max: Bound::Open(std::f64::consts::FRAC_PI_2),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.thrust_angle,
-        set: |p, v| p.thrust_angle = v,
-    },
-    ParamDef {
-        name: "thrust_arm",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Thrust misalignment arm",
-        description: "perpendicular distance of the thrust line from the CG (positive: nose-down moment); gives M_T = P thrust_arm",
-        min: FREE,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.thrust_arm,
-        set: |p, v| p.thrust_arm = v,
-    },
-    ParamDef {
-        name: "thrust_scale",
-        unit: "1",
-        kind: Kind::Real,
-        title: "Thrust scale",
-        description: "multiplies any thrust, the ramp or a motor's curve (a motor's impulse spread)",
-        min: Bound::Open(0.0),
-        max: Bound::Open(f64::INFINITY),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.thrust_scale,
-        set: |p, v| p.thrust_scale = v,
-    },
-    ParamDef {
-        name: "thrust_direction",
-        unit: "1",
-        kind: Kind::Integer,
-        title: "Thrust direction",
-        description: "rail (0, the paper's): the thrust acts along the rail; body (1): along the vehicle's axis, so its normal component is P sin(thrust_angle + pitch) and follows the vehicle's pitch",
-        min: Bound::Closed(0.0),
-        max: Bound::Closed(1.0),
-        relation: "",
-        note: "",
-        choices: &["rail", "body"],
-        get: |p| f64::from(u8::from(p.thrust_direction)),
-        set: |p, v| p.thrust_direction = ThrustDirection::from_checked(v),
-    },
-    ParamDef {
-        name: "rail_amplitude",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Rail irregularity amplitude",
-        description: "amplitude A of a sinusoidal running surface r(x) = A sin(2 pi x / rail_wavelength + rail_phase), positive towards the rail",
-        min: FREE,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_amplitude,
-        set: |p, v| p.rail_amplitude = v,
-    },
-    ParamDef {
-        name: "rail_wavelength",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Rail irregularity wavelength",
-        description: "wavelength of the sinusoidal running surface",
-        min: POS,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_wavelength,
-        set: |p, v| p.rail_wavelength = v,
-    },
-    ParamDef {
-        name: "rail_phase",
-        unit: "rad",
-        kind: Kind::Real,
-        title: "Rail irregularity phase",
-        description: "phase of the sinusoidal running surface at x = 0",
-        min: FREE,
-        max: FREE,
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_phase,
-        set: |p, v| p.rail_phase = v,
-    },
-    ParamDef {
-        name: "rail_psd",
-        unit: "m^3/rad",
-        kind: Kind::Real,
-        title: "Random rail PSD level",
-        description: "level S0 of the random running surface's one-sided PSD S(Omega) = S0 (Omega / 1 rad/m)^(-rail_psd_exponent) between rail_lambda_max and rail_lambda_min (0: no random profile)",
-        min: Bound::Closed(0.0),
-        max: Bound::Open(f64::INFINITY),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_psd,
-        set: |p, v| p.rail_psd = v,
-    },
-    ParamDef {
-        name: "rail_psd_exponent",
-        unit: "1",
-        kind: Kind::Real,
-        title: "Random rail PSD exponent",
-        description: "exponent w of the random running surface's PSD",
-        min: Bound::Closed(0.0),
-        max: Bound::Closed(10.0),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_psd_exponent,
-        set: |p, v| p.rail_psd_exponent = v,
-    },
-    ParamDef {
-        name: "rail_lambda_min",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Random rail shortest wavelength",
-        description: "shortest wavelength in the random running surface",
-        min: Bound::Closed(0.01),
-        max: Bound::Open(f64::INFINITY),
-        relation: "rail_lambda_min < rail_lambda_max",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_lambda_min,
-        set: |p, v| p.rail_lambda_min = v,
-    },
-    ParamDef {
-        name: "rail_lambda_max",
-        unit: "m",
-        kind: Kind::Real,
-        title: "Random rail longest wavelength",
-        description: "longest wavelength in the random running surface",
-        min: POS,
-        max: Bound::Open(f64::INFINITY),
-        relation: "rail_lambda_min < rail_lambda_max",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_lambda_max,
-        set: |p, v| p.rail_lambda_max = v,
-    },
-    ParamDef {
-        name: "rail_components",
-        unit: "1",
-        kind: Kind::Integer,
-        title: "Random rail components",
-        description: "number K of cosines (equal bands of Omega) in the random running surface",
-        min: Bound::Closed(1.0),
-        max: Bound::Closed(4096.0),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_components as f64,
-        set: |p, v| p.rail_components = v as usize,
-    },
-    ParamDef {
-        name: "rail_seed",
-        unit: "1",
-        kind: Kind::Integer,
-        title: "Random rail seed",
-        description: "seed of the random running surface's phases (ChaCha8, docs/model.md): one seed, one profile, on any machine",
-        min: Bound::Closed(0.0),
-        max: Bound::Closed(9007199254740992.0),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| p.rail_seed as f64,
-        set: |p, v| p.rail_seed = v as u64,
-    },
-    ParamDef {
-        name: "rail_self_weight",
-        unit: "1",
-        kind: Kind::Integer,
-        title: "Rail self-weight sag",
-        description: "1 adds the rail's static sag under its own weight, w x (L^3 - 2 L x^2 + x^3)/(24 EI) with w = rho_A g cos(theta_E), to the running surface; 0 (the paper) leaves the rail weightless",
-        min: Bound::Closed(0.0),
-        max: Bound::Closed(1.0),
-        relation: "",
-        note: "",
-        choices: &[],
-        get: |p| f64::from(u8::from(p.rail_self_weight)),
-        set: |p, v| p.rail_self_weight = SelfWeight::from_checked(v),
-    },
-];
-
-/// The parameter called `name`, if there is one.
-pub fn param(name: &str) -> Option<&'static ParamDef> {
-    PARAMS.iter().find(|d| d.name == name)
-}
-
-/// Every parameter name, in table order.
-pub fn param_names() -> impl Iterator<Item = &'static str> {
-    PARAMS.iter().map(|d| d.name)
-}
-
-/// Every parameter name, comma separated, for messages.
-pub fn param_list() -> String {
-    param_names().collect::<Vec<_>>().join(", ")
-}
-
-fn bound_text(x: f64) -> String {
-    if x == std::f64::consts::FRAC_PI_2 {
-        "pi/2".into()
-    } else if x == -std::f64::consts::FRAC_PI_2 {
-        "-pi/2".into()
-    } else {
-        x.to_string()
-    }
-}
-
-impl ParamDef {
-    /// Whether `value` lies in this parameter's range (finite, whole for integers).
-    pub fn admits(&self, value: f64) -> bool {
-        let lo = match self.min {
-            Bound::Free => true,
-            Bound::Closed(a) => value >= a,
-            Bound::Open(a) => value > a,
-        };
-        let hi = match self.max {
-            Bound::Free => true,
-            Bound::Closed(b) => value <= b,
-            Bound::Open(b) => value < b,
-        };
-        value.is_finite() && lo && hi && (self.kind == Kind::Real || value.fract() == 0.0)
-    }
-
-    /// The valid range in words, e.g. `0 <= xi < 1` or `a finite number > 0`.
-    pub fn range_text(&self) -> String {
-        if !self.choices.is_empty() {
-            let named: Vec<String> = self
-                .choices
-                .iter()
-                .enumerate()
-                .map(|(i, c)| format!("{c} ({i})"))
-                .collect();
-            return named.join(" or ");
-        }
-        let unit = match self.unit {
-            "1" => String::new(),
-            u => format!(" {u}"),
-        };
-        let lo = match self.min {
-            Bound::Closed(a) => Some(format!("{} <=", bound_text(a))),
-            Bound::Open(a) => Some(format!("{} <", bound_text(a))),
-            Bound::Free => None,
-        };
-        let hi = match self.max {
-            Bound::Closed(b) => Some(format!("<= {}", bound_text(b))),
-            Bound::Open(b) => Some(format!("< {}", bound_text(b))),
-            Bound::Free => None,
-        };
-        match (self.kind, lo, hi) {
-            (Kind::Integer, _, _) => format!(
-                "a whole number of {} from {} to {}",
-                self.title.to_lowercase(),
-                bound_text(match self.min {
-                    Bound::Closed(a) | Bound::Open(a) => a,
-                    Bound::Free => f64::NEG_INFINITY,
-                }),
-                bound_text(match self.max {
-                    Bound::Closed(b) | Bound::Open(b) => b,
-                    Bound::Free => f64::INFINITY,
-                })
-            ),
-            (_, Some(lo), Some(hi)) => format!("{lo} {} {hi}{unit}", self.name),
-            (_, Some(lo), None) => {
-                let (num, op) = lo.rsplit_once(' ').expect("a bound and its operator");
-                let op = if op == "<" { ">" } else { ">=" };
-                format!("a finite number {op} {num}{unit}")
-            }
-            (_, None, Some(hi)) => format!("a finite number {hi}{unit}"),
-            (_, None, None) => "a finite number".into(),
-        }
-    }
-
-    /// Reads a value written for this parameter: a number in its unit, or — for an angle —
-    /// a number with `deg`, `°` or `rad` after it (`30deg`, `"30 deg"`, `0.5 rad`), stored in
-    /// radians.
-    pub fn parse_value(&self, text: &str) -> Result<f64, String> {
-        let text = text.trim();
-        if let Ok(v) = text.parse::<f64>() {
-            return Ok(v);
-        }
-        if let Some(i) = self.choices.iter().position(|c| *c == text) {
-            return Ok(i as f64);
-        }
-        if !self.choices.is_empty() {
-            return Err(format!(
-                "`{text}` is not a value of {}: give {}",
-                self.name,
-                self.choices.join(" or ")
-            ));
-        }
-        let units: &[(&str, f64)] = &[
-            ("deg", std::f64::consts::PI / 180.0),
-            ("°", std::f64::consts::PI / 180.0),
-            ("rad", 1.0),
-        ];
-        for (unit, scale) in units {
-            if let Some(number) = text.strip_suffix(unit)
-                && let Ok(v) = number.trim().parse::<f64>()
-            {
-                if self.unit != "rad" {
-                    return Err(format!(
-                        "`{text}`: only angles take a unit; give {} as a number in {}",
-                        self.name, self.unit
-                    ));
-                }
-                return Ok(v * scale);
-            }
-        }
-        Err(if self.unit == "rad" {
-            format!("`{text}` is not an angle: give a number in radians, or with deg (e.g. 30deg)")
-        } else {
-            format!(
-                "`{text}` is not a number ({} is in {})",
-                self.name, self.unit
-            )
-        })
-    }
-
-    /// Whether a value may be written as text: an angle with its unit, or a named value.
-    pub fn takes_text(&self) -> bool {
-        self.unit == "rad" || !self.choices.is_empty()
-    }
-
-    /// `title (unit)`, e.g. "Guideway length L (m)", for chart axes.
-    pub fn axis_title(&self) -> String {
-        match self.unit {
-            "1" => format!("{} {}", self.title, self.name),
-            u => format!("{} {} ({u})", self.title, self.name),
-        }
-    }
-}
 
 /// Why a parameter set was refused.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -959,6 +397,38 @@ impl Params {
         param(name).map(|d| (d.get)(self))
     }
 
+    /// The axial share of a misaligned thrust, cos δ cos δ_t: the thrust along the rail is
+    /// P cos δ cos δ_t (it drives the motion and holds the vehicle down).
+    pub fn axial_share(&self) -> f64 {
+        self.thrust_angle.cos() * self.thrust_angle_lateral.cos()
+    }
+
+    /// What a valid parameter set asks for that has no effect, for a summary to say: a wind
+    /// given without an aerodynamic load.
+    pub fn notes(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.wind_speed > 0.0 {
+            let zero: Vec<&str> = [
+                ("aero_area", self.aero_area),
+                ("aero_cn_alpha", self.aero_cn_alpha),
+                ("air_density", self.air_density),
+            ]
+            .iter()
+            .filter(|(_, v)| *v == 0.0)
+            .map(|(n, _)| *n)
+            .collect();
+            if !zero.is_empty() {
+                out.push(format!(
+                    "wind_speed = {} m/s, but {} = 0: no aerodynamic load acts (give aero_area, \
+                     the vehicle's reference area, for the wind to load it)",
+                    self.wind_speed,
+                    zero.join(" = ")
+                ));
+            }
+        }
+        out
+    }
+
     /// Distance from the front shoe to the upper end at t = 0, m: always L − zeta_R − d.
     pub fn zeta_f(&self) -> f64 {
         self.l - self.zeta_r - self.d
@@ -968,7 +438,15 @@ impl Params {
     /// the motion (see [`crate::model::Launch::new`] for the thrust and phase-length checks).
     pub fn validate(&self) -> Result<(), ParamError> {
         for def in PARAMS {
-            let value = (def.get)(self);
+            // A follower's range is its own value's, when it has one (the one it follows is
+            // checked on its own).
+            let value = match def.follows {
+                Some(f) => match (f.given)(self) {
+                    Some(v) => v,
+                    None => continue,
+                },
+                None => (def.get)(self),
+            };
             if !def.admits(value) {
                 return Err(def.out_of_range(value));
             }
@@ -1039,11 +517,75 @@ mod tests {
         let p = Params::default();
         p.validate().unwrap();
         assert!((p.zeta_f() - 4.2).abs() < 1e-12);
-        for name in param_names() {
-            let v = p.get(name).unwrap();
+        for def in PARAMS {
+            let v = (def.get)(&p);
             let mut q = p;
-            q.set(name, v).unwrap();
-            assert_eq!(p, q, "{name}");
+            q.set(def.name, v).unwrap();
+            // A follower given the value it was following reads the same, now as its own.
+            match def.follows {
+                None => assert_eq!(p, q, "{}", def.name),
+                Some(f) => {
+                    assert_eq!((f.given)(&q), Some(v), "{}", def.name);
+                    assert!(PARAMS.iter().all(|o| (o.get)(&p) == (o.get)(&q)));
+                }
+            }
+        }
+    }
+
+    /// EI_lateral and J_yaw are "as EI" and "as J" until given: they follow what they follow,
+    /// and once given keep their own value; a given value is range-checked, an inherited one is
+    /// the followed parameter's (J = 0 is a point-mass vehicle, J_yaw = 0 given is refused).
+    #[test]
+    fn followers_take_the_value_they_follow_until_given() {
+        let mut p = Params::default();
+        p.set("EI", 3e7).unwrap();
+        p.set("J", 0.0).unwrap();
+        assert_eq!(
+            (p.get("EI_lateral"), p.get("J_yaw")),
+            (Some(3e7), Some(0.0))
+        );
+        p.validate().unwrap();
+        p.set("EI_lateral", 5e6).unwrap();
+        p.set("EI", 1e7).unwrap();
+        assert_eq!(p.get("EI_lateral"), Some(5e6));
+        for (name, value, want) in [
+            (
+                "EI_lateral",
+                0.0,
+                "EI_lateral = 0: a finite number > 0 N·m²",
+            ),
+            (
+                "EI_lateral",
+                -1.0,
+                "EI_lateral = -1: a finite number > 0 N·m²",
+            ),
+            ("J_yaw", 0.0, "J_yaw = 0: a finite number > 0 kg·m²"),
+        ] {
+            let mut q = Params::default();
+            q.set(name, value).unwrap();
+            let msg = q.validate().unwrap_err().to_string();
+            assert_eq!(msg, want);
+        }
+        let names: Vec<_> = PARAMS
+            .iter()
+            .filter_map(|d| d.follows.map(|f| (d.name, f.name)))
+            .collect();
+        assert_eq!(names, [("EI_lateral", "EI"), ("J_yaw", "J")]);
+    }
+
+    /// The crosswind's inputs refuse negative values, naming the field and the valid range.
+    #[test]
+    fn negative_wind_and_aerodynamic_inputs_are_refused() {
+        for (name, unit) in [
+            ("wind_speed", " m/s"),
+            ("aero_area", " m²"),
+            ("aero_cn_alpha", " 1/rad"),
+            ("air_density", " kg/m³"),
+        ] {
+            let mut q = Params::default();
+            q.set(name, -0.5).unwrap();
+            let msg = q.validate().unwrap_err().to_string();
+            assert_eq!(msg, format!("{name} = -0.5: a finite number >= 0{unit}"));
         }
     }
 
@@ -1078,17 +620,22 @@ mod tests {
                 "{}: get reads what set wrote",
                 def.name
             );
+            // Its own field, and the value in force of whatever follows it unless given.
             let changed: Vec<&str> = PARAMS
                 .iter()
                 .filter(|o| (o.get)(&p) != (o.get)(&base))
                 .map(|o| o.name)
                 .collect();
-            assert_eq!(
-                changed,
-                [def.name],
-                "{}: set touches only its field",
-                def.name
-            );
+            let want: Vec<&str> = PARAMS
+                .iter()
+                .filter(|o| {
+                    o.name == def.name
+                        || o.follows
+                            .is_some_and(|f| f.name == def.name && (f.given)(&base).is_none())
+                })
+                .map(|o| o.name)
+                .collect();
+            assert_eq!(changed, want, "{}: set touches only its field", def.name);
         }
     }
 

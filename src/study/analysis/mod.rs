@@ -109,7 +109,8 @@ pub struct Finished {
 }
 
 /// Turns the finished rows in DIR into the analyses the study's kind names (through `eval`,
-/// for the deterministic twin) and the charts of `metric`.
+/// for the deterministic twin) and the charts of `metric` — and, where plane t ran at some
+/// point (a nonzero max_yaw_rate), of the total and the yaw rate too.
 pub fn finish<E: Evaluator + Sync>(
     dir: &Path,
     metric: &str,
@@ -132,7 +133,29 @@ pub fn finish<E: Evaluator + Sync>(
             }
         }
     }
-    out.charts = draw(dir, metric, dir)?;
+    for m in charted(dir, metric)? {
+        out.charts.extend(draw(dir, m, dir)?);
+    }
+    Ok(out)
+}
+
+/// The metrics a finished study in DIR is charted by: `metric`, and the total and yaw rates
+/// when plane t ran at some point of it.
+fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableError> {
+    let yaw = "max_yaw_rate";
+    let (_, columns) = ResultsTable::header(dir)?;
+    let lateral = columns.iter().any(|c| c == yaw) && {
+        let t = ResultsTable::read_columns(dir, Some(&[yaw]))?;
+        t.rows
+            .iter()
+            .any(|r| t.value(r, yaw).is_some_and(|v| v != 0.0))
+    };
+    let mut out = vec![metric];
+    out.extend(
+        crate::response::charted(lateral)
+            .into_iter()
+            .filter(|m| *m != metric),
+    );
     Ok(out)
 }
 

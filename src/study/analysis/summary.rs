@@ -1,9 +1,10 @@
 //! The dispersion summary of a sampling study: for each design point and each metric, how many
 //! samples were ok, invalid or failed, their mean, spread, extremes and percentiles (linear
 //! interpolation between order statistics, numpy's default), a 95 % bootstrap interval on p95
-//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe would pull
-//! off the rail. It is computed from results.csv after the samples have run, one design point at
-//! a time (rows are sorted by index, a design's samples consecutive).
+//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe's normal
+//! force reverses (the `pull_off` metric). It is computed from results.csv after the samples
+//! have run, one design point at a time (rows are sorted by index, a design's samples
+//! consecutive).
 
 use crate::evaluate::Status;
 use crate::response::{METRICS, OBJECTIVE};
@@ -74,11 +75,10 @@ pub fn bootstrap_intervals(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> 
         .collect()
 }
 
-/// Whether a run's shoe would have pulled off the rail: a least contact force below zero.
+/// Whether a run's shoe pulled off the rail: its normal force reversed (the metric table's
+/// definition, read from the row's columns).
 fn pulled_off(table: &ResultsTable, r: &ResultRow) -> bool {
-    ["min_rear_force", "min_front_force"]
-        .iter()
-        .any(|f| table.value(r, f).is_some_and(|v| v < 0.0))
+    crate::response::pulled_off(|m| table.value(r, m)) == Some(true)
 }
 
 /// Writes DIR/summary.csv for a sampling study's results, and the objective's dispersion into

@@ -79,6 +79,8 @@ impl Plan {
             .iter()
             .filter(|d| !(swept.contains(&d.name) || derived.contains(&d.name)))
             .filter(|d| (d.get)(base) != (d.get)(&table1))
+            // A follower left to follow (EI_lateral as EI) is said by what it follows.
+            .filter(|d| d.follows.is_none_or(|f| (f.given)(base).is_some()))
             .map(|d| format!("{}={}", d.name, self.value_text(d.name, (d.get)(base))))
             .collect();
         if let Some(f) = self.cg_fraction() {

@@ -4,7 +4,7 @@
 //! results directory, not over a history of another run.
 
 use super::{SWEEP_JSON, StoreError, is_results_dir};
-use crate::response::{HISTORY_COLUMNS, History};
+use crate::response::History;
 use std::path::{Path, PathBuf};
 
 /// What a history directory holds besides its charts: one history per guideway and the summary
@@ -109,7 +109,8 @@ pub fn write_history(path: &Path, history: &History, stride: usize) -> Result<()
     let stride = stride.max(1);
     let file = std::fs::File::create(path).map_err(io)?;
     let mut w = super::csv_writer(std::io::BufWriter::new(file));
-    w.write_record(HISTORY_COLUMNS).map_err(|e| io(e.into()))?;
+    w.write_record(history.columns())
+        .map_err(|e| io(e.into()))?;
     let last = history.samples.len().saturating_sub(1);
     let mut prev_phase = None;
     for (i, s) in history.samples.iter().enumerate() {
@@ -120,7 +121,8 @@ pub fn write_history(path: &Path, history: &History, stride: usize) -> Result<()
                 .is_some_and(|n| n.phase != s.phase);
         prev_phase = Some(s.phase);
         if i % stride == 0 || i == last || switch {
-            w.write_record(History::row(s)).map_err(|e| io(e.into()))?;
+            w.write_record(history.record(i))
+                .map_err(|e| io(e.into()))?;
         }
     }
     w.flush().map_err(io)
