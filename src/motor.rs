@@ -19,6 +19,15 @@ use thiserror::Error;
 /// The parameters of the paper's thrust ramp, which a motor's curve replaces.
 pub const RAMP_ONLY: [&str; 2] = ["P_max", "t_b"];
 
+/// Why `name`, one of [`RAMP_ONLY`], is refused beside a motor; `with` names the motor as the
+/// caller took it (`--motor FILE`, `a motor`).
+pub fn ramp_only_refusal(name: &str, with: &str) -> String {
+    format!(
+        "{name} describes the paper's thrust ramp and does not apply with {with}; drop it \
+         (thrust_scale scales a motor's curve)"
+    )
+}
+
 /// A motor file that cannot be used.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{}{}: {message}", file.display(), line.map(|l| format!(":{l}")).unwrap_or_default())]

@@ -2,7 +2,7 @@
 //! that only a single simulation asks for. Both are [`Observer`]s, so a sweep never pays for
 //! a history it does not keep.
 
-use crate::model::{Phase, Sample};
+use crate::model::{Drive, MotorReport, Options, Params, Phase, Sample};
 use crate::solver::Observer;
 use serde::{Deserialize, Serialize};
 
@@ -224,6 +224,30 @@ pub const METRICS: &[MetricDef] = &[
     },
 ];
 
+/// What `tipoff simulate` reports of one run: the summary and, for a run driven by a motor, the
+/// motor's figures. `--json` prints it as one object (every summary field, then `motor`); the
+/// Python package returns the same object.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The run's metrics.
+    #[serde(flatten)]
+    pub summary: Summary,
+    /// The motor's figures, when a motor drove the run.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub motor: Option<MotorReport>,
+}
+
+impl Report {
+    /// The report of a run of `params` under `options` that gave `summary`.
+    pub fn new(summary: Summary, params: &Params, options: &Options) -> Report {
+        let motor = match &options.drive {
+            Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
+            _ => None,
+        };
+        Report { summary, motor }
+    }
+}
+
 /// The metric a sweep ranks by unless told otherwise.
 pub const OBJECTIVE: &MetricDef = &METRICS[0];
 
@@ -365,6 +389,30 @@ impl History {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The report is the summary's fields, then `motor` only for a run a motor drove.
+    #[test]
+    fn a_report_is_the_summary_then_the_motor() {
+        let params = crate::model::Params {
+            n: 2,
+            ..Default::default()
+        };
+        let s = crate::simulate(&params, Default::default()).unwrap();
+        let plain = serde_json::to_value(Report::new(s, &params, &Default::default())).unwrap();
+        assert_eq!(plain, serde_json::to_value(s).unwrap());
+        let curve =
+            crate::model::ThrustCurve::new("T", vec![(0.0, 5e4), (2.0, 5e4), (2.1, 0.0)]).unwrap();
+        let options = Options {
+            drive: Drive::Motor(std::sync::Arc::new(curve)),
+            ..Default::default()
+        };
+        let text = serde_json::to_string(&Report::new(s, &params, &options)).unwrap();
+        let summary = serde_json::to_string(&s).unwrap();
+        let head = summary.strip_suffix('}').unwrap();
+        assert!(
+            text.starts_with(head) && text[head.len()..].starts_with(",\"motor\":{\"name\":\"T\"")
+        );
+    }
 
     /// Every metric is complete, named once, and every field of [`Summary`] is a metric.
     #[test]

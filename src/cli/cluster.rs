@@ -79,7 +79,7 @@ pub fn run_slurm(args: SlurmArgs) -> anyhow::Result<i32> {
     if let Some(t) = &args.time {
         parse_duration(t).map_err(|e| anyhow::anyhow!("--time {e}"))?;
     }
-    let dir = super::sweep::results_dir(&plan, args.out.as_deref());
+    let dir = crate::study::results_dir(&plan, args.out.as_deref());
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let dir = absolute(&dir)?;
     let tipoff = std::env::current_exe().context("cannot find the tipoff executable")?;

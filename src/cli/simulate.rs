@@ -3,7 +3,7 @@
 use crate::evaluate::Setup;
 use crate::input::{ParamSource, parse_assignment};
 use crate::model::{Conventions, Drive, Guideway, Options, Params};
-use crate::response::{METRICS, Measured, Sense, Summary};
+use crate::response::{METRICS, Measured, Report, Sense, Summary};
 use crate::study::store::history::{HISTORY_SUMMARY, check_dir, check_file, job_id, write_history};
 use anyhow::Context;
 use std::path::PathBuf;
@@ -87,10 +87,8 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
                 .iter()
                 .find(|(n, _)| crate::motor::RAMP_ONLY.contains(&n.as_str()))
             {
-                anyhow::bail!(
-                    "{at}: {name} describes the paper's thrust ramp and does not apply with \
-                     --motor {motor}; drop it (thrust_scale scales a motor's curve)"
-                );
+                let why = crate::motor::ramp_only_refusal(name, &format!("--motor {motor}"));
+                anyhow::bail!("{at}: {why}");
             }
             Drive::Motor(std::sync::Arc::new(crate::motor::load(motor)?))
         }
@@ -144,20 +142,13 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     if let Some(dir) = &args.plot {
         plot_histories(dir, &params, options.clone(), args.stride, &run_record)?;
     }
-    let report = match &options.drive {
-        Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
-        _ => None,
-    };
+    let report = Report::new(summary, &params, &options);
     if args.json {
-        let mut value = serde_json::to_value(summary)?;
-        if let (Some(r), serde_json::Value::Object(map)) = (&report, &mut value) {
-            map.insert("motor".into(), serde_json::to_value(r)?);
-        }
-        println!("{}", serde_json::to_string(&value)?);
+        println!("{}", serde_json::to_string(&report)?);
     } else {
         print_summary(&params, &options, &summary);
-        if let Some(r) = report {
-            print_motor(&r);
+        if let Some(r) = &report.motor {
+            print_motor(r);
         }
     }
     Ok(0)

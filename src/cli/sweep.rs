@@ -3,9 +3,9 @@
 use crate::evaluate::Engine;
 use crate::response::OBJECTIVE;
 use crate::study::design::Ranking;
-use crate::study::run::{RunConfig, execute};
+use crate::study::run::RunConfig;
 use crate::study::store::Existing;
-use crate::study::{DEFAULT_MAX_POINTS, Plan};
+use crate::study::{DEFAULT_MAX_POINTS, Plan, results_dir};
 use crate::text::count;
 use std::path::{Path, PathBuf};
 
@@ -55,12 +55,6 @@ pub struct PlanArgs {
     max_points: u64,
 }
 
-/// The results directory for a plan: `--out`, or results/<name>/.
-pub fn results_dir(plan: &Plan, out: Option<&Path>) -> PathBuf {
-    out.map(Path::to_path_buf)
-        .unwrap_or_else(|| Path::new("results").join(plan.name()))
-}
-
 fn threads(n: Option<usize>) -> anyhow::Result<usize> {
     match n {
         Some(0) => anyhow::bail!("--threads 0: give at least 1 thread"),
@@ -87,12 +81,7 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
             .transpose()
             .map_err(anyhow::Error::msg)?,
     };
-    let outcome = execute(&plan, &cfg, &Engine)?;
-    // A shard is part of a study: its analyses and charts are made by `tipoff merge`.
-    let finished = match cfg.shard {
-        None => crate::study::analysis::finish(&cfg.dir, OBJECTIVE.name, &Engine)?,
-        Some(_) => Default::default(),
-    };
+    let (outcome, finished) = crate::study::sweep(&plan, &cfg, &Engine, |_, _| Ok(()))?;
     if !args.quiet {
         for (what, p) in &finished.analyses {
             eprintln!("{what}: {}", p.display());

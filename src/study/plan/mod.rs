@@ -156,10 +156,7 @@ impl Plan {
             if let Some(n) = factors.iter().find(|n| ramp.contains(n)) {
                 return Err(error(
                     n.to_string(),
-                    format!(
-                        "{n} describes the paper's thrust ramp and does not apply with a motor; \
-                         drop it (thrust_scale scales a motor's curve)"
-                    ),
+                    crate::motor::ramp_only_refusal(n, "a motor"),
                 ));
             }
         }

@@ -67,6 +67,18 @@ pub fn execute<E: Evaluator>(
     cfg: &RunConfig,
     eval: &E,
 ) -> Result<Outcome, StoreError> {
+    execute_with(plan, cfg, eval, |_, _| Ok(()))
+}
+
+/// [`execute`], telling `watch` after every chunk of rows written how many of the part's rows
+/// are done and how many it holds; an error from `watch` stops the run there (its rows kept, as
+/// after a kill, so a resume goes on from them).
+pub fn execute_with<E: Evaluator>(
+    plan: &Plan,
+    cfg: &RunConfig,
+    eval: &E,
+    mut watch: impl FnMut(u64, u64) -> std::io::Result<()>,
+) -> Result<Outcome, StoreError> {
     let range = match cfg.shard {
         None => 0..plan.points(),
         Some((k, n)) => shard_range(plan.points(), k, n),
@@ -109,9 +121,17 @@ pub fn execute<E: Evaluator>(
     let todo = range.start + kept..range.end;
     let computed = todo.end - todo.start;
     let path = writer.path().to_path_buf();
-    run(plan, todo, eval, &pool, &mut writer, |n| bar.inc(n)).map_err(|source| StoreError::Io {
-        path: path.display().to_string(),
-        source,
+    let mut watched = Watched {
+        sink: &mut writer,
+        done: kept,
+        total,
+        watch: &mut watch,
+    };
+    run(plan, todo, eval, &pool, &mut watched, |n| bar.inc(n)).map_err(|source| {
+        StoreError::Io {
+            path: path.display().to_string(),
+            source,
+        }
     })?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
@@ -139,6 +159,22 @@ pub fn execute<E: Evaluator>(
         wall_time_s: wall,
         results: path,
     })
+}
+
+/// A sink that tells its watcher how far the run is after every chunk it has written.
+struct Watched<'a, S, W> {
+    sink: &'a mut S,
+    done: u64,
+    total: u64,
+    watch: &'a mut W,
+}
+
+impl<S: Sink, W: FnMut(u64, u64) -> std::io::Result<()>> Sink for Watched<'_, S, W> {
+    fn write(&mut self, rows: &[Row]) -> std::io::Result<()> {
+        self.sink.write(rows)?;
+        self.done += rows.len() as u64;
+        (self.watch)(self.done, self.total)
+    }
 }
 
 /// Parses `K/N` (0 ≤ K < N).
@@ -172,6 +208,44 @@ mod tests {
                 "{sizes:?}"
             );
         }
+    }
+
+    /// A watcher told of every chunk can stop the run there: the rows written are kept, and a
+    /// resume computes only the rest.
+    #[test]
+    fn a_watch_that_stops_the_run_keeps_its_rows() {
+        let spec = r#"{"name": "w", "base": {"N": 1, "dt": 1e-3},
+                       "axes": {"L": {"from": 6, "to": 12, "count": 100}}}"#;
+        let plan = Plan::from_str(spec, "w.json", 1000).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = RunConfig {
+            dir: dir.path().into(),
+            threads: 1,
+            existing: Existing::Refuse,
+            progress: false,
+            shard: None,
+        };
+        let mut seen = Vec::new();
+        let stopped = execute_with(&plan, &cfg, &crate::evaluate::Engine, |done, total| {
+            seen.push((done, total));
+            Err(std::io::ErrorKind::Interrupted.into())
+        });
+        assert!(matches!(stopped, Err(StoreError::Io { .. })));
+        assert_eq!(seen, [(64, 100)]);
+        let cfg = RunConfig {
+            existing: Existing::Resume,
+            ..cfg
+        };
+        seen.clear();
+        let done = execute_with(&plan, &cfg, &crate::evaluate::Engine, |done, total| {
+            seen.push((done, total));
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(
+            (done.computed, done.tally.ok, seen),
+            (36, 100, vec![(100, 100)])
+        );
     }
 
     #[test]
