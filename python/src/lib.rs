@@ -11,6 +11,7 @@ use convert::{Setup, fail, json_to_py, set_param};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
+use tipoff::evaluate::GuidewayChoice;
 use tipoff::model::{Guideway, Params};
 use tipoff::response::{HISTORY_COLUMNS, History, Report};
 
@@ -28,6 +29,27 @@ fn reference(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     json_to_py(py, &tipoff::reference::json())
 }
 
+/// Table 1 with `params` (names and Python values) set as `--set` sets them.
+fn params_of(params: &[(String, Bound<'_, PyAny>)]) -> PyResult<Params> {
+    let mut p = Params::default();
+    for (name, value) in params {
+        set_param(&mut p, name, value)?;
+    }
+    Ok(p)
+}
+
+/// The one guideway a single simulation runs on.
+fn one_guideway(setup: &Setup) -> PyResult<Guideway> {
+    match setup.guideway {
+        GuidewayChoice::Elastic => Ok(Guideway::Elastic),
+        GuidewayChoice::Rigid => Ok(Guideway::Rigid),
+        GuidewayChoice::Both => Err(fail(
+            "guideway='both': simulate runs one guideway, elastic or rigid (simulate_many and \
+             sweeps take both)",
+        )),
+    }
+}
+
 /// One simulation, as `tipoff simulate --json` reports it: a dict of the report (every metric,
 /// and `motor` for a run a motor drove), with `history` (a dict of the CLI's time-history
 /// columns) when asked.
@@ -42,10 +64,7 @@ fn simulate<'py>(
     rail_profile: Option<PathBuf>,
     history: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut p = Params::default();
-    for (name, value) in &params {
-        set_param(&mut p, name, value)?;
-    }
+    let p = params_of(&params)?;
     // Where each parameter was given, for the refusal of the ramp's beside a motor.
     let given: Vec<(&str, String)> = match motor {
         Some(_) => params
@@ -55,17 +74,7 @@ fn simulate<'py>(
         None => Vec::new(),
     };
     let setup = Setup::new(conventions, guideway, motor, rail_profile, &given)?;
-    let guideway = match setup.guideway {
-        tipoff::evaluate::GuidewayChoice::Elastic => Guideway::Elastic,
-        tipoff::evaluate::GuidewayChoice::Rigid => Guideway::Rigid,
-        tipoff::evaluate::GuidewayChoice::Both => {
-            return Err(fail(
-                "guideway='both': simulate runs one guideway, elastic or rigid (simulate_many \
-                 and sweeps take both)",
-            ));
-        }
-    };
-    let options = setup.setup().options(guideway);
+    let options = setup.setup().options(one_guideway(&setup)?);
     let run = py.detach(|| {
         if history {
             tipoff::simulate_with_history(&p, options.clone()).map(|(s, h)| (s, Some(h)))
@@ -93,15 +102,9 @@ fn _time_library<'py>(
     repeat: u32,
     guideway: Option<&str>,
 ) -> PyResult<f64> {
-    let mut p = Params::default();
-    for (name, value) in &params {
-        set_param(&mut p, name, value)?;
-    }
+    let p = params_of(&params)?;
     let setup = Setup::new(None, guideway, None, None, &[])?;
-    let options = setup.setup().options(match setup.guideway {
-        tipoff::evaluate::GuidewayChoice::Rigid => Guideway::Rigid,
-        _ => Guideway::Elastic,
-    });
+    let options = setup.setup().options(one_guideway(&setup)?);
     py.detach(|| {
         let start = std::time::Instant::now();
         for _ in 0..repeat {
