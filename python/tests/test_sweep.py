@@ -4,6 +4,7 @@ progress, and a stop that keeps its rows."""
 
 import json
 
+import pandas as pd
 import pytest
 
 import tipoff
@@ -37,9 +38,12 @@ def test_the_directory_is_the_clis_byte_for_byte(cli, tmp_path):
     assert {"results.csv", "sweep.json", "max_pitch_rate-contour.png"} <= set(ours)
     for name in theirs:
         assert ours[name] == theirs[name], name
-    table = read_csv_exact(tmp_path / "cli" / "results.csv")
+    written = tmp_path / "cli" / "results.csv"
+    pd.testing.assert_frame_equal(frame, pd.read_csv(written))
+    table = read_csv_exact(written)
     assert list(frame.columns) == list(table)
-    assert_columns_equal(frame, table, list(table))
+    assert_columns_equal(frame, table, [c for c in table if c != "reason"])
+    assert frame["reason"].fillna("").tolist() == table["reason"]
     assert (frame["status"] == "invalid").sum() == 1  # d = 6.5 does not fit on L = 6
 
 

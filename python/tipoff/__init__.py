@@ -162,16 +162,6 @@ def _json_default(o: Any) -> Any:
 _EXACT = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
 
 
-def _read_results(path: str) -> pd.DataFrame:
-    """results.csv as written: every number exactly, empty fields NaN, ``status`` and
-    ``reason`` text (empty when ok)."""
-    text = {"status": str, "reason": str}
-    df = pd.read_csv(path, keep_default_na=False, na_values=[""], dtype=text, **_EXACT)
-    for col in text:
-        df[col] = df[col].fillna("")
-    return df
-
-
 def sweep(
     spec: Union[PathLike, Mapping[str, Any]],
     *,
@@ -182,7 +172,9 @@ def sweep(
     progress: Progress = None,
     max_points: Optional[int] = None,
 ) -> pd.DataFrame:
-    """Runs a sweep spec as ``tipoff sweep SPEC`` does and returns its results.csv.
+    """Runs a sweep spec as ``tipoff sweep SPEC`` does and returns its results.csv, as
+    ``pandas.read_csv`` reads it (an empty field, such as an ok row's reason, is NaN; every
+    number to the bit).
 
     ``spec`` is a spec file's path or the spec itself as a dict (files it names are then
     found from the working directory). The results directory — ``out``, or
@@ -215,7 +207,7 @@ def sweep(
         warnings.warn(
             f"{failed} points failed; see the reasons in {path}", RuntimeWarning, stacklevel=2
         )
-    return _read_results(path)
+    return pd.read_csv(path, **_EXACT)
 
 
 def params() -> List[Dict[str, Any]]:
