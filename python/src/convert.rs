@@ -121,13 +121,17 @@ impl Setup {
         })
     }
 
-    /// The library's setup of a run.
+    /// The library's setup of a run (what Python does not choose at the library's defaults).
+    // The update is for fields the library gains (new run options): they take their defaults
+    // here rather than break this crate's build, which the root's `cargo test` does not make.
+    #[allow(clippy::needless_update)]
     pub fn setup(&self) -> tipoff::evaluate::Setup {
         tipoff::evaluate::Setup {
             conventions: self.conventions,
             guideway: self.guideway,
             drive: self.motor.clone().map_or(Drive::Thrust, Drive::Motor),
             rail_profile: self.rail_profile.clone(),
+            ..Default::default()
         }
     }
 }
