@@ -53,6 +53,8 @@ pub struct Summary {
     /// 1 when a shoe's normal force reverses (takes the sign opposite to its static one), else
     /// 0: see [`reverses`].
     pub pull_off: f64,
+    /// The vehicle's mass when the rear shoe leaves the rail, kg (m unless it burns propellant).
+    pub mass_at_tipoff: f64,
 }
 
 /// What evaluating one design measured: the engine's summary (elastic, or rigid when only the
@@ -100,8 +102,23 @@ pub struct MetricDef {
     pub sense: Sense,
     /// Needs the rigid-guideway run beside the elastic one (`guideway: both`).
     pub needs_rigid: bool,
+    /// Which stream a study's summary draws this metric's bootstrap resamples from.
+    pub bootstrap: Bootstrap,
     /// Its value for an evaluation.
     pub get: fn(&Measured) -> Option<f64>,
+}
+
+/// Where a study's summary draws a metric's bootstrap resamples (see
+/// [`crate::study::analysis::summary`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bootstrap {
+    /// The one stream that every metric shipped before `Own` existed draws from, metric after
+    /// metric in table order and design after design, so that their intervals keep their bits.
+    Shared,
+    /// Stream k of the bootstrap seed, this metric's alone: adding it moved no other interval
+    /// (a metric drawing from the shared stream would shift every draw after its own, in every
+    /// later design). Every metric added from now on takes the next k.
+    Own(u64),
 }
 
 impl MetricDef {
@@ -115,8 +132,8 @@ impl MetricDef {
 }
 
 /// Every metric, in results.csv order. The objective a sweep ranks by default is the first. A new
-/// metric goes after the last of its kind: a study's summary bootstraps every metric in this
-/// order from one stream, so one inserted earlier would move the intervals of those after it.
+/// metric goes after the last of its kind, with a bootstrap stream of its own (the next
+/// [`Bootstrap::Own`]), so that adding it moves no other metric's intervals.
 pub const METRICS: &[MetricDef] = &[
     MetricDef {
         name: "max_pitch_rate",
@@ -125,6 +142,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest absolute pitch rate over the whole launch, 0 <= t <= t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_pitch_rate),
     },
     MetricDef {
@@ -134,6 +152,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "pitch rate when the rear shoe leaves the rail (t = t_R)",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.pitch_rate_at_tipoff),
     },
     MetricDef {
@@ -143,6 +162,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "pitch angle (nose down positive) at t = t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.pitch_at_tipoff),
     },
     MetricDef {
@@ -152,6 +172,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "time the front shoe leaves the rail, t_F",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.t_front_off),
     },
     MetricDef {
@@ -161,6 +182,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "time the rear shoe leaves the rail (tip-off), t_R",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.t_rear_off),
     },
     MetricDef {
@@ -170,6 +192,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest absolute transverse CG displacement over 0 <= t <= t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_cg_displacement),
     },
     MetricDef {
@@ -179,6 +202,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "speed along the rail at t = t_R",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.exit_speed),
     },
     MetricDef {
@@ -188,6 +212,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "least rear contact force (R, then R* after t_F); below 0 the shoe would pull on the rail",
         sense: Sense::Higher,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.min_rear_force),
     },
     MetricDef {
@@ -197,6 +222,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "least front contact force over the two-shoe phase; below 0 the shoe would pull on the rail",
         sense: Sense::Higher,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.min_front_force),
     },
     MetricDef {
@@ -206,6 +232,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "time steps the integrator took",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.steps as f64),
     },
     MetricDef {
@@ -215,6 +242,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "the longest time step the integrator actually took (dt, or less where a phase is shorter)",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.dt_used),
     },
     MetricDef {
@@ -224,6 +252,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "guideway modes the run used (0 on the rigid guideway)",
         sense: Sense::Neutral,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.modes_used as f64),
     },
     MetricDef {
@@ -233,6 +262,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest absolute yaw rate (the lateral plane's rate, nose towards +t positive) over the whole launch, 0 <= t <= t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_yaw_rate),
     },
     MetricDef {
@@ -242,6 +272,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "yaw rate when the rear shoe leaves the rail (t = t_R)",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.yaw_rate_at_tipoff),
     },
     MetricDef {
@@ -251,6 +282,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "yaw angle (nose towards +t positive: the right with the rail on top) at t = t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.yaw_at_tipoff),
     },
     MetricDef {
@@ -260,6 +292,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest total angular rate sqrt(pitch rate^2 + yaw rate^2) over 0 <= t <= t_R (max_pitch_rate when nothing acts laterally)",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_angular_rate),
     },
     MetricDef {
@@ -269,6 +302,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "total angular rate sqrt(pitch rate^2 + yaw rate^2) at t = t_R",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.angular_rate_at_tipoff),
     },
     MetricDef {
@@ -278,6 +312,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest absolute lateral contact force on the rear shoe (the yaw plane's R, then R*)",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_lateral_rear_force),
     },
     MetricDef {
@@ -287,6 +322,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "largest absolute lateral contact force on the front shoe over the two-shoe phase",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.max_lateral_front_force),
     },
     MetricDef {
@@ -296,7 +332,18 @@ pub const METRICS: &[MetricDef] = &[
         description: "1 when a shoe's normal force reverses, taking the sign opposite to its static one (on top of the rail: it would have to pull on the rail; slung under it: push), else 0; a shoe with no normal force at rest (the rail at the side) cannot reverse",
         sense: Sense::Lower,
         needs_rigid: false,
+        bootstrap: Bootstrap::Shared,
         get: |m| Some(m.summary.pull_off),
+    },
+    MetricDef {
+        name: "mass_at_tipoff",
+        unit: "kg",
+        title: "Mass at tip-off",
+        description: "the vehicle's mass when the rear shoe leaves the rail, m - I(t_R)/exhaust_velocity with mass_depletion = 1 and a known exhaust velocity, else m",
+        sense: Sense::Neutral,
+        needs_rigid: false,
+        bootstrap: Bootstrap::Own(1),
+        get: |m| Some(m.summary.mass_at_tipoff),
     },
     MetricDef {
         name: "rigid_max_pitch_rate",
@@ -305,6 +352,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "max_pitch_rate of the same design on a rigid guideway (guideway: both)",
         sense: Sense::Lower,
         needs_rigid: true,
+        bootstrap: Bootstrap::Shared,
         get: |m| m.rigid.map(|r| r.max_pitch_rate),
     },
     MetricDef {
@@ -314,6 +362,7 @@ pub const METRICS: &[MetricDef] = &[
         description: "max_pitch_rate on the elastic guideway over that on the rigid one (guideway: both)",
         sense: Sense::Lower,
         needs_rigid: true,
+        bootstrap: Bootstrap::Shared,
         get: |m| m.rigid.map(|r| m.summary.max_pitch_rate / r.max_pitch_rate),
     },
 ];
@@ -338,7 +387,14 @@ impl Report {
     /// The report of a run of `params` under `options` that gave `summary`.
     pub fn new(summary: Summary, params: &Params, options: &Options) -> Report {
         let motor = match &options.drive {
-            Drive::Motor(curve) => Some(curve.report(params.thrust_scale, summary.t_rear_off)),
+            Drive::Motor(curve) => Some(
+                curve.report(
+                    params.thrust_scale,
+                    summary.t_rear_off,
+                    crate::model::exhaust_velocity(params, &options.drive)
+                        .map(|c_e| (c_e, params.m - summary.mass_at_tipoff)),
+                ),
+            ),
             _ => None,
         };
         Report {
@@ -535,6 +591,7 @@ impl SummaryObserver {
             max_lateral_rear_force: self.max_lateral[0],
             max_lateral_front_force: self.max_lateral[1],
             pull_off: f64::from(u8::from(pull_off)),
+            mass_at_tipoff: launch.mass_at(launch.t_rear_off).m,
             steps: end.steps,
             dt_used: end.max_step,
             modes_used,
@@ -658,5 +715,17 @@ mod tests {
             );
         }
         assert_eq!(both.value("elastic_rigid_ratio"), Some(1.0));
+        // Each metric with a bootstrap stream of its own has a different one.
+        let mut own: Vec<u64> = METRICS
+            .iter()
+            .filter_map(|m| match m.bootstrap {
+                Bootstrap::Own(k) => Some(k),
+                Bootstrap::Shared => None,
+            })
+            .collect();
+        let n = own.len();
+        own.sort();
+        own.dedup();
+        assert!(n >= 1 && own.len() == n && !own.contains(&0), "{own:?}");
     }
 }

@@ -9,7 +9,7 @@
 //! of gravity's normal component), moments positive nose-down.
 
 use super::ThrustDirection;
-use super::{Drive, LANES, Lanes, Launch, Phase, Vector, lane0};
+use super::{Derived, Drive, LANES, Lanes, Launch, Phase, Vector, lane0};
 
 /// The running surface under one shoe: offset r from straight, and its total rate and
 /// acceleration along the moving shoe (ṙ = ζ̇ r′, r̈ = ζ̈ r′ + ζ̇² r″).
@@ -56,15 +56,22 @@ impl Excitation {
 impl Launch {
     /// Whether the launch has no excitation in this plane beyond the paper's (no transverse
     /// thrust, no arm, the thrust along the rail, a straight rail, no crosswind): then every
-    /// [`Excitation`] is zero and the loads are the per-phase constants.
+    /// [`Excitation`] is zero.
     #[inline(always)]
-    pub fn steady(&self) -> bool {
+    pub fn quiet(&self) -> bool {
         let dv = &self.derived;
         dv.thrust_sin == 0.0
             && dv.arm == 0.0
             && self.params.thrust_direction == ThrustDirection::Rail
             && self.surface.is_flat()
             && self.plane.wind == 0.0
+    }
+
+    /// Whether the launch is [`Launch::quiet`] and its vehicle keeps its mass: then the loads
+    /// are the per-phase constants.
+    #[inline(always)]
+    pub fn steady(&self) -> bool {
+        self.quiet() && self.burn.is_none()
     }
 
     /// Whether the thrust acts along the vehicle's axis, so that its normal component follows
@@ -93,11 +100,11 @@ impl Launch {
             }
     }
 
-    /// The excitation at time t in `phase`: zero for a steady launch, checked inline so that
+    /// The excitation at time t in `phase`: zero for a quiet launch, checked inline so that
     /// the paper's model pays nothing for it.
     #[inline(always)]
     pub fn excitation(&self, phase: Phase, t: f64) -> Excitation {
-        if self.steady() {
+        if self.quiet() {
             Excitation::default()
         } else {
             self.excitation_at(phase, t)
@@ -131,18 +138,24 @@ impl Launch {
 
     /// What a pitch θ̄ adds to the load weights of `phase` under excitation `x` per radian, when
     /// the thrust is along the body: the normal thrust P cos δ θ̄ enters as a transverse force.
-    pub fn pitch_loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
-        lane0(self.pitch_loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x)))
+    /// The vehicle's constants are `dv` (see [`Launch::derived_at`]).
+    pub fn pitch_loads(&self, phase: Phase, x: &Excitation, dv: &Derived) -> [f64; 2] {
+        lane0(self.pitch_loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x), &dv.splat()))
     }
 
     /// [`Launch::pitch_loads`] of [`LANES`] instants at once.
     #[inline(always)]
-    pub fn pitch_loads_lanes<V: Vector>(&self, phase: Phase, x: &ExcitationLanes<V>) -> [V; 2] {
-        let (dv, s) = (&self.derived, V::splat);
-        let f = x.thrust_normal / s(self.params.m);
+    pub fn pitch_loads_lanes<V: Vector>(
+        &self,
+        phase: Phase,
+        x: &ExcitationLanes<V>,
+        dv: &Derived<V>,
+    ) -> [V; 2] {
+        let s = V::splat;
+        let f = x.thrust_normal / dv.m;
         match phase {
-            Phase::TwoShoe => [s(dv.rho_m * dv.r2) * f, s(dv.rho_m * dv.r1) * f],
-            Phase::TipOff => [s(dv.rho_m_star) * f, V::zero()],
+            Phase::TwoShoe => [(dv.rho_m * dv.r2) * f, (dv.rho_m * dv.r1) * f],
+            Phase::TipOff => [dv.rho_m_star * f, s(0.0)],
         }
     }
 
@@ -199,38 +212,39 @@ impl Launch {
         x
     }
 
-    /// The beam's generalized load weights of `phase` under excitation `x`: Q = w₀ s_R + w₁ s_F.
-    /// They are the weight's per-phase constants plus what the excitation adds (docs/model.md,
-    /// "Launch imperfections"), in that order, so a zero excitation leaves their bits alone.
-    pub fn loads(&self, phase: Phase, x: &Excitation) -> [f64; 2] {
-        lane0(self.loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x)))
+    /// The beam's generalized load weights of `phase` under excitation `x`, the vehicle's
+    /// constants `dv` given (see [`Launch::derived_at`]): Q = w₀ s_R + w₁ s_F. They are the
+    /// weight's per-phase constants plus what the excitation adds (docs/model.md, "Launch
+    /// imperfections"), in that order, so a zero excitation leaves their bits alone.
+    pub fn loads(&self, phase: Phase, x: &Excitation, dv: &Derived) -> [f64; 2] {
+        lane0(self.loads_lanes::<Lanes>(phase, &ExcitationLanes::splat(x), &dv.splat()))
     }
 
     /// [`Launch::loads`] of [`LANES`] instants at once.
     #[inline(always)]
-    pub fn loads_lanes<V: Vector>(&self, phase: Phase, x: &ExcitationLanes<V>) -> [V; 2] {
-        let (b, base) = self.coupling(phase);
-        let (dv, s) = (&self.derived, V::splat);
-        let (m, d) = (self.params.m, self.params.d);
-        let f = x.force / s(m);
+    pub fn loads_lanes<V: Vector>(
+        &self,
+        phase: Phase,
+        x: &ExcitationLanes<V>,
+        dv: &Derived<V>,
+    ) -> [V; 2] {
+        let s = V::splat;
+        let (b, base) = dv.coupling(phase, s(0.0));
+        let d = self.params.d;
+        let f = x.force / dv.m;
         let [rr, rf] = x.rdd;
         match phase {
             Phase::TwoShoe => {
-                let mt = x.moment / s(m * d);
+                let mt = x.moment / (dv.m * s(d));
                 [
-                    s(base[0]) + s(dv.rho_m) * (s(dv.r2) * f - mt)
-                        - (s(b[0][0]) * rr + s(b[0][1]) * rf),
-                    s(base[1]) + s(dv.rho_m) * (s(dv.r1) * f + mt)
-                        - (s(b[1][0]) * rr + s(b[1][1]) * rf),
+                    base[0] + dv.rho_m * (dv.r2 * f - mt) - (b[0][0] * rr + b[0][1] * rf),
+                    base[1] + dv.rho_m * (dv.r1 * f + mt) - (b[1][0] * rr + b[1][1] * rf),
                 ]
             }
             Phase::TipOff => {
-                let k = 2.0 / (self.params.rho_a * self.params.l) * dv.r1;
-                let mt = s(k) * x.moment / s(dv.j2 * d);
-                [
-                    s(base[0]) + s(dv.rho_m_star) * f - mt - s(b[0][0]) * rr,
-                    V::zero(),
-                ]
+                let k = s(2.0 / (self.params.rho_a * self.params.l)) * dv.r1;
+                let mt = k * x.moment / (dv.j2 * s(d));
+                [base[0] + dv.rho_m_star * f - mt - b[0][0] * rr, s(0.0)]
             }
         }
     }

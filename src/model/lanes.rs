@@ -15,6 +15,19 @@ use std::ops::{Add, AddAssign, Div, Mul, Sub};
 /// Modes per group.
 pub const LANES: usize = 4;
 
+/// What one number and a group of lanes both compute with: a formula written once over `T`
+/// gives an instant its value and a batch of steps theirs, with the same bits (every operation
+/// is IEEE 754's, rounded once, lane by lane).
+pub trait Arith:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
+}
+
+impl<T> Arith for T where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Div<Output = T>
+{
+}
+
 /// Arithmetic on one group of modes, for the per-step kernels.
 pub trait Vector:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + AddAssign

@@ -6,6 +6,7 @@
 //! column); keeping it in that form, instead of assembling N×N matrices, is what lets a time
 //! step cost O(N).
 
+mod burn;
 mod excitation;
 mod lanes;
 mod modes;
@@ -14,12 +15,15 @@ mod name;
 mod params;
 mod plane;
 mod rail;
+mod rocket;
 mod table;
 mod thrust;
 mod trig;
 mod vehicle;
 
+pub use burn::{Burn, MassState, exhaust_velocity};
 pub use excitation::{Excitation, ExcitationLanes, RailOffset};
+pub use lanes::Arith;
 use lanes::lane0;
 #[cfg(target_arch = "x86_64")]
 pub(crate) use lanes::{Avx, avx2_fma};
@@ -29,13 +33,13 @@ pub use modes::{
 pub use motion::{Drive, Kinematics, State};
 pub use name::{ParamRef, unknown_parameter};
 pub use params::{
-    Bound, Follows, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params, SelfWeight,
-    ThrustDirection, param, param_list, param_names, suggest,
+    Bound, Depletion, Follows, Kind, MAX_MODES, MAX_STEPS, PARAMS, ParamDef, ParamError, Params,
+    SelfWeight, ThrustDirection, param, param_list, param_names, suggest,
 };
 pub use plane::{Axis, Plane, Wind, quarter_sin_cos};
 pub use rail::{Components, MeasuredRail, Surface};
 pub use thrust::{MotorReport, ThrustCurve};
-pub use vehicle::{Derived, Sample, ShoeMotion, Tracker};
+pub use vehicle::{Derived, Sample, ShoeMotion, Tracker, Vehicle};
 
 use serde::{Deserialize, Serialize};
 
@@ -151,6 +155,9 @@ pub struct Launch {
     pub plane: Plane,
     /// The crosswind (shared; its share in this plane is [`Plane::wind`]).
     pub wind: Wind,
+    /// How the propellant burnt changes the vehicle in this plane, when it does (docs/model.md,
+    /// "The burning vehicle"); None holds the mass constant, as the paper does.
+    pub burn: Option<Burn>,
     /// Plane t, when anything acts in it (gravity with the rail rolled, a lateral misalignment,
     /// a lateral running surface, a crosswind's lateral component); `None` on plane t itself,
     /// and when plane t would stay at rest exactly: then it is not run at all.
@@ -207,7 +214,21 @@ impl Launch {
                 ),
             });
         }
-        let kinematics = Kinematics::new(p, &options.drive, options.conventions);
+        let exhaust = exhaust_velocity(p, &options.drive);
+        let kinematics = match exhaust {
+            None => Kinematics::new(p, &options.drive, options.conventions),
+            Some(c_e) => {
+                burn::check_motor(p, &options.drive, c_e)?;
+                Kinematics::burning(p, &options.drive, options.conventions, c_e, rear_exit)
+            }
+        };
+        let spent = |t: Option<f64>| {
+            t.map(|t| ParamError::MassSpent {
+                t,
+                exhaust_velocity: exhaust.unwrap_or(0.0),
+                m: p.m,
+            })
+        };
         let stalls = |target: f64| {
             let t = kinematics.stop_time();
             ParamError::Stalls {
@@ -222,10 +243,10 @@ impl Launch {
         };
         let t_front_off = kinematics
             .time_to_reach(front_exit)
-            .ok_or_else(|| stalls(front_exit))?;
+            .ok_or_else(|| spent(kinematics.spent()).unwrap_or_else(|| stalls(front_exit)))?;
         let t_rear_off = kinematics
             .time_to_reach(rear_exit)
-            .ok_or_else(|| stalls(rear_exit))?;
+            .ok_or_else(|| spent(kinematics.spent()).unwrap_or_else(|| stalls(rear_exit)))?;
         let steps = t_rear_off / p.dt;
         if steps.is_nan() || steps > MAX_STEPS {
             return Err(ParamError::TooManySteps {
@@ -263,11 +284,13 @@ impl Launch {
             t_front_off,
             t_rear_off,
             surface: Surface::in_plane(p, &pitch, options.rail_profile.clone()),
+            burn: exhaust.map(|c_e| Burn::new(p, c_e, pitch.inertia)),
             plane: pitch,
             wind: Wind::of(p),
             options,
             lateral: None,
         };
+        launch.check_burn()?;
         let yaw = Plane::of(p, Axis::Yaw);
         let surface = Surface::in_plane(p, &yaw, launch.options.rail_profile.clone());
         let quiet = yaw.gbar == 0.0
@@ -285,10 +308,14 @@ impl Launch {
                 t_front_off,
                 t_rear_off,
                 surface,
+                burn: exhaust.map(|c_e| Burn::new(p, c_e, yaw.inertia)),
                 plane: yaw,
                 wind: launch.wind,
                 lateral: None,
             }));
+        }
+        if let Some(yaw) = &launch.lateral {
+            yaw.check_burn()?;
         }
         Ok(launch)
     }
@@ -322,7 +349,7 @@ impl Launch {
         if self.plane.wind == 0.0 {
             self.coupling(Phase::TwoShoe).1
         } else {
-            self.loads(Phase::TwoShoe, &self.at_rest())
+            self.loads(Phase::TwoShoe, &self.at_rest(), &self.derived)
         }
     }
 
@@ -345,20 +372,11 @@ impl Launch {
         }
     }
 
-    /// The shoe coupling B and the load weights of `phase` (see [`Operators`]).
+    /// The shoe coupling B and the load weights of `phase` at t = 0 (see [`Operators`]; a
+    /// vehicle that burns has them at every instant from [`Launch::derived_at`]).
     #[inline(always)]
     pub fn coupling(&self, phase: Phase) -> ([[f64; 2]; 2], [f64; 2]) {
-        let dv = &self.derived;
-        match phase {
-            Phase::TwoShoe => {
-                let (rm, a) = (dv.rho_m, dv.a);
-                (
-                    [[rm * a[0][0], rm * a[0][1]], [rm * a[1][0], rm * a[1][1]]],
-                    [dv.rho_f * dv.r2, dv.rho_f * dv.r1],
-                )
-            }
-            Phase::TipOff => ([[dv.rho_m_star, 0.0], [0.0, 0.0]], [dv.rho_f_star, 0.0]),
-        }
+        self.derived.coupling(phase, 0.0)
     }
 }
 
@@ -399,14 +417,14 @@ impl Operators {
         }
     }
 
-    /// Evaluates the operators of `phase` with the vehicle in state `st` and the beam's load
-    /// weights `load` (see [`Launch::loads`]).
-    pub fn fill(&mut self, launch: &Launch, phase: Phase, st: State, load: [f64; 2]) {
+    /// Evaluates the operators of `phase` with the vehicle in state `st`, its constants `dv`
+    /// (see [`Launch::derived_at`]) and the beam's load weights `load` (see [`Launch::loads`]).
+    pub fn fill(&mut self, launch: &Launch, dv: &Derived, phase: Phase, st: State, load: [f64; 2]) {
         launch.modes.shapes_pair(st.z, &mut self.shapes);
         self.coriolis = 2.0 * st.zd;
         self.centripetal = st.zd * st.zd;
         self.slope = launch.kappa() * st.zdd;
-        self.b = launch.coupling(phase).0;
+        self.b = dv.coupling(phase, 0.0).0;
         self.load = load;
     }
 

@@ -1,10 +1,12 @@
 //! How the vehicle moves along the rail. The motion is prescribed (the rail's deflection does not
-//! feed back into it), so position, speed and acceleration are closed forms, and the shoe exit
-//! times are found once, exactly, before any time stepping: the integrator then lands a step on
-//! each of them.
+//! feed back into it), so position, speed and acceleration are closed forms — cubics at constant
+//! mass, the rocket equation's series for a vehicle that burns its propellant
+//! ([`super::rocket`]) — and the shoe exit times are found once, exactly, before any time
+//! stepping: the integrator then lands a step on each of them.
 
 use super::Conventions;
 use super::lanes::{LANES, Vector};
+use super::rocket::{Burning, Rocket, ThrustPiece};
 use std::ops::{Add, Mul, Sub};
 
 /// What drives the vehicle along the guideway.
@@ -101,6 +103,8 @@ enum Law {
         segments: Vec<Segment>,
         t_stop: f64,
     },
+    /// The ramp or a motor's curve with the mass burnt away (the rocket equation).
+    Rocket(Rocket),
 }
 
 /// The pieces of a motion: at rest (hold-down), on the thrust ramp, after it (or at constant
@@ -248,7 +252,105 @@ impl Kinematics {
     pub fn stop_time(&self) -> f64 {
         match &self.law {
             Law::Curve { t_stop, .. } => *t_stop,
+            Law::Rocket(r) => r.stop_time(),
             _ => f64::INFINITY,
+        }
+    }
+
+    /// When the propellant burnt would reach the vehicle's mass before the motion passes the
+    /// horizon it was built to, if it would (a burning vehicle only).
+    pub fn spent(&self) -> Option<f64> {
+        match &self.law {
+            Law::Rocket(r) => r.spent(),
+            _ => None,
+        }
+    }
+
+    /// The propellant burnt by time t, kg: I(t)/c_e for a vehicle that burns it, else 0.
+    #[inline(always)]
+    pub fn burnt(&self, t: f64) -> f64 {
+        match &self.law {
+            Law::Rocket(r) => r.burnt(t),
+            _ => 0.0,
+        }
+    }
+
+    /// [`Kinematics::burnt`] at [`LANES`] times at once, with the same bits.
+    #[inline(always)]
+    pub fn burnt_lanes<V: Vector>(&self, t: [f64; LANES]) -> V {
+        match &self.law {
+            Law::Rocket(r) => r.burnt_lanes(t),
+            _ => V::zero(),
+        }
+    }
+
+    /// The motion of a vehicle that burns its propellant at exhaust velocity `exhaust_velocity`
+    /// (m/s) as the drive's thrust (times thrust_scale) delivers its impulse, built until the
+    /// rear shoe passes `reach` (m): the rocket equation ζ̈ = P cos δ cos δ_t/m(t) − g sin θ_E,
+    /// with the consistent convention's hold-down while P cos δ cos δ_t ≤ m(t) g sin θ_E. At
+    /// constant speed nothing burns and the motion is [`Kinematics::speed`].
+    pub fn burning(
+        p: &super::Params,
+        drive: &Drive,
+        conventions: Conventions,
+        exhaust_velocity: f64,
+        reach: f64,
+    ) -> Self {
+        let s = p.thrust_scale;
+        let pieces: Vec<ThrustPiece> = match drive {
+            Drive::Speed(v) => return Self::speed(p.zeta_r, *v),
+            Drive::Thrust if p.t_b > 0.0 => vec![
+                ThrustPiece {
+                    t0: 0.0,
+                    t1: p.t_b,
+                    p0: 0.0,
+                    slope: s * p.p_max / p.t_b,
+                },
+                ThrustPiece {
+                    t0: p.t_b,
+                    t1: f64::INFINITY,
+                    p0: s * p.p_max,
+                    slope: 0.0,
+                },
+            ],
+            Drive::Thrust => vec![ThrustPiece {
+                t0: 0.0,
+                t1: f64::INFINITY,
+                p0: s * p.p_max,
+                slope: 0.0,
+            }],
+            Drive::Motor(curve) => {
+                let pts = curve.points();
+                let mut pieces: Vec<ThrustPiece> = pts
+                    .windows(2)
+                    .map(|w| ThrustPiece {
+                        t0: w[0].0,
+                        t1: w[1].0,
+                        p0: s * w[0].1,
+                        slope: s * (w[1].1 - w[0].1) / (w[1].0 - w[0].0),
+                    })
+                    .collect();
+                pieces.push(ThrustPiece {
+                    t0: curve.burn_time(),
+                    t1: f64::INFINITY,
+                    p0: 0.0,
+                    slope: 0.0,
+                });
+                pieces
+            }
+        };
+        Kinematics {
+            zeta0: p.zeta_r,
+            law: Law::Rocket(Rocket::new(&Burning {
+                zeta0: p.zeta_r,
+                m: p.m,
+                pieces: &pieces,
+                axial: p.axial_share(),
+                exhaust_velocity,
+                w: p.g * p.theta_e.sin(),
+                hold_down: conventions == Conventions::Consistent,
+                reach,
+            })),
         }
     }
 
@@ -302,7 +404,7 @@ impl Kinematics {
     #[inline(always)]
     fn piece(&self, t: f64) -> Piece {
         match self.law {
-            Law::Speed(_) | Law::Curve { .. } => Piece::Cruise,
+            Law::Speed(_) | Law::Curve { .. } | Law::Rocket(_) => Piece::Cruise,
             Law::Thrust { t_start, t_b, .. } => {
                 if t <= t_start {
                     Piece::Rest
@@ -325,8 +427,10 @@ impl Kinematics {
     {
         match self.law {
             Law::Speed(v) => [k(self.zeta0) + k(v) * t, k(v), k(0.0)],
-            // Evaluated one time at a time (see `at`).
-            Law::Curve { .. } => unreachable!("a motor's motion is evaluated by Kinematics::at"),
+            // Evaluated one time at a time (see `at`), or by the rocket's own lanes.
+            Law::Curve { .. } | Law::Rocket(_) => {
+                unreachable!("a motor's motion is evaluated by Kinematics::at")
+            }
             Law::Thrust {
                 t_start,
                 c,
@@ -371,6 +475,7 @@ impl Kinematics {
                     _ => segments[k - 1].state(t),
                 }
             }
+            Law::Rocket(r) => r.at(t),
             _ => self.state_in(self.piece(t), t, |c| c),
         };
         State { z, zd, zdd }
@@ -380,6 +485,9 @@ impl Kinematics {
     /// Times in different pieces of the motion (at most twice a run) are evaluated one by one.
     #[inline(always)]
     pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
+        if let Law::Rocket(r) = &self.law {
+            return r.at_lanes(t);
+        }
         let first = self.piece(t[0]);
         if matches!(self.law, Law::Curve { .. }) || t.iter().any(|&t| self.piece(t) != first) {
             let st = t.map(|t| self.at(t));
@@ -429,13 +537,14 @@ impl Kinematics {
                 }
                 None
             }
+            Law::Rocket(r) => r.time_to_reach(target),
             _ => Some(self.time_to_reach_closed(target)),
         }
     }
 
     fn time_to_reach_closed(&self, target: f64) -> f64 {
         match self.law {
-            Law::Curve { .. } => unreachable!("handled by time_to_reach"),
+            Law::Curve { .. } | Law::Rocket(_) => unreachable!("handled by time_to_reach"),
             Law::Speed(v) => (target - self.zeta0) / v,
             Law::Thrust {
                 t_start,

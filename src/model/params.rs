@@ -10,8 +10,9 @@ mod defs;
 pub use defs::*;
 
 /// The parameters of one launch: guideway, vehicle, thrust and solver. A parameter missing when
-/// read back (a sweep.json written before it existed) takes its default, which is always the
-/// value that reproduces what older versions computed.
+/// read back (a sweep.json written before it existed) takes the value that reproduces what older
+/// versions computed: its default, except `mass_depletion`, whose default depletes a motor's
+/// mass and which reads back as 0 (constant mass, all that older versions knew).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Params {
@@ -132,6 +133,20 @@ pub struct Params {
     pub aero_cn_alpha: f64,
     /// The centre of pressure's distance ahead of the CG, m (negative behind it; default 0).
     pub aero_cp: f64,
+    /// `Burn` (1, the default): the vehicle's mass, CG and inertia follow the propellant burnt
+    /// when the exhaust velocity is known; `Constant` (0): the mass is held constant, as the
+    /// paper does. Missing from a sweep.json written before it existed, it reads as 0.
+    #[serde(default = "Depletion::legacy")]
+    pub mass_depletion: Depletion,
+    /// The effective exhaust velocity c_e, m/s: the burnt mass is the impulse delivered over
+    /// it (≥ 0; 0, the default, takes a motor file's total impulse over its propellant mass,
+    /// and means no depletion for the paper's ramp or a thrust table without masses).
+    pub exhaust_velocity: f64,
+    /// How far the propellant's CG sits ahead of the vehicle's CG at t = 0, m (default 0: the
+    /// CG does not move as it burns).
+    pub propellant_offset: f64,
+    /// The propellant's radius of gyration about its own CG, m (≥ 0; default 0, a point mass).
+    pub propellant_gyration: f64,
 }
 
 /// Which way the thrust acts (the parameter `thrust_direction`; written 0/1 in sweep.json, named
@@ -193,6 +208,31 @@ switch_u8!(
     ThrustDirection::Body,
     "thrust_direction"
 );
+/// Whether the vehicle's mass follows the propellant burnt (the parameter `mass_depletion`, 0
+/// or 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(into = "u8", try_from = "u8")]
+pub enum Depletion {
+    /// The paper's constant mass.
+    Constant,
+    /// m(t), d1(t) and J(t) follow the propellant burnt, when the exhaust velocity is known.
+    #[default]
+    Burn,
+}
+
+impl Depletion {
+    /// What a sweep.json written before the parameter existed meant: constant mass.
+    fn legacy() -> Self {
+        Depletion::Constant
+    }
+}
+
+switch_u8!(
+    Depletion,
+    Depletion::Constant,
+    Depletion::Burn,
+    "mass_depletion"
+);
 switch_u8!(
     SelfWeight,
     SelfWeight::Weightless,
@@ -247,6 +287,10 @@ impl Default for Params {
             aero_area: 0.0,
             aero_cn_alpha: 2.0,
             aero_cp: 0.0,
+            mass_depletion: Depletion::Burn,
+            exhaust_velocity: 0.0,
+            propellant_offset: 0.0,
+            propellant_gyration: 0.0,
         }
     }
 }
@@ -328,6 +372,60 @@ pub enum ParamError {
         z: f64,
         /// Where the shoe would leave, m.
         target: f64,
+    },
+    /// A motor whose propellant, burnt whole, would outweigh the vehicle carrying it.
+    #[error(
+        "motor {motor}: it burns {burnt:.4} kg of propellant (its total impulse {impulse:.1} N·s, \
+         times thrust_scale, over exhaust_velocity c_e = {exhaust_velocity:.2} m/s), not less \
+         than the vehicle's mass m = {m} kg, which includes it: raise m or exhaust_velocity, \
+         lower thrust_scale, or give mass_depletion = 0 to hold the mass constant"
+    )]
+    BurnsVehicle {
+        /// The motor's name.
+        motor: String,
+        /// Propellant burnt over the whole curve, kg.
+        burnt: f64,
+        /// Total impulse times thrust_scale, N·s.
+        impulse: f64,
+        /// c_e, m/s.
+        exhaust_velocity: f64,
+        /// The vehicle's mass, kg.
+        m: f64,
+    },
+    /// The propellant burnt would reach the vehicle's whole mass before it leaves the rail.
+    #[error(
+        "exhaust_velocity = {exhaust_velocity} m/s: the propellant burnt reaches the vehicle's \
+         mass m = {m} kg at t = {t:.6} s, before the rear shoe leaves the rail: raise m or \
+         exhaust_velocity, or give mass_depletion = 0"
+    )]
+    MassSpent {
+        /// When it would, s.
+        t: f64,
+        /// c_e, m/s.
+        exhaust_velocity: f64,
+        /// The vehicle's mass, kg.
+        m: f64,
+    },
+    /// The vehicle's mass, CG or inertia leaves its valid range as the propellant burns.
+    #[error(
+        "{what} leaves its valid range at t = {t:.6} s, with {burnt:.4} kg of propellant burnt, \
+         and is {value:.6} {unit} at tip-off (t_R = {t_rear_off:.6} s); it must stay {expected}"
+    )]
+    BurnOutOfRange {
+        /// The quantity.
+        what: &'static str,
+        /// When it first leaves its range, s.
+        t: f64,
+        /// Propellant burnt by then, kg.
+        burnt: f64,
+        /// Its value at t_R.
+        value: f64,
+        /// Its unit.
+        unit: &'static str,
+        /// t_R, s.
+        t_rear_off: f64,
+        /// What would be valid.
+        expected: String,
     },
     /// A measured rail profile does not reach every x a shoe visits.
     #[error(
@@ -612,7 +710,13 @@ mod tests {
                 def.name
             );
             let mut p = base;
-            let moved = (def.get)(&base) + 1.0;
+            // A switch moves within its two values (mass_depletion is on by default).
+            let v = (def.get)(&base);
+            let moved = if def.kind == Kind::Integer && !def.admits(v + 1.0) {
+                v - 1.0
+            } else {
+                v + 1.0
+            };
             (def.set)(&mut p, moved);
             assert_eq!(
                 (def.get)(&p),

@@ -203,31 +203,47 @@ pub struct MotorReport {
     pub burn_time: f64,
     /// Thrust when the rear shoe leaves the rail, N (times thrust_scale).
     pub thrust_at_tipoff: f64,
-    /// Propellant burnt by then, kg, taken in proportion to the impulse delivered (when the
-    /// file gives the propellant mass).
+    /// Propellant burnt by then, kg: the mass the vehicle lost when it depletes, else (the
+    /// mass held constant) the file's propellant mass in proportion to the impulse delivered,
+    /// when the file gives it.
     pub propellant_burnt_at_tipoff: Option<f64>,
+    /// The exhaust velocity the vehicle's mass was depleted with, m/s (None: constant mass).
+    pub exhaust_velocity: Option<f64>,
     /// How the vehicle's mass is treated.
     pub note: &'static str,
 }
 
 impl ThrustCurve {
-    /// The report of a launch scaled by `scale` that tips off at `t_r`.
-    pub fn report(&self, scale: f64, t_r: f64) -> MotorReport {
+    /// The report of a launch scaled by `scale` that tips off at `t_r`; `burnt`, when the
+    /// vehicle depleted its mass, is the exhaust velocity and the mass it lost by t_r.
+    pub fn report(&self, scale: f64, t_r: f64, burnt: Option<(f64, f64)>) -> MotorReport {
         let total = self.total_impulse();
+        let (propellant, note) = match burnt {
+            Some((_, lost)) => (
+                Some(lost),
+                "the vehicle's mass, CG and inertia follow the propellant burnt on the rail \
+                 (mass_depletion = 1)",
+            ),
+            None => (
+                self.propellant.map(|m| {
+                    if total > 0.0 {
+                        m * self.impulse_to(t_r) / total
+                    } else {
+                        0.0
+                    }
+                }),
+                "the vehicle's mass m is held constant on the rail (propellant burnt is not \
+                 subtracted)",
+            ),
+        };
         MotorReport {
             name: self.name.clone(),
             total_impulse: scale * total,
             burn_time: self.burn_time(),
             thrust_at_tipoff: scale * self.at(t_r),
-            propellant_burnt_at_tipoff: self.propellant.map(|m| {
-                if total > 0.0 {
-                    m * self.impulse_to(t_r) / total
-                } else {
-                    0.0
-                }
-            }),
-            note: "the vehicle's mass m is held constant on the rail (propellant burnt is not \
-                   subtracted)",
+            propellant_burnt_at_tipoff: propellant,
+            exhaust_velocity: burnt.map(|b| b.0),
+            note,
         }
     }
 }

@@ -5,18 +5,21 @@
 //! at the batch's start by a small rotation.
 
 use crate::model::{
-    Excitation, ExcitationLanes, LANES, Lanes, Launch, Phase, State, Vector, near, turn,
+    Burn, Excitation, ExcitationLanes, LANES, Lanes, Launch, Phase, State, Vector, Vehicle, near,
+    turn,
 };
 
 /// What a step needs that does not depend on the guideway's state: the vehicle's state at the
-/// step's start and intermediate times, (sin, cos) of πζ/L there, the beam's load weights at the
-/// intermediate time, and the excitation at the start (for the vehicle's response there).
+/// step's start and intermediate times, (sin, cos) of πζ/L there, the beam's shoe coupling and
+/// load weights at the intermediate time (the coupling varies only as the vehicle burns its
+/// propellant), and the excitation at the start (for the vehicle's response there).
 #[derive(Debug, Clone, Copy)]
 pub struct StepMotion {
     pub(super) start: State,
     pub(super) mid: State,
     pub(super) sc_start: (f64, f64),
     pub(super) sc_mid: (f64, f64),
+    pub(super) b: [[f64; 2]; 2],
     pub(super) load: [f64; 2],
 }
 
@@ -25,12 +28,14 @@ impl StepMotion {
     /// [`super::Stepper::lead`]), its angles computed afresh.
     pub fn new(launch: &Launch, phase: Phase, t: f64, lead: f64) -> Self {
         let (start, mid) = (launch.kinematics.at(t), launch.kinematics.at(t + lead));
+        let dv = launch.derived_at(t + lead);
         StepMotion {
             start,
             mid,
             sc_start: launch.modes.sin_cos(start.z),
             sc_mid: launch.modes.sin_cos(mid.z),
-            load: launch.loads(phase, &launch.excitation(phase, t + lead)),
+            b: dv.coupling(phase, 0.0).0,
+            load: launch.loads(phase, &launch.excitation(phase, t + lead), &dv),
         }
     }
 }
@@ -77,6 +82,14 @@ pub(super) struct Batch {
     /// With the thrust along the body, per step: the load weights per radian of pitch at the
     /// intermediate time (the pitch itself comes from the vehicle, step by step).
     pitch_load: [[Lanes; 2]; GROUPS],
+    /// The phase's shoe coupling, constant unless the vehicle burns its propellant.
+    coupling: [[f64; 2]; 2],
+    /// How the vehicle burns, when it does; then per step the coupling (ρ_M A's J3, −J1, J2
+    /// terms, or ρ_M* in tip-off) at the intermediate time, and the vehicle's constants at the
+    /// start (for its response there).
+    burn: Option<Burn>,
+    burn_b: [[Lanes; 3]; GROUPS],
+    vehicle: [Vehicle<Lanes>; GROUPS],
 }
 
 /// Step j of a batch's groups `v`.
@@ -96,13 +109,29 @@ impl Batch {
             Some(load) => load,
             None => lane(&self.load, j),
         };
+        let b = match self.burn {
+            None => self.coupling,
+            Some(_) => {
+                let at = |v: &Lanes| v.as_array()[j % LANES];
+                let [b00, b01, b11] = self.burn_b[j / LANES].each_ref().map(at);
+                [[b00, b01], [b01, b11]]
+            }
+        };
         StepMotion {
             start,
             mid,
             sc_start,
             sc_mid,
+            b,
             load,
         }
+    }
+
+    /// The vehicle at the start of step i, of a vehicle that burns its propellant.
+    #[inline(always)]
+    pub(super) fn vehicle(&self, i: usize) -> Vehicle {
+        let j = i - self.first;
+        self.vehicle[j / LANES].lane(j % LANES)
     }
 
     /// The load weights per radian of pitch of step i (thrust along the body only).
@@ -136,6 +165,8 @@ impl Batch {
         let anchor = (x0, launch.modes.sin_cos(x0));
         self.first = first;
         self.steady = launch.steady().then(|| launch.coupling(phase).1);
+        self.coupling = launch.coupling(phase).0;
+        self.burn = launch.burn;
         for g in 0..(last - first).div_ceil(LANES) {
             self.plan_group::<V>(launch, phase, (g, last), anchor, lead, &time);
         }
@@ -167,18 +198,43 @@ impl Batch {
         {
             let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
             if self.steady.is_none() {
-                // The excitation at the start, and the loads at the intermediate time.
-                let x = launch.excitation_lanes::<V>(phase, t, [z, zd, zdd]);
+                // The excitation at the start, and the loads at the intermediate time; the
+                // vehicle's constants at both, as it burns.
+                let quiet = launch.quiet();
+                let x = if quiet {
+                    ExcitationLanes::zero()
+                } else {
+                    launch.excitation_lanes::<V>(phase, t, [z, zd, zdd])
+                };
+                let dv = match &self.burn {
+                    Some(b) => launch.derived_lanes::<V>(b, t),
+                    None => launch.derived.splat(),
+                };
                 if k == 0 {
-                    x.put(&mut self.excitation[g]);
+                    if !quiet {
+                        x.put(&mut self.excitation[g]);
+                    }
+                    if self.burn.is_some() {
+                        self.vehicle[g] = Vehicle::of(&dv, launch.params.d, V::splat).store();
+                    }
                 } else {
                     let put = |[a, b]: [V; 2], dst: &mut [Lanes; 2]| {
                         a.put(&mut dst[0]);
                         b.put(&mut dst[1]);
                     };
-                    put(launch.loads_lanes(phase, &x), &mut self.load[g]);
+                    put(launch.loads_lanes(phase, &x, &dv), &mut self.load[g]);
                     if launch.body_thrust() {
-                        put(launch.pitch_loads_lanes(phase, &x), &mut self.pitch_load[g]);
+                        put(
+                            launch.pitch_loads_lanes(phase, &x, &dv),
+                            &mut self.pitch_load[g],
+                        );
+                    }
+                    if self.burn.is_some() {
+                        let (b, _) = dv.coupling(phase, V::zero());
+                        let dst = &mut self.burn_b[g];
+                        b[0][0].put(&mut dst[0]);
+                        b[0][1].put(&mut dst[1]);
+                        b[1][1].put(&mut dst[2]);
                     }
                 }
             }
@@ -256,14 +312,23 @@ mod tests {
                     StepMotion::new(launch, phase, time(i), lead),
                 );
                 assert_eq!(got.load, want.load, "{i}");
-                if !launch.steady() {
+                assert_eq!(got.b, want.b, "{i}");
+                if !launch.quiet() {
                     assert_eq!(
                         batch.excitation(i),
                         launch.excitation(phase, time(i)),
                         "{i}"
                     );
                     let mid = launch.excitation(phase, time(i) + lead);
-                    assert_eq!(batch.pitch_load(i), launch.pitch_loads(phase, &mid), "{i}");
+                    let dv = launch.derived_at(time(i) + lead);
+                    assert_eq!(
+                        batch.pitch_load(i),
+                        launch.pitch_loads(phase, &mid, &dv),
+                        "{i}"
+                    );
+                }
+                if launch.burn.is_some() {
+                    assert_eq!(batch.vehicle(i), launch.vehicle_at(time(i)), "{i}");
                 }
                 assert_eq!((got.start, got.mid), (want.start, want.mid), "{i}");
                 for (a, b) in [(got.sc_start, want.sc_start), (got.sc_mid, want.sc_mid)] {

@@ -4,7 +4,7 @@
 
 use super::{Alpha, RHO_INF, Stepper};
 use crate::model::{
-    Conventions, Excitation, Launch, ModalState, Options, Params, Phase, RailOffset,
+    Conventions, Derived, Excitation, Launch, ModalState, Options, Params, Phase, RailOffset,
 };
 use crate::model::{SelfWeight, ThrustDirection};
 use nalgebra::{DMatrix, DVector};
@@ -18,7 +18,8 @@ fn assemble(
     pitch: f64,
 ) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
     let p = &launch.params;
-    let dv = &launch.derived;
+    // The vehicle as the propellant burnt by t leaves it (the parameters' without depletion).
+    let dv = &launch.derived_at(t);
     let n = p.n;
     let st = launch.kinematics.at(t);
     let (z, zd, zdd) = (st.z, st.zd, st.zdd);
@@ -70,6 +71,7 @@ fn assemble(
         }
         q[i] = dense_load(
             launch,
+            dv,
             phase,
             &launch.excitation(phase, t),
             pitch,
@@ -82,12 +84,20 @@ fn assemble(
 
 /// Q_i for mode shapes (s_R, s_F) = (`sr`, `sf`) under excitation `x`, straight from docs/model.md's
 /// formulas (eqs. 13 and 23 with the misalignment force and moment, and the rail's r̈ moved to
-/// the right-hand side), not from [`Launch::loads`].
-fn dense_load(launch: &Launch, phase: Phase, x: &Excitation, pitch: f64, sr: f64, sf: f64) -> f64 {
-    let (p, dv) = (&launch.params, &launch.derived);
+/// the right-hand side), not from [`Launch::loads`]; the vehicle's constants are `dv`.
+fn dense_load(
+    launch: &Launch,
+    dv: &Derived,
+    phase: Phase,
+    x: &Excitation,
+    pitch: f64,
+    sr: f64,
+    sf: f64,
+) -> f64 {
+    let p = &launch.params;
     // The transverse thrust: P sin δ, plus P cos δ θ̄ when it is along the body.
-    let g = dv.gbar + (x.force + x.thrust_normal * pitch) / p.m;
-    let mt = x.moment / (p.m * p.d);
+    let g = dv.gbar + (x.force + x.thrust_normal * pitch) / dv.m;
+    let mt = x.moment / (dv.m * p.d);
     let (rr, rf) = (x.rail[0].rdd, x.rail[1].rdd);
     match phase {
         Phase::TwoShoe => {
@@ -160,16 +170,23 @@ fn structured_step_matches_dense_lu() {
         // The last two carry a misaligned thrust: the excitation reaches the fast path's loads.
         // The last three carry a misaligned thrust and rail irregularities (the last all of
         // them at once): the excitation reaches the fast path's loads.
-        for (ei, n, delta, e, rail) in [
-            (1.2e7, 10, 0.0, 0.0, 0.0),
-            (1.2e7, 25, 0.0, 0.0, 0.0),
-            (1.2e15, 10, 0.0, 0.0, 0.0),
-            (1.2e7, 1, 0.0, 0.0, 0.0),
-            (1.2e7, 10, 0.02, 0.0, 0.0),
-            (1.2e7, 25, -0.01, 0.03, 0.0),
-            (1.2e7, 10, 0.01, 0.02, 0.003),
+        // The last two burn their propellant (c_e = 300 m/s, the CG moving): the coupling
+        // and the loads at the step's intermediate time are the burnt vehicle's.
+        for (ei, n, delta, e, rail, c_e) in [
+            (1.2e7, 10, 0.0, 0.0, 0.0, 0.0),
+            (1.2e7, 25, 0.0, 0.0, 0.0, 0.0),
+            (1.2e15, 10, 0.0, 0.0, 0.0, 0.0),
+            (1.2e7, 1, 0.0, 0.0, 0.0, 0.0),
+            (1.2e7, 10, 0.02, 0.0, 0.0, 0.0),
+            (1.2e7, 25, -0.01, 0.03, 0.0, 0.0),
+            (1.2e7, 10, 0.01, 0.02, 0.003, 0.0),
+            (1.2e7, 10, 0.0, 0.0, 0.0, 300.0),
+            (1.2e7, 10, 0.01, 0.02, 0.003, 300.0),
         ] {
             let p = Params {
+                exhaust_velocity: c_e,
+                propellant_offset: -0.8,
+                propellant_gyration: 0.4,
                 ei,
                 n,
                 thrust_angle: delta,
@@ -259,10 +276,14 @@ fn load_weights_match_the_dense_load_for_every_excitation_term() {
     for x in terms {
         for phase in [Phase::TwoShoe, Phase::TipOff] {
             let pitch = 0.03;
-            let (w, dw) = (launch.loads(phase, &x), launch.pitch_loads(phase, &x));
+            let dv = &launch.derived;
+            let (w, dw) = (
+                launch.loads(phase, &x, dv),
+                launch.pitch_loads(phase, &x, dv),
+            );
             for (sr, sf) in [(0.3, -0.8), (1.0, 0.0), (-0.45, 0.9)] {
                 let fast = (w[0] + dw[0] * pitch) * sr + (w[1] + dw[1] * pitch) * sf;
-                let dense = dense_load(&launch, phase, &x, pitch, sr, sf);
+                let dense = dense_load(&launch, dv, phase, &x, pitch, sr, sf);
                 assert!(
                     (fast - dense).abs() <= 1e-12 * dense.abs().max(1.0),
                     "{phase:?} {x:?}: {fast} vs {dense}"
@@ -274,13 +295,22 @@ fn load_weights_match_the_dense_load_for_every_excitation_term() {
 
 #[test]
 fn initial_acceleration_solves_the_dense_system() {
-    let p = Params {
+    let aligned = Params {
         thrust_angle: 0.01,
         thrust_arm: 0.02,
         thrust_direction: ThrustDirection::Body,
         ..Params::default()
     };
-    for conventions in [Conventions::Paper, Conventions::Consistent] {
+    // And a vehicle that burns its propellant: the phase starts with the burnt vehicle's loads.
+    let burning = Params {
+        exhaust_velocity: 300.0,
+        propellant_offset: 0.7,
+        ..aligned
+    };
+    for (p, conventions) in [aligned, burning]
+        .into_iter()
+        .flat_map(|p| [(p, Conventions::Paper), (p, Conventions::Consistent)])
+    {
         let launch = Launch::new(
             &p,
             Options {

@@ -194,8 +194,10 @@ struct PlaneRun<'a> {
     st: Stepper,
     batch: Batch,
     elastic: bool,
-    steady: bool,
+    quiet: bool,
     body: bool,
+    /// The vehicle burns its propellant: its constants change every sample.
+    burning: bool,
 }
 
 impl<'a> PlaneRun<'a> {
@@ -208,8 +210,9 @@ impl<'a> PlaneRun<'a> {
             st: Stepper::new(launch, Alpha::new(RHO_INF)),
             batch: Batch::default(),
             elastic: launch.options.guideway == Guideway::Elastic,
-            steady: launch.steady(),
+            quiet: launch.quiet(),
             body: launch.body_thrust(),
+            burning: launch.burn.is_some(),
         };
         if run.elastic {
             run.st.start(launch);
@@ -275,8 +278,11 @@ impl<'a> PlaneRun<'a> {
                 step.load = [step.load[0] + w[0] * pitch, step.load[1] + w[1] * pitch];
             }
             let motion = self.st.step_with::<V>(launch, &step);
+            if self.burning {
+                self.tracker.set_vehicle(self.batch.vehicle(i));
+            }
             let live;
-            let x = if self.steady {
+            let x = if self.quiet {
                 &Excitation::NONE
             } else {
                 live = self.batch.excitation(i);
@@ -285,8 +291,11 @@ impl<'a> PlaneRun<'a> {
             self.sample(phase, time(i), &motion, x)
         } else {
             let t = time(i);
+            if self.burning {
+                self.tracker.set_vehicle(launch.vehicle_at(t));
+            }
             let live;
-            let x = if self.steady {
+            let x = if self.quiet {
                 &Excitation::NONE
             } else {
                 live = launch.excitation(phase, t);
@@ -313,6 +322,9 @@ impl<'a> PlaneRun<'a> {
 
     /// The vehicle's response at the end t1 of `phase`, after its last step.
     fn end(&mut self, phase: Phase, t1: f64) -> Result<Sample, SolveError> {
+        if self.burning {
+            self.tracker.set_vehicle(self.launch.vehicle_at(t1));
+        }
         let x = self.launch.excitation(phase, t1);
         let motion = self.shoes(t1);
         self.sample(phase, t1, &motion, &x)

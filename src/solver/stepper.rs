@@ -89,9 +89,8 @@ pub struct Stepper {
     pub state: ModalState,
     work: Vec<Work>,
     coef: Coefficients,
-    /// The phase being stepped, and its shoe coupling B (see [`Launch::coupling`]).
+    /// The phase being stepped (its shoe coupling B comes with each step's motion).
     phase: Phase,
-    b: [[f64; 2]; 2],
     ops: Operators,
 }
 
@@ -117,7 +116,6 @@ impl Stepper {
             work,
             coef: Coefficients::new(alpha, 0.0),
             phase: Phase::TwoShoe,
-            b: launch.coupling(Phase::TwoShoe).0,
             ops: Operators::new(m.len()),
         }
     }
@@ -127,8 +125,9 @@ impl Stepper {
         // The static deflection under the vehicle's weight (and a crosswind's load at rest),
         // whatever the rest of the excitation.
         let weight = launch.static_loads();
+        let at_rest = launch.kinematics.at(0.0);
         self.ops
-            .fill(launch, Phase::TwoShoe, launch.kinematics.at(0.0), weight);
+            .fill(launch, &launch.derived, Phase::TwoShoe, at_rest, weight);
         for i in 0..launch.modes.len() {
             let w = launch.modes.omega[i];
             self.state.set(i, (self.ops.q(i) / (w * w), 0.0, 0.0));
@@ -146,13 +145,14 @@ impl Stepper {
     /// Solves M Ÿ = Q − C Ẏ − K Y for Ÿ at time t in `phase` (a phase's first acceleration),
     /// the vehicle pitched by `pitch` (which matters only with the thrust along the body).
     pub fn restart(&mut self, launch: &Launch, phase: Phase, t: f64, pitch: f64) {
-        let x = launch.excitation(phase, t);
-        let mut load = launch.loads(phase, &x);
+        let (x, dv) = (launch.excitation(phase, t), launch.derived_at(t));
+        let mut load = launch.loads(phase, &x, &dv);
         if launch.body_thrust() {
-            let w = launch.pitch_loads(phase, &x);
+            let w = launch.pitch_loads(phase, &x, &dv);
             load = [load[0] + w[0] * pitch, load[1] + w[1] * pitch];
         }
-        self.ops.fill(launch, phase, launch.kinematics.at(t), load);
+        self.ops
+            .fill(launch, &dv, phase, launch.kinematics.at(t), load);
         let o = &self.ops;
         let groups = || {
             self.state
@@ -193,11 +193,11 @@ impl Stepper {
     }
 
     /// Prepares the per-phase coefficients for steps of length h in `phase`: the diagonal of the
-    /// effective matrix, the predictors folded into the right-hand side, the shoe coupling.
+    /// effective matrix and the predictors folded into the right-hand side.
     pub fn set_step(&mut self, launch: &Launch, phase: Phase, h: f64) {
         let c = Coefficients::new(self.alpha, h);
         self.coef = c;
-        (self.phase, self.b) = (phase, launch.coupling(phase).0);
+        self.phase = phase;
         let Alpha {
             am,
             af,
@@ -267,7 +267,7 @@ impl Stepper {
         motion: &StepMotion,
     ) -> ShoeMotion {
         let mid = motion.mid;
-        let (b, load) = (self.b, motion.load);
+        let (b, load) = (motion.b, motion.load);
         let c = &self.coef;
         let l = V::splat;
         let (hv, ha, hb, am, one_am) = (

@@ -1,7 +1,7 @@
 //! The parameter table: one entry per field of [`Params`], with its name, unit, range and
 //! accessors, which every reader of a parameter (CLI, specs, results, charts, docs) goes through.
 
-use super::{Params, SelfWeight, ThrustDirection};
+use super::{Depletion, Params, SelfWeight, ThrustDirection};
 use serde::Serialize;
 
 /// Whether a parameter takes any real value or whole numbers only.
@@ -752,6 +752,66 @@ pub const PARAMS: &[ParamDef] = &[
         follows: None,
         get: |p| p.aero_cp,
         set: |p, v| p.aero_cp = v,
+    },
+    ParamDef {
+        name: "mass_depletion",
+        unit: "1",
+        kind: Kind::Integer,
+        title: "Mass depletion",
+        description: "1 lets the vehicle's mass, CG and inertia follow the propellant burnt, m(t) = m - I(t)/exhaust_velocity with I(t) the impulse delivered (in every equation, and the rocket equation along the rail), when the exhaust velocity is known; 0 holds the mass constant, as the paper does",
+        min: Bound::Closed(0.0),
+        max: Bound::Closed(1.0),
+        relation: "",
+        note: "",
+        choices: &[],
+        follows: None,
+        get: |p| f64::from(u8::from(p.mass_depletion)),
+        set: |p, v| p.mass_depletion = Depletion::from_checked(v),
+    },
+    ParamDef {
+        name: "exhaust_velocity",
+        unit: "m/s",
+        kind: Kind::Real,
+        title: "Exhaust velocity",
+        description: "effective exhaust velocity c_e: the propellant burnt by time t is I(t)/c_e; 0 takes a motor file's total impulse over its propellant mass (thrust_scale scales the impulse, and so the propellant burnt), and gives no depletion for the paper's ramp or a thrust table without masses",
+        min: NONNEG,
+        max: FREE,
+        relation: "",
+        note: "",
+        choices: &[],
+        follows: None,
+        get: |p| p.exhaust_velocity,
+        set: |p, v| p.exhaust_velocity = v,
+    },
+    ParamDef {
+        name: "propellant_offset",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Propellant CG offset",
+        description: "distance of the propellant's CG ahead of the vehicle's CG at t = 0 (negative: behind it, so the CG moves forward as it burns); d1(t) = d1 - m_b propellant_offset / m(t)",
+        min: FREE,
+        max: FREE,
+        relation: "",
+        note: "",
+        choices: &[],
+        follows: None,
+        get: |p| p.propellant_offset,
+        set: |p, v| p.propellant_offset = v,
+    },
+    ParamDef {
+        name: "propellant_gyration",
+        unit: "m",
+        kind: Kind::Real,
+        title: "Propellant radius of gyration",
+        description: "radius of gyration k_p of the propellant about its own CG (0: a point mass); the inertia about the current CG is J(t) = J - m_b (k_p^2 + propellant_offset^2 m / m(t)), and J_yaw(t) likewise",
+        min: NONNEG,
+        max: FREE,
+        relation: "",
+        note: "",
+        choices: &[],
+        follows: None,
+        get: |p| p.propellant_gyration,
+        set: |p, v| p.propellant_gyration = v,
     },
 ];
 

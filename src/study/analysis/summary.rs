@@ -1,13 +1,14 @@
 //! The dispersion summary of a sampling study: for each design point and each metric, how many
 //! samples were ok, invalid or failed, their mean, spread, extremes and percentiles (linear
 //! interpolation between order statistics, numpy's default), a 95 % bootstrap interval on p95
-//! and p99 (a fixed bootstrap seed, so the file is reproducible), and how often a shoe's normal
+//! and p99 (a fixed bootstrap seed, so the file is reproducible; [`Bootstrap`] says which stream
+//! each metric draws from), and how often a shoe's normal
 //! force reverses (the `pull_off` metric). It is computed from results.csv after the samples
 //! have run, one design point at a time (rows are sorted by index, a design's samples
 //! consecutive).
 
 use crate::evaluate::Status;
-use crate::response::{METRICS, OBJECTIVE};
+use crate::response::{Bootstrap, METRICS, OBJECTIVE, metric};
 use crate::study::store::meta::{DesignSummary, StudySummary};
 use crate::study::store::summary::{PERCENTILES, SummaryRow, SummaryWriter};
 use crate::study::store::{ResultRow, ResultsTable, SUMMARY_CSV, SweepMeta, TableError};
@@ -95,7 +96,19 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         .collect();
     let axes = plan.design_factors();
     let mut w = SummaryWriter::create(dir, &axes)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+    // One stream shared by the metrics that shipped before any had its own, and one per
+    // metric that has (see Bootstrap).
+    let mut shared = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+    let mut own: Vec<ChaCha8Rng> = metrics
+        .iter()
+        .map(|m| {
+            let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+            if let Some(Bootstrap::Own(k)) = metric(m).map(|d| d.bootstrap) {
+                rng.set_stream(k);
+            }
+            rng
+        })
+        .collect();
     let mut objective = Vec::new();
     ResultsTable::for_each_design(dir, per, &mut |table| {
         let rows = &table.rows;
@@ -110,13 +123,17 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         let pull_off =
             ok.iter().filter(|r| pulled_off(table, r)).count() as f64 / ok.len().max(1) as f64;
         let fields = plan.design_fields(design);
-        for m in &metrics {
+        for (k, m) in metrics.iter().enumerate() {
             let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
             v.sort_by(f64::total_cmp);
             let n = v.len() as f64;
             let mean = v.iter().sum::<f64>() / n;
             let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-            let ci = bootstrap_intervals(&v, &[95.0, 99.0], &mut rng);
+            let rng = match metric(m).map(|d| d.bootstrap) {
+                Some(Bootstrap::Own(_)) => &mut own[k],
+                _ => &mut shared,
+            };
+            let ci = bootstrap_intervals(&v, &[95.0, 99.0], rng);
             let (p95, p99) = (ci[0], ci[1]);
             let pct: Vec<f64> = PERCENTILES.iter().map(|p| percentile(&v, p.1)).collect();
             let mut values = vec![mean, sd, v.first().copied().unwrap_or(f64::NAN)];
