@@ -7,7 +7,7 @@
 //! paper's ramp has no propellant mass, a motor file does), so it is resolved with the launch;
 //! with no depletion none of this runs and every constant-mass result keeps its bits.
 
-use super::lanes::{Arith, LANES, Vector};
+use super::lanes::{Arith, Vector};
 use super::{Depletion, Derived, Drive, Launch, ParamError, Params, Vehicle};
 
 /// The vehicle's mass properties at one instant in one plane: its mass (kg), its CG's distance
@@ -77,10 +77,11 @@ impl Burn {
     #[inline(always)]
     pub fn state<T: Arith>(&self, burnt: T, k: impl Fn(f64) -> T) -> MassState<T> {
         let m = k(self.m) - burnt;
+        let inv_m = k(1.0) / m;
         MassState {
             m,
-            d1: k(self.d1) - burnt * k(self.offset) / m,
-            inertia: k(self.inertia) - burnt * (k(self.gyration2) + k(self.offset2_m) / m),
+            d1: k(self.d1) - burnt * k(self.offset) * inv_m,
+            inertia: k(self.inertia) - burnt * (k(self.gyration2) + k(self.offset2_m) * inv_m),
         }
     }
 }
@@ -113,7 +114,10 @@ impl Launch {
     pub fn derived_at(&self, t: f64) -> Derived {
         match &self.burn {
             None => self.derived,
-            Some(_) => self.derived.with_mass(&self.params, self.mass_at(t), |x| x),
+            Some(b) => {
+                let mass = b.state(self.kinematics.burnt(t), |x| x);
+                self.derived.with_mass(&self.params, mass, |x| x)
+            }
         }
     }
 
@@ -123,12 +127,15 @@ impl Launch {
         Vehicle::of(&self.derived_at(t), self.params.d, |x| x)
     }
 
-    /// [`Launch::derived_at`] at [`LANES`] times at once, with the same bits (a launch that
-    /// burns).
+    /// [`Launch::derived_at`] and [`Launch::vehicle_at`] of a launch that burns, for [`LANES`](super::LANES)
+    /// instants at once by the propellant burnt at each
+    /// ([`Kinematics::burning_lanes`](super::Kinematics::burning_lanes)), with the same bits.
     #[inline(always)]
-    pub fn derived_lanes<V: Vector>(&self, burn: &Burn, t: [f64; LANES]) -> Derived<V> {
-        let mass = burn.state(self.kinematics.burnt_lanes::<V>(t), V::splat);
-        self.derived.with_mass(&self.params, mass, V::splat)
+    pub fn burning_lanes<V: Vector>(&self, burn: &Burn, burnt: V) -> (Derived<V>, Vehicle<V>) {
+        let dv = self
+            .derived
+            .with_mass(&self.params, burn.state(burnt, V::splat), V::splat);
+        (dv, Vehicle::of(&dv, self.params.d, V::splat))
     }
 
     /// Refuses a burn the vehicle cannot carry on the rail: its mass, CG or this plane's inertia

@@ -275,12 +275,16 @@ impl Kinematics {
         }
     }
 
-    /// [`Kinematics::burnt`] at [`LANES`] times at once, with the same bits.
+    /// [`Kinematics::at_lanes`] with [`Kinematics::burnt`] beside it, at [`LANES`] times at
+    /// once, with the same bits (one look-up of the rocket's stretch for both).
     #[inline(always)]
-    pub fn burnt_lanes<V: Vector>(&self, t: [f64; LANES]) -> V {
+    pub fn burning_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 4] {
         match &self.law {
-            Law::Rocket(r) => r.burnt_lanes(t),
-            _ => V::zero(),
+            Law::Rocket(r) => r.at_lanes(t),
+            _ => {
+                let [z, zd, zdd] = self.at_lanes(t);
+                [z, zd, zdd, V::zero()]
+            }
         }
     }
 
@@ -486,7 +490,8 @@ impl Kinematics {
     #[inline(always)]
     pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
         if let Law::Rocket(r) = &self.law {
-            return r.at_lanes(t);
+            let [z, zd, zdd, _] = r.at_lanes(t);
+            return [z, zd, zdd];
         }
         let first = self.piece(t[0]);
         if matches!(self.law, Law::Curve { .. }) || t.iter().any(|&t| self.piece(t) != first) {

@@ -7,9 +7,11 @@
 //! longer the cubic of constant mass, and the solver reads it at every step's start and
 //! intermediate time, so it must be cheap to evaluate as well as exact. Each [`Stretch`] holds
 //! the Taylor series of the exact solution about its start, from the recurrence of a power
-//! series' quotient, to degree [`DEGREE`] in ζ̈; a stretch ends before 1/32 of the distance to
-//! the nearest zero of m (in the complex plane), so the first term left out is below 32⁻¹¹ ≈
-//! 3e-17 of the leading one. Reading ζ is then one Horner sum, on vectors for a batch of steps.
+//! series' quotient, to degree [`DEGREE`] in ζ̈; a stretch ends before 1/64 of the distance to
+//! the nearest zero of m (in the complex plane), so the first term left out is below 64⁻⁸ ≈
+//! 3.5e-15 of the leading one. Reading ζ is then one Horner sum with fused multiply-adds, on
+//! vectors for a batch of steps (a degree and a reach chosen for the cost of that sum: the solver
+//! reads ζ, ζ̇ and ζ̈ twice a step).
 //!
 //! Stretches also end where ζ̈ changes sign (the roots of a P − w m, a quadratic on each piece),
 //! so ζ̇ is monotone in each: a stop (the speed returning to zero after the vehicle has moved
@@ -19,10 +21,10 @@
 use super::lanes::{LANES, Vector};
 
 /// Degree of ζ̈'s series in a stretch (ζ's is two more).
-pub const DEGREE: usize = 10;
+pub const DEGREE: usize = 7;
 
 /// A stretch ends before this fraction of the distance to m's nearest zero.
-const REACH: f64 = 1.0 / 32.0;
+const REACH: f64 = 1.0 / 64.0;
 
 /// Most stretches a motion may have (a burn approaching the vehicle's whole mass shortens them
 /// geometrically); past it the motion ends as if the mass were spent.
@@ -55,22 +57,22 @@ struct Stretch {
     b: [f64; 3],
 }
 
-/// p(τ) by Horner's rule, for one time or a group of lanes.
+/// p(τ) by Horner's rule with fused multiply-adds, for a group of lanes.
 #[inline(always)]
 fn horner<V: Vector, const N: usize>(c: &[f64; N], tau: V) -> V {
     let mut acc = V::splat(c[N - 1]);
     for k in (0..N - 1).rev() {
-        acc = acc * tau + V::splat(c[k]);
+        acc = acc.mul_add(tau, V::splat(c[k]));
     }
     acc
 }
 
-/// The same as [`horner`] on one f64 (the same operations, so the same bits as every lane).
+/// The same as [`horner`] on one f64 (each multiply-add rounded once, as every lane's).
 #[inline(always)]
 fn horner1<const N: usize>(c: &[f64; N], tau: f64) -> f64 {
     let mut acc = c[N - 1];
     for k in (0..N - 1).rev() {
-        acc = acc * tau + c[k];
+        acc = acc.mul_add(tau, c[k]);
     }
     acc
 }
@@ -310,31 +312,28 @@ impl Rocket {
         self.find(t).map_or(0.0, |s| s.burnt(t))
     }
 
-    /// [`Rocket::at`] at [`LANES`] times at once (with the same bits).
+    /// [`Rocket::at`] and [`Rocket::burnt`] at [`LANES`] times at once (with the same bits):
+    /// ζ, ζ̇, ζ̈ and the burnt mass, from one look-up of the stretch.
     #[inline(always)]
-    pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 3] {
-        match self.common(t) {
-            Some(s) => {
-                let tau = V::from_array(t) - V::splat(s.t0);
-                [horner(&s.z, tau), horner(&s.v, tau), horner(&s.a, tau)]
-            }
-            None => {
-                let st = t.map(|t| self.at(t));
-                [0, 1, 2].map(|k| V::from_array(st.map(|s| s[k])))
-            }
-        }
-    }
-
-    /// [`Rocket::burnt`] at [`LANES`] times at once (with the same bits).
-    #[inline(always)]
-    pub fn burnt_lanes<V: Vector>(&self, t: [f64; LANES]) -> V {
+    pub fn at_lanes<V: Vector>(&self, t: [f64; LANES]) -> [V; 4] {
         match self.common(t) {
             Some(s) => {
                 let tau = V::from_array(t) - V::splat(s.t0);
                 let l = V::splat;
-                l(s.b[0]) + tau * (l(s.b[1]) + tau * l(s.b[2]))
+                [
+                    horner(&s.z, tau),
+                    horner(&s.v, tau),
+                    horner(&s.a, tau),
+                    l(s.b[0]) + tau * (l(s.b[1]) + tau * l(s.b[2])),
+                ]
             }
-            None => V::from_array(t.map(|t| self.burnt(t))),
+            None => {
+                let st = t.map(|t| {
+                    let [z, zd, zdd] = self.at(t);
+                    [z, zd, zdd, self.burnt(t)]
+                });
+                [0, 1, 2, 3].map(|k| V::from_array(st.map(|s| s[k])))
+            }
         }
     }
 
@@ -554,8 +553,7 @@ mod tests {
         let (_, r) = table1(true);
         for t0 in [0.0, 0.001, 0.05, 0.0995, 0.1, 0.4] {
             let t = std::array::from_fn(|l| t0 + l as f64 * 3e-4);
-            let [z, zd, zdd] = r.at_lanes::<Lanes>(t);
-            let b = r.burnt_lanes::<Lanes>(t);
+            let [z, zd, zdd, b] = r.at_lanes::<Lanes>(t);
             for (l, &t) in t.iter().enumerate() {
                 let got = [z, zd, zdd, b].map(|v| v.as_array()[l]);
                 let s = r.at(t);

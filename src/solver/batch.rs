@@ -196,7 +196,13 @@ impl Batch {
             .into_iter()
             .enumerate()
         {
-            let [z, zd, zdd] = launch.kinematics.at_lanes::<V>(t);
+            let ([z, zd, zdd], burnt) = match self.burn {
+                Some(_) => {
+                    let [z, zd, zdd, b] = launch.kinematics.burning_lanes::<V>(t);
+                    ([z, zd, zdd], b)
+                }
+                None => (launch.kinematics.at_lanes::<V>(t), V::zero()),
+            };
             if self.steady.is_none() {
                 // The excitation at the start, and the loads at the intermediate time; the
                 // vehicle's constants at both, as it burns.
@@ -206,23 +212,34 @@ impl Batch {
                 } else {
                     launch.excitation_lanes::<V>(phase, t, [z, zd, zdd])
                 };
-                let dv = match &self.burn {
-                    Some(b) => launch.derived_lanes::<V>(b, t),
-                    None => launch.derived.splat(),
+                let (dv, vehicle) = match &self.burn {
+                    Some(b) => {
+                        let (dv, vehicle) = launch.burning_lanes::<V>(b, burnt);
+                        (dv, Some(vehicle))
+                    }
+                    None => (launch.derived.splat(), None),
                 };
                 if k == 0 {
                     if !quiet {
                         x.put(&mut self.excitation[g]);
                     }
-                    if self.burn.is_some() {
-                        self.vehicle[g] = Vehicle::of(&dv, launch.params.d, V::splat).store();
+                    if let Some(v) = vehicle {
+                        self.vehicle[g] = v.store();
                     }
                 } else {
                     let put = |[a, b]: [V; 2], dst: &mut [Lanes; 2]| {
                         a.put(&mut dst[0]);
                         b.put(&mut dst[1]);
                     };
-                    put(launch.loads_lanes(phase, &x, &dv), &mut self.load[g]);
+                    // Without excitation the loads are the weight's alone (what loads_lanes
+                    // gives with every term zero, without its divisions).
+                    let (b, weight) = dv.coupling(phase, V::zero());
+                    let load = if quiet {
+                        weight
+                    } else {
+                        launch.loads_lanes(phase, &x, &dv)
+                    };
+                    put(load, &mut self.load[g]);
                     if launch.body_thrust() {
                         put(
                             launch.pitch_loads_lanes(phase, &x, &dv),
@@ -230,7 +247,6 @@ impl Batch {
                         );
                     }
                     if self.burn.is_some() {
-                        let (b, _) = dv.coupling(phase, V::zero());
                         let dst = &mut self.burn_b[g];
                         b[0][0].put(&mut dst[0]);
                         b[0][1].put(&mut dst[1]);
