@@ -4,17 +4,24 @@
 //! ẋ² N″ q + ẍ N′ q), Newton–Euler for the rigid vehicle, and the tip-off phase pivoting on the
 //! rear shoe — integrated with a fine classical Runge–Kutta step. Each bending plane (pitch, yaw)
 //! is a beam of its own, with its own gravity, loads and running surface written out from the
-//! frame of docs/model.md ("Two planes"), and the two rates are combined sample by sample. None
-//! of the paper's modal matrices (eqs. 12–24) or the engine's operators, integrator or vehicle
-//! formulas is used; only the prescribed motion ζ(t) and its exit times, which do not depend on
-//! the guideway, are taken from the engine. It is the test that would catch a missing physical
+//! frame of docs/model.md ("Two planes"), and the two rates are combined sample by sample. A
+//! vehicle that burns its propellant is, at every instant the integrator asks for, the one that
+//! the impulse delivered so far leaves (its mass, CG and inertia from the thrust data and
+//! docs/model.md's formulas, in tests/common/burn.rs). None of the paper's modal matrices
+//! (eqs. 12–24) or the engine's operators, integrator or vehicle formulas is used; only the
+//! prescribed motion ζ(t) and its exit times, which do not depend on the guideway, are taken
+//! from the engine (tests/burn.rs checks the rocket equation's against a reference of its own). It is the test that would catch a missing physical
 //! term, which a dense reference of the same equations cannot.
 
 mod common;
 
+use common::burn::{Thrust, vehicle_at};
 use common::{Motion, NewtonEuler, rk4};
 use nalgebra::{DMatrix, DVector};
-use tipoff::model::{Conventions, Excitation, Launch, Options, Params, ThrustDirection};
+use std::sync::Arc;
+use tipoff::model::{
+    Conventions, Depletion, Drive, Excitation, Launch, Options, Params, ThrustDirection,
+};
 
 /// A simply supported beam of `ne` Hermite elements: mass, damping and stiffness over the free
 /// DOFs (w and w′ at every node, w fixed at both ends).
@@ -272,28 +279,52 @@ fn aero_force(p: &Params, w_j: f64, zd: f64) -> f64 {
 /// Runs the launch of `p` (consistent convention: its motion and exit times) on `ne` elements,
 /// in its pitch plane.
 fn run(p: &Params, ne: usize) -> Reference {
-    run_plane(p, &PlaneInput::of(p, false), ne, 0.0)
+    run_plane(p, &PlaneInput::of(p, false), ne, 0.0, &Drive::Thrust, None)
 }
 
-/// [`run`] in one plane of `p`, with steps short enough for a frequency of `omega` too (so
-/// that two planes of different stiffness take the same steps).
-fn run_plane(p: &Params, plane: &PlaneInput, ne: usize, omega: f64) -> Reference {
+/// What a burning vehicle's reference reads: the thrust curve from its data and c_e.
+struct Burning {
+    thrust: Thrust,
+    exhaust_velocity: f64,
+}
+
+/// [`run`] in one plane of `p` under `drive`, with steps short enough for a frequency of
+/// `omega` too (so that two planes of different stiffness take the same steps); the vehicle
+/// burns as `burn` says, when it does.
+fn run_plane(
+    p: &Params,
+    plane: &PlaneInput,
+    ne: usize,
+    omega: f64,
+    drive: &Drive,
+    burn: Option<&Burning>,
+) -> Reference {
     let launch = Launch::new(
         p,
         Options {
             conventions: Conventions::Consistent,
+            drive: drive.clone(),
             ..Options::default()
         },
     )
     .unwrap();
     let beam = Beam::new(&Params { ei: plane.ei, ..*p }, ne);
-    // The vehicle with this plane's inertia and gravity: NewtonEuler reads ḡ as g cos θ_E.
-    let veh = NewtonEuler::new(&Params {
-        j: plane.inertia,
-        g: plane.gbar,
-        theta_e: 0.0,
-        ..*p
-    });
+    // The vehicle at t with this plane's inertia and gravity (NewtonEuler reads ḡ as
+    // g cos θ_E): the parameters' own, or what the propellant burnt by t leaves of it.
+    let vehicle = |t: f64| {
+        let (m, d1, j) = match burn {
+            None => (p.m, p.d1, plane.inertia),
+            Some(b) => vehicle_at(p, &b.thrust, b.exhaust_velocity, plane.inertia, t),
+        };
+        NewtonEuler::new(&Params {
+            m,
+            d1,
+            j,
+            g: plane.gbar,
+            theta_e: 0.0,
+            ..*p
+        })
+    };
     let none = Excitation::default();
     let body = p.thrust_direction == ThrustDirection::Body;
     let n = beam.dofs();
@@ -308,6 +339,7 @@ fn run_plane(p: &Params, plane: &PlaneInput, ne: usize, omega: f64) -> Reference
             vec![st.z]
         };
         let shapes: Vec<Vec<(usize, f64, f64, f64)>> = xs.iter().map(|&x| beam.shape(x)).collect();
+        let veh = vehicle(t);
         // The shoes ride on y = u + r: the surface's total acceleration ζ̈ r′ + ζ̇² r″ is known.
         let b: Vec<f64> = shapes
             .iter()
@@ -418,7 +450,7 @@ fn run_plane(p: &Params, plane: &PlaneInput, ne: usize, omega: f64) -> Reference
             moment: wind * p.aero_cp,
             ..none
         };
-        let rest = veh.two_shoe([0.0, 0.0], &at_rest);
+        let rest = vehicle(0.0).two_shoe([0.0, 0.0], &at_rest);
         for (x, load) in [(x0, rest[0]), (x0 + p.d, rest[1])] {
             for (i, nv, _, _) in beam.shape(x) {
                 f[i] += nv * load;
@@ -488,6 +520,11 @@ fn run_plane(p: &Params, plane: &PlaneInput, ne: usize, omega: f64) -> Reference
 
 /// The engine, consistent convention, converged in modes and step.
 fn engine(p: &Params) -> tipoff::response::Summary {
+    engine_under(p, &Drive::Thrust)
+}
+
+/// [`engine`] under `drive`.
+fn engine_under(p: &Params, drive: &Drive) -> tipoff::response::Summary {
     tipoff::simulate(
         &Params {
             n: 40,
@@ -496,6 +533,7 @@ fn engine(p: &Params) -> tipoff::response::Summary {
         },
         Options {
             conventions: Conventions::Consistent,
+            drive: drive.clone(),
             ..Options::default()
         },
     )
@@ -754,8 +792,22 @@ fn both_planes_agree_with_the_fe_model() {
     // The stiffer plane's highest frequency sets both planes' steps.
     let omega = Beam::new(&p, 24).omega_max;
     let (pitch, yaw) = (
-        run_plane(&p, &PlaneInput::of(&p, false), 24, omega),
-        run_plane(&p, &PlaneInput::of(&p, true), 24, omega),
+        run_plane(
+            &p,
+            &PlaneInput::of(&p, false),
+            24,
+            omega,
+            &Drive::Thrust,
+            None,
+        ),
+        run_plane(
+            &p,
+            &PlaneInput::of(&p, true),
+            24,
+            omega,
+            &Drive::Thrust,
+            None,
+        ),
     );
     assert_eq!(pitch.rates.len(), yaw.rates.len());
     let total = pitch
@@ -792,4 +844,89 @@ fn both_planes_agree_with_the_fe_model() {
         ..p
     });
     assert!(rel(calm.max_yaw_rate, s.max_yaw_rate) > 1e-2);
+}
+
+/// A motor that burns its propellant on the rail against the FE model, whose vehicle at every
+/// instant is the one the impulse delivered so far leaves: the boost-sustain motor (c_e its
+/// total impulse over its 86 kg of propellant), the propellant 1 m behind the CG with a radius
+/// of gyration of 0.4 m, on a 10 m rail, in both planes (the rail rolled 30°, J_yaw of its
+/// own). Within 5e-4; and the burn matters here by a hundred times the disagreement.
+#[test]
+fn a_burning_motor_agrees_with_the_fe_model() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/sweeps/motors/boost-sustain.eng"
+    );
+    let (thrust, propellant) = Thrust::eng(std::path::Path::new(file), 1.0);
+    let drive = Drive::Motor(Arc::new(tipoff::motor::load(file).unwrap()));
+    let p = Params {
+        l: 10.0,
+        propellant_offset: -1.0,
+        propellant_gyration: 0.4,
+        rail_roll: 30f64.to_radians(),
+        j_yaw: Some(5200.0),
+        thrust_angle_lateral: 0.2f64.to_radians(),
+        ..Params::default()
+    };
+    let burn = Burning {
+        exhaust_velocity: thrust.total() / propellant,
+        thrust,
+    };
+    let omega = Beam::new(&p, 24).omega_max;
+    let fe = |lateral: bool| {
+        run_plane(
+            &p,
+            &PlaneInput::of(&p, lateral),
+            24,
+            omega,
+            &drive,
+            Some(&burn),
+        )
+    };
+    let (pitch, yaw) = (fe(false), fe(true));
+    let s = engine_under(&p, &drive);
+    eprintln!(
+        "burning motor: pitch FE {:.6} engine {:.6} ({:.1e}); yaw FE {:.6} engine {:.6} ({:.1e})",
+        pitch.max_pitch_rate,
+        s.max_pitch_rate,
+        rel(s.max_pitch_rate, pitch.max_pitch_rate),
+        yaw.max_pitch_rate,
+        s.max_yaw_rate,
+        rel(s.max_yaw_rate, yaw.max_pitch_rate),
+    );
+    for (name, got, want) in [
+        ("pitch", s.max_pitch_rate, pitch.max_pitch_rate),
+        (
+            "pitch at t_R",
+            s.pitch_rate_at_tipoff,
+            pitch.pitch_rate_at_tipoff,
+        ),
+        ("yaw", s.max_yaw_rate, yaw.max_pitch_rate),
+        ("yaw at t_R", s.yaw_rate_at_tipoff, yaw.pitch_rate_at_tipoff),
+    ] {
+        assert!(rel(got, want) < 5e-4, "{name}: engine {got} vs FE {want}");
+    }
+    // The burn matters far more than the disagreement: the FE vehicle held at constant mass
+    // along the same motion, and the engine's constant-mass run (its own motion besides).
+    let err = rel(s.max_pitch_rate, pitch.max_pitch_rate);
+    let still = run_plane(&p, &PlaneInput::of(&p, false), 24, omega, &drive, None);
+    let constant = engine_under(
+        &Params {
+            mass_depletion: Depletion::Constant,
+            ..p
+        },
+        &drive,
+    );
+    let (vehicle, whole) = (
+        rel(still.max_pitch_rate, pitch.max_pitch_rate),
+        rel(constant.max_pitch_rate, pitch.max_pitch_rate),
+    );
+    eprintln!(
+        "the burn's effect on the pitch rate: {vehicle:.1e} through the vehicle (FE), {whole:.1e} \
+         with the motion (engine)"
+    );
+    assert!(
+        vehicle > 1e-3 && vehicle > 100.0 * err && whole > vehicle,
+        "{vehicle} {whole}"
+    );
 }

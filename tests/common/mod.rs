@@ -5,6 +5,7 @@
 
 #![allow(dead_code)] // each test file uses its own part
 
+pub mod burn;
 pub mod cli;
 
 use nalgebra::{DMatrix, DVector, Matrix2, Vector2};
