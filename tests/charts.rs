@@ -407,3 +407,94 @@ fn no_chart_draws_text_outside_its_canvas() {
     let bad = off_canvas(&wide);
     assert!(bad.len() == 1 && bad[0].text == word, "{bad:?}");
 }
+
+/// A comparison over a categorical axis beside two numeric ones (the motors' design grid,
+/// burning against constant mass) draws one difference panel per motor, each cell the other's
+/// metric relative to the base's at that motor and design, read here from results.csv; and
+/// refuses three numeric axes.
+#[test]
+fn a_comparison_over_motors_draws_a_panel_per_motor() {
+    use tipoff::chart::figures::comparison_figure;
+    use tipoff::study::store::ResultsTable;
+    let tmp = tempfile::tempdir().unwrap();
+    let motors = ["boost-sustain", "progressive"].map(|m| {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/sweeps/motors/").to_string();
+        format!("\"{path}{m}.eng\"")
+    });
+    let axes = format!(
+        r#"{{"motor": {{"values": [{}]}}, "L": {{"values": [6, 9, 12]}}, "d": {{"values": [2.8, 3.4]}}}}"#,
+        motors.join(", ")
+    );
+    let sweep = |name: &str, base: &str| {
+        let spec = common::cli::write_spec(
+            tmp.path(),
+            &format!("{name}.json"),
+            &format!(
+                r#"{{"name": "{name}", "base": {{"N": 4, "dt": 5e-4{base}}}, "axes": {axes}}}"#
+            ),
+        );
+        let out = tmp.path().join(name);
+        common::cli::sweep_ok(&spec, &out);
+        ResultsTable::read(&out).unwrap()
+    };
+    let (constant, burning) = (
+        sweep("constant", r#", "mass_depletion": 0"#),
+        sweep("burning", ""),
+    );
+    let cmp =
+        tipoff::study::analysis::compare::compare(&constant, &burning, "max_pitch_rate").unwrap();
+    let fig = comparison_figure(&constant, &burning, &cmp).unwrap();
+    let titles: Vec<&str> = fig.panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(titles, ["motor = BS70", "motor = PG65"]);
+    assert!(
+        fig.title
+            .contains("with mass depletion relative to without"),
+        "{}",
+        fig.title
+    );
+    assert!(off_canvas(&fig).is_empty(), "{:?}", off_canvas(&fig));
+    // Each panel's cell (L, d) from the two results files, row by row.
+    let rows = |name: &str| common::cli::rows(&tmp.path().join(name));
+    let (base, other) = (rows("constant"), rows("burning"));
+    let head = csv::Reader::from_path(tmp.path().join("constant/results.csv"))
+        .unwrap()
+        .headers()
+        .unwrap()
+        .clone();
+    let col = |n: &str| head.iter().position(|h| h == n).unwrap();
+    let (motor, l, d, rate) = (col("motor"), col("L"), col("d"), col("max_pitch_rate"));
+    let mut checked = 0;
+    for (b, o) in base.iter().zip(&other) {
+        assert_eq!((&b[motor], &b[l], &b[d]), (&o[motor], &o[l], &o[d]));
+        let want =
+            100.0 * (o[rate].parse::<f64>().unwrap() / b[rate].parse::<f64>().unwrap() - 1.0);
+        let panel = titles.iter().position(|t| t.ends_with(&b[motor])).unwrap();
+        let grid = &fig.panels[panel].grid;
+        let ix = grid
+            .x
+            .1
+            .iter()
+            .position(|&x| x.to_string() == b[l])
+            .unwrap();
+        let iy = grid
+            .y
+            .1
+            .iter()
+            .position(|&y| y.to_string() == b[d])
+            .unwrap();
+        match grid.cells[ix * grid.y.1.len() + iy] {
+            Cell::Value(v) => assert!((v - want).abs() < 1e-12, "{v} vs {want}"),
+            c => panic!("{c:?}"),
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 12);
+    // Three numeric axes have no one difference contour.
+    let xi = r#"{"name": "xi", "base": {"N": 4, "dt": 5e-4},
+        "axes": {"xi": {"values": [0.01, 0.05]}, "L": {"values": [6, 9]}, "d": {"values": [2.8, 3.4]}}}"#;
+    let spec = common::cli::write_spec(tmp.path(), "xi.json", xi);
+    common::cli::sweep_ok(&spec, &tmp.path().join("xi"));
+    let t = ResultsTable::read(&tmp.path().join("xi")).unwrap();
+    let cmp = tipoff::study::analysis::compare::compare(&t, &t, "max_pitch_rate").unwrap();
+    assert!(comparison_figure(&t, &t, &cmp).is_err());
+}

@@ -60,6 +60,7 @@ fn reproduce_regenerates_exactly_the_shipped_results() {
         "design-body-thrust/max_pitch_rate-difference",
         "table1-history/time-history",
         "motors-L-d/max_pitch_rate-panels",
+        "motors-depletion/max_pitch_rate-difference",
         "imperfection-rail-wavelength/max_pitch_rate-lines",
         "robust-L-d/max_pitch_rate-p99-contour",
         "dispersion-table1/max_pitch_rate-histogram",

@@ -2,7 +2,8 @@
 //! Figure 14 and Figure 13 sweeps (paper convention) and their consistent-physics twins, the
 //! difference between the two conventions over Figure 14's grid, the wide design sweep whose
 //! optimum lies inside its grid, the Table 1 point on both guideways, the L–d sweeps of the three
-//! shipped motors, the misalignment and rail-wavelength sweeps, a dispersion study around Table 1
+//! shipped motors (their vehicle burning its propellant, and at constant mass beside it, compared
+//! point by point), the misalignment and rail-wavelength sweeps, a dispersion study around Table 1
 //! and one at every design of an L–d grid, the optima (the design sweep's also with both shoes
 //! pressing on the rail), the two-plane studies (a dispersion in pitch and yaw, the rail's roll at
 //! the design optimum, the design chart with the rail at the side, a crosswind at Table 1), and
@@ -33,6 +34,7 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "fig13-d-consistent",
         "table1",
         "motors-L-d",
+        "motors-L-d-constant",
         "imperfection-thrust-line",
         "imperfection-rail-wavelength",
         "dispersion-table1",
@@ -126,6 +128,13 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         "design-side-rail",
     )?;
     ask("design-L-d-side", "max_angular_rate", &[], true)?;
+    // The motors' vehicle burning its propellant against its mass held constant (the paper's).
+    compare(
+        "motors-L-d-constant",
+        "motors-L-d",
+        objective,
+        "motors-depletion",
+    )?;
     let history: PathBuf = args.results.join("table1-history");
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {

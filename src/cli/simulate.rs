@@ -168,6 +168,9 @@ fn print_motor(r: &crate::model::MotorReport) {
     if let Some(m) = r.propellant_burnt_at_tipoff {
         println!("  {:<26} {:>14.4} kg", "Propellant burnt by t_R", m);
     }
+    if let Some(c) = r.exhaust_velocity {
+        println!("  {:<26} {:>14.2} m/s", "Exhaust velocity", c);
+    }
     println!("  note: {}", r.note);
 }
 

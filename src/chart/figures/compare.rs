@@ -1,8 +1,9 @@
 //! The difference of two sweeps over one grid: the other's metric relative to the base's, in
 //! per cent, on a diverging scale centred on zero (blue where the other is lower, red where it
-//! is higher) with the zero line bold, or as a line over one axis.
+//! is higher) with the zero line bold, one panel per category when a categorical axis (motors)
+//! is beside the two; or as a line over one axis.
 
-use super::log_axis;
+use super::{flat, log_axis};
 use crate::chart::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use crate::chart::levels::Levels;
 use crate::chart::line::{LineFigure, Series};
@@ -69,7 +70,8 @@ fn subtitle(base: &ResultsTable, other: &ResultsTable, cmp: &Comparison) -> Stri
 }
 
 /// Draws a comparison of two sweeps into `out` (`<metric>-difference`): a diverging contour
-/// over two axes, a line over one; nothing over other shapes (comparison.json is the answer).
+/// over two axes (a panel of it per category of a third, categorical one), a line over one;
+/// nothing over other shapes (comparison.json is the answer).
 pub fn draw_comparison(
     base: &ResultsTable,
     other: &ResultsTable,
@@ -108,7 +110,7 @@ pub fn draw_comparison(
             };
             Ok(save(&fig, &stem)?.to_vec())
         }
-        [_, _] => {
+        [_, _] | [_, _, _] => {
             let fig = comparison_figure(base, other, cmp).map_err(|message| ChartError {
                 path: out.to_path_buf(),
                 message,
@@ -119,45 +121,69 @@ pub fn draw_comparison(
     }
 }
 
-/// The diverging contour of a comparison over two axes (see [`draw_comparison`]).
+/// The diverging contour of a comparison over two axes, one panel per category of a third,
+/// categorical, axis when there is one (see [`draw_comparison`]).
 pub fn comparison_figure(
     base: &ResultsTable,
     other: &ResultsTable,
     cmp: &Comparison,
 ) -> Result<ContourFigure, String> {
-    let varying: Vec<&crate::study::Axis> = base
-        .plan
-        .axes()
-        .iter()
-        .filter(|a| a.values.len() >= 2)
+    let plan = &base.plan;
+    let axes = plan.axes();
+    let varying: Vec<usize> = (0..axes.len())
+        .filter(|&k| axes[k].values.len() >= 2)
         .collect();
-    let [ax, ay] = &varying[..] else {
-        return Err("a difference contour needs a grid over exactly two axes".into());
+    let (categorical, numeric): (Vec<usize>, Vec<usize>) =
+        varying.iter().partition(|&&k| axes[k].is_categorical());
+    let ([kx, ky], panel) = match (&numeric[..], &categorical[..]) {
+        (&[kx, ky], &[]) => ([kx, ky], None),
+        (&[kx, ky], &[kc]) => ([kx, ky], Some(kc)),
+        _ => {
+            return Err(
+                "a difference contour needs a grid over exactly two numeric axes (and \
+                        at most one categorical one, drawn as panels)"
+                    .into(),
+            );
+        }
     };
-    let cells = cmp
-        .gaps
-        .iter()
-        .map(|g| g.map_or(Cell::Failed, |g| Cell::Value(100.0 * g.relative)))
+    let (ax, ay) = (&axes[kx], &axes[ky]);
+    let (sx, sy) = (plan.shown_axis(ax), plan.shown_axis(ay));
+    let categories = panel.map_or(1, |k| axes[k].values.len());
+    let panels = (0..categories)
+        .map(|c| {
+            let cells = (0..ax.values.len())
+                .flat_map(|i| (0..ay.values.len()).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    let mut idx = vec![0; axes.len()];
+                    (idx[kx], idx[ky]) = (i, j);
+                    if let Some(k) = panel {
+                        idx[k] = c;
+                    }
+                    cmp.gaps[flat(base, &idx) as usize]
+                        .map_or(Cell::Failed, |g| Cell::Value(100.0 * g.relative))
+                })
+                .collect();
+            let title = panel.map_or(String::new(), |k| {
+                format!("{} = {}", axes[k].name, plan.axis_value_text(&axes[k], c))
+            });
+            ContourPanel::of(
+                title,
+                Grid {
+                    x: (sx.name.clone(), sx.values.clone()),
+                    y: (sy.name.clone(), sy.values.clone()),
+                    titles: [plan.factor_title(&sx.name), plan.factor_title(&sy.name)],
+                    cells,
+                    log: [log_axis(ax), log_axis(ay)],
+                },
+            )
+        })
         .collect();
-    let (sx, sy) = (base.plan.shown_axis(ax), base.plan.shown_axis(ay));
     Ok(ContourFigure {
         title: title(base, other, cmp),
         subtitle: subtitle(base, other, cmp),
         metric: relative_title(base, other, cmp),
-        panels: vec![ContourPanel::of(
-            String::new(),
-            Grid {
-                x: (sx.name.clone(), sx.values.clone()),
-                y: (sy.name.clone(), sy.values.clone()),
-                titles: [
-                    base.plan.factor_title(&sx.name),
-                    base.plan.factor_title(&sy.name),
-                ],
-                cells,
-                log: [log_axis(ax), log_axis(ay)],
-            },
-        )],
-        columns: 1,
+        panels,
+        columns: categories.clamp(1, 6),
         mark_minimum: false,
         minimum_name: "min".into(),
         levels: Levels::Diverging,
