@@ -407,3 +407,83 @@ fn no_chart_draws_text_outside_its_canvas() {
     let bad = off_canvas(&wide);
     assert!(bad.len() == 1 && bad[0].text == word, "{bad:?}");
 }
+
+/// The texts of an SVG (its labels), trimmed.
+fn svg_texts(path: &std::path::Path) -> Vec<String> {
+    let svg = std::fs::read_to_string(path).unwrap();
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').map(|(_, rest)| rest))
+        .filter_map(|t| {
+            t.split_once("</text>")
+                .map(|(inner, _)| inner.trim().to_string())
+        })
+        .collect()
+}
+
+/// Levels a spec gives (`"chart": {"levels": [...]}`) are the contour's, exactly; `plot
+/// --levels` draws others without touching the spec's charts; and bad levels are refused by the
+/// field or the flag, with what would be valid.
+#[test]
+fn contour_levels_come_from_the_spec_or_the_command() {
+    let tmp = tempfile::tempdir().unwrap();
+    let axes =
+        r#"{"L": {"from": 6, "to": 12, "count": 4}, "d": {"from": 2.6, "to": 4.6, "count": 3}}"#;
+    let spec = common::cli::write_spec(
+        tmp.path(),
+        "levels.json",
+        &format!(
+            r#"{{"name": "levels", "base": {{"N": 4, "dt": 5e-4}}, "axes": {axes},
+                "chart": {{"levels": [0.2125, 0.2375, 0.2625]}}}}"#
+        ),
+    );
+    let out = tmp.path().join("levels");
+    common::cli::sweep_ok(&spec, &out);
+    let contour = out.join("max_pitch_rate-contour.svg");
+    let texts = svg_texts(&contour);
+    for level in ["0.2125", "0.2375", "0.2625"] {
+        assert!(
+            texts.iter().any(|t| t == level),
+            "{level} not on the colour bar: {texts:?}"
+        );
+    }
+    // Levels from the command, drawn elsewhere: the spec's chart is as it was.
+    let before = std::fs::read(&contour).unwrap();
+    let other = tmp.path().join("other");
+    let o = common::cli::run(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--levels",
+        "0.2111,0.2333",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::cli::stderr(&o));
+    let texts = svg_texts(&other.join("max_pitch_rate-contour.svg"));
+    assert!(texts.iter().any(|t| t == "0.2333") && !texts.iter().any(|t| t == "0.2375"));
+    assert_eq!(std::fs::read(&contour).unwrap(), before);
+    // Bad levels: a flag that is not numbers, a spec field of the wrong shape.
+    let o = common::cli::run(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--levels",
+        "0.2,low",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        common::cli::stderr(&o).contains("`low` is not a number"),
+        "{}",
+        common::cli::stderr(&o)
+    );
+    let bad = common::cli::write_spec(
+        tmp.path(),
+        "bad.json",
+        &format!(r#"{{"name": "bad", "axes": {axes}, "chart": {{"levels": "many"}}}}"#),
+    );
+    let o = common::cli::sweep(&bad, &tmp.path().join("bad"), &[]);
+    assert!(!o.status.success());
+    let e = common::cli::stderr(&o);
+    assert!(e.contains("bad.json") && e.contains("chart.levels"), "{e}");
+}

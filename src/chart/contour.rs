@@ -6,6 +6,7 @@ use super::geometry::{clip_line, clip_ring, interp, keyhole};
 use super::levels::{
     Levels, diverging, diverging_colour, edges, sequential, toward_best, toward_each,
 };
+use super::readout::{ReadoutCell, coordinate, quantity};
 use super::{DrawResult, FONT, Figure};
 use crate::text::{short, titled};
 use plotters::coord::Shift;
@@ -347,6 +348,17 @@ impl Figure for ContourFigure {
     where
         DB::ErrorType: 'static,
     {
+        self.draw_readout(root, &mut Vec::new())
+    }
+
+    fn draw_readout<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        cells: &mut Vec<ReadoutCell>,
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
         let body = super::draw_header(root, &self.title, &self.subtitle)?;
         let (w, _) = root.dim_in_pixel();
         let (plots, bar) = body.split_horizontally(w - 170);
@@ -355,13 +367,14 @@ impl Figure for ContourFigure {
         let rows = self.panels.len().div_ceil(cols);
         let areas = plots.split_evenly((rows, cols));
         for (panel, area) in self.panels.iter().zip(&areas) {
-            draw_panel(
+            cells.extend(draw_panel(
                 area,
                 panel,
                 &scale,
                 self.mark_minimum.then_some(self.minimum_name.as_str()),
                 self.panels.len() == 1,
-            )?;
+                &self.metric,
+            )?);
         }
         // The legend holds what the panels show besides the bands: invalid and failed points
         // and hatching, each only where there is some.
@@ -437,7 +450,8 @@ fn draw_panel<DB: DrawingBackend>(
     scale: &Scale,
     mark_minimum: Option<&str>,
     large: bool,
-) -> DrawResult
+    metric: &str,
+) -> Result<Vec<ReadoutCell>, Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
@@ -702,7 +716,40 @@ where
         )?;
         taken.extend(label_box);
     }
-    Ok(())
+    // What a pointer reads in each cell, over the cell's box half-way to its neighbours.
+    let what = titled(metric);
+    let mut cells = Vec::with_capacity(nx * ny);
+    for ix in 0..nx {
+        for iy in 0..ny {
+            let ((ax, bx), (ay, by)) = (half(xs, ix), half(ys, iy));
+            let (p0, p1) = (
+                chart.backend_coord(&(ax, ay)),
+                chart.backend_coord(&(bx, by)),
+            );
+            let mut text = format!(
+                "{}, {}",
+                coordinate(&given.x.0, &given.titles[0], given.x.1[ix]),
+                coordinate(&given.y.0, &given.titles[1], given.y.1[iy])
+            );
+            if !panel.title.is_empty() {
+                text += &format!(" ({})", panel.title);
+            }
+            text += &match g.at(ix, iy) {
+                Cell::Value(v) => format!(": {}", quantity(&what, v)),
+                Cell::Invalid => ": invalid".into(),
+                Cell::Failed => ": failed (or not run)".into(),
+            };
+            if panel.hatched.get(ix * ny + iy).copied().unwrap_or(false) {
+                text += &format!("; {}", panel.hatch_label);
+            }
+            cells.push(ReadoutCell {
+                min: (p0.0.min(p1.0), p0.1.min(p1.1)),
+                max: (p0.0.max(p1.0), p0.1.max(p1.1)),
+                text,
+            });
+        }
+    }
+    Ok(cells)
 }
 
 /// The colours of further marks, in order: black, then dark orange (the minimum is red).

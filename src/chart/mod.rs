@@ -10,6 +10,7 @@ mod geometry;
 mod history;
 pub mod levels;
 mod line;
+pub mod readout;
 
 pub use backend::{GlyphText, TextBox, text_boxes};
 pub use bars::{HistogramFigure, IndexFigure};
@@ -48,6 +49,20 @@ pub trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static;
+
+    /// Draws onto `root` as [`Figure::draw`] does, and adds to `cells` the cells a pointer can
+    /// read a value from (a contour's grid cells; none for other charts).
+    fn draw_readout<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        cells: &mut Vec<readout::ReadoutCell>,
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        let _ = cells;
+        self.draw(root)
+    }
 }
 
 /// The font family every chart uses.
@@ -84,12 +99,17 @@ pub fn save(fig: &impl Figure, stem: &Path) -> Result<[PathBuf; 2], ChartError> 
         fig.draw(&root).map_err(|e| err(&png, &e))?;
         root.present().map_err(|e| err(&png, &e))?;
     }
+    // The SVG carries the readout cells over its drawing (see [`readout`]).
+    let mut text = String::new();
+    let mut cells = Vec::new();
     {
-        let root = SVGBackend::new(&svg, fig.size()).into_drawing_area();
+        let root = SVGBackend::with_string(&mut text, fig.size()).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&svg, &e))?;
-        fig.draw(&root).map_err(|e| err(&svg, &e))?;
+        fig.draw_readout(&root, &mut cells)
+            .map_err(|e| err(&svg, &e))?;
         root.present().map_err(|e| err(&svg, &e))?;
     }
+    std::fs::write(&svg, readout::annotate(&text, &cells)).map_err(|e| err(&svg, &e))?;
     Ok([png, svg])
 }
 

@@ -189,6 +189,20 @@ impl Figure for SweepFigure {
             SweepFigure::Indices(f) => f.draw(root),
         }
     }
+
+    fn draw_readout<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        cells: &mut Vec<super::readout::ReadoutCell>,
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        match self {
+            SweepFigure::Contour(f) => f.draw_readout(root, cells),
+            other => other.draw(root),
+        }
+    }
 }
 
 /// Every chart of the data's metric, each with the file stem it is saved under.
