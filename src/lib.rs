@@ -19,6 +19,7 @@ pub mod motor;
 pub mod optimum;
 pub mod profile;
 pub mod reference;
+pub mod report;
 pub mod response;
 pub mod solver;
 pub mod study;

@@ -232,6 +232,17 @@ pub fn sweep(
         }
         e => fail(e),
     })?;
+    // Its report page, as the CLI writes it; a page that cannot be written is a warning, and
+    // the results it would show are kept.
+    if let Err(e) = tipoff::report::refresh(&cfg.dir) {
+        let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        pyo3::PyErr::warn(
+            py,
+            &warning,
+            &std::ffi::CString::new(format!("no report page: {e}")).unwrap_or_default(),
+            1,
+        )?;
+    }
     let t = &outcome.tally;
     Ok((
         outcome.results.display().to_string(),

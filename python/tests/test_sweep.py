@@ -35,7 +35,7 @@ def test_the_directory_is_the_clis_byte_for_byte(cli, tmp_path):
     frame = tipoff.sweep(spec_file, out=tmp_path / "py", threads=2)
     ours, theirs = files(tmp_path / "py"), files(tmp_path / "cli")
     assert sorted(ours) == sorted(theirs)
-    assert {"results.csv", "sweep.json", "max_pitch_rate-contour.png"} <= set(ours)
+    assert {"results.csv", "sweep.json", "max_pitch_rate-contour.png", "index.html"} <= set(ours)
     for name in theirs:
         assert ours[name] == theirs[name], name
     written = tmp_path / "cli" / "results.csv"

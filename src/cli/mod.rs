@@ -6,6 +6,7 @@ mod compare;
 mod optimum;
 mod params;
 mod plot;
+mod report;
 mod reproduce;
 mod simulate;
 mod sweep;
@@ -39,6 +40,8 @@ enum Command {
     Compare(compare::CompareArgs),
     /// List every parameter (unit, Table 1 default, valid range) and every metric.
     Params(params::ParamsArgs),
+    /// Write a results directory's report page (index.html) again, or every page of results/.
+    Report(report::ReportArgs),
     /// Join the shards of a sweep (DIR/shard-K-of-N/) into DIR/results.csv.
     Merge(cluster::MergeArgs),
     /// Write (and with --submit, submit) Slurm job-array scripts for a sweep.
@@ -72,6 +75,7 @@ fn dispatch(cli: Cli) -> anyhow::Result<i32> {
         Command::Optimum(args) => optimum::run(args),
         Command::Params(args) => params::run(args),
         Command::Compare(args) => compare::run(args),
+        Command::Report(args) => report::run(args),
         Command::Merge(args) => cluster::run_merge(args),
         Command::Slurm(args) => cluster::run_slurm(args),
     }

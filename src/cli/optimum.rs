@@ -1,6 +1,7 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::save;
+use crate::optimum::file::{Answer, Query};
 use crate::optimum::robust::rank_by_statistic;
 use crate::optimum::{
     Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
@@ -68,46 +69,28 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         let starts: Vec<_> = opt.top.iter().take(3).cloned().collect();
         opt.refined = refine(&table.plan, &starts, &objective, goal, 14);
     }
-    let mut json = serde_json::to_value(&opt)?;
-    if let Some(top) = json.get_mut("top").and_then(|t| t.as_array_mut()) {
-        top.iter_mut()
-            .for_each(|d| drop(d.as_object_mut().map(|o| o.remove("metric"))));
-    }
     // Each query has its own file, so that asking another question never rewrites the answer to
     // the plain one (optimum.json) or to any other; the file says what was asked.
-    let name = query_name(&args);
-    if let Some(o) = json.as_object_mut() {
-        o.insert(
-            "query".into(),
-            serde_json::json!({
-                "metric": args.metric,
-                "goal": if args.maximize { "maximize" } else { "minimize" },
-                "constraints": args.constraints,
-                "refine": args.refine,
-                "command": command(&args),
-            }),
-        );
-    }
-    let text = serde_json::to_string_pretty(&json)? + "\n";
-    std::fs::write(table.dir.join(format!("{name}.json")), &text)?;
+    let query = Query::new(&args.metric, goal, &args.constraints, args.refine);
+    let answer = Answer {
+        optimum: opt,
+        query,
+    };
+    let path = crate::optimum::file::write(&table.dir, &answer)?;
+    let (opt, query) = (&answer.optimum, &answer.query);
     let chart = crate::chart::figures::best_d_per_l(
         &table.plan,
-        &opt,
+        opt,
         &args.metric,
         &args.constraints,
-        &name,
+        &query.stem(),
     );
     if let Some(fig) = chart {
-        save(
-            &fig,
-            &table.dir.join(match name.as_str() {
-                crate::study::store::OPTIMUM => format!("{}-best-d-per-L", args.metric),
-                other => format!("{other}-best-d-per-L"),
-            }),
-        )?;
+        save(&fig, &table.dir.join(query.chart_stem()))?;
     }
+    super::report::refresh(&table.dir);
     if args.json {
-        print!("{text}");
+        print!("{}", std::fs::read_to_string(&path)?);
         return Ok(0);
     }
     let axes: Vec<&str> = table.plan.design_factors();
@@ -209,65 +192,6 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         }
     }
     Ok(0)
-}
-
-/// The file name (without extension) of a query's answer: `optimum` for the plain question (the
-/// default metric, no constraints, no refinement), else one that names the question, e.g.
-/// `optimum-max_pitch_rate-where-L-le-10-refined`.
-pub fn query_name(args: &OptimumArgs) -> String {
-    if args.metric == crate::response::OBJECTIVE.name
-        && args.constraints.is_empty()
-        && !args.refine
-        && !args.maximize
-    {
-        return crate::study::store::OPTIMUM.into();
-    }
-    let mut name = format!(
-        "optimum-{}{}",
-        if args.maximize { "max-" } else { "" },
-        args.metric
-    );
-    for c in &args.constraints {
-        let c = c
-            .replace("<=", "-le-")
-            .replace(">=", "-ge-")
-            .replace("==", "-eq-")
-            .replace('<', "-lt-")
-            .replace('>', "-gt-")
-            .replace('=', "-eq-");
-        let safe: String = c
-            .chars()
-            .filter(|ch| !ch.is_whitespace())
-            .map(|ch| {
-                if ch.is_ascii_alphanumeric() || "-_.".contains(ch) {
-                    ch
-                } else {
-                    '_'
-                }
-            })
-            .collect();
-        name += &format!("-where-{}", safe.trim_matches('-'));
-    }
-    if args.refine {
-        name += "-refined";
-    }
-    name
-}
-
-/// The command that asks this query again, DIR standing for the results directory (so the file
-/// reads the same wherever the directory is).
-fn command(args: &OptimumArgs) -> String {
-    let mut c = format!("tipoff optimum DIR --metric {}", args.metric);
-    if args.maximize {
-        c += " --maximize";
-    }
-    for w in &args.constraints {
-        c += &format!(" --where '{w}'");
-    }
-    if args.refine {
-        c += " --refine";
-    }
-    c
 }
 
 /// `tipoff optimum` on a sampling study: designs ranked by a statistic of a metric over their

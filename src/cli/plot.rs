@@ -86,6 +86,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
             std::fs::rename(from, to)?;
             println!("{}", to.display());
         }
+        super::report::refresh(&args.dir);
         Ok(())
     });
     result.map(|()| 0)

@@ -144,5 +144,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
         // The main job's own histories, redrawn.
         force: true,
     })?;
+    // Every page again, now that the optima and comparisons are in, and the index of them all.
+    eprintln!("== report pages in {}", args.results.display());
+    let pages = crate::report::report(&args.results, false)?;
+    eprintln!("{} pages", pages.len());
     Ok(code)
 }

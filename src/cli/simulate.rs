@@ -141,6 +141,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     }
     if let Some(dir) = &args.plot {
         plot_histories(dir, &params, options.clone(), args.stride, &run_record)?;
+        super::report::refresh(dir);
     }
     let report = Report::new(summary, &params, &options);
     if args.json {

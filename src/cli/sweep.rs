@@ -82,6 +82,10 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
             .map_err(anyhow::Error::msg)?,
     };
     let (outcome, finished) = crate::study::sweep(&plan, &cfg, &Engine, |_, _| Ok(()))?;
+    // A shard's page is its merge's.
+    if cfg.shard.is_none() {
+        super::report::refresh(&cfg.dir);
+    }
     if !args.quiet {
         for (what, p) in &finished.analyses {
             eprintln!("{what}: {}", p.display());

@@ -5,6 +5,7 @@
 //! designs ranked by a statistic of a metric over their samples ([`robust`]).
 
 pub mod constraint;
+pub mod file;
 pub mod rank;
 pub mod refine;
 pub mod robust;

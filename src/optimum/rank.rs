@@ -7,32 +7,33 @@ use super::{OptimumError, hint};
 use crate::evaluate::Status;
 use crate::study::Plan;
 use crate::study::store::{ResultRow, ResultsTable};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// A design: every swept parameter and its metric.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Design {
     /// Swept parameter values (and d1).
     #[serde(flatten)]
     pub params: BTreeMap<String, f64>,
-    /// The metric's name.
+    /// The metric's name (left out of the file where a list of designs shares it).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
     pub metric: String,
     /// Its value.
     pub value: f64,
     /// The grid index (absent for refined designs).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub index: Option<u64>,
     /// The names of its categories (a motor axis's motor), by factor.
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub labels: BTreeMap<String, String>,
     /// The axes at whose end the design sits: the true optimum may lie beyond the grid.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub on_edge: Vec<Edge>,
 }
 
 /// A design at one end of a swept axis.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Edge {
     /// The swept parameter.
     pub parameter: String,
@@ -43,7 +44,7 @@ pub struct Edge {
 }
 
 /// Which end of an axis a design sits at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum End {
     /// The axis's least value.
@@ -142,7 +143,7 @@ pub fn edge_warning(on_edge: &[Edge]) -> String {
 pub const TRADE_OFF: (&str, &str) = ("L", "d");
 
 /// The best shoe spacing for one guideway length.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TradeOff {
     /// Guideway length, m.
     #[serde(rename = "L")]
@@ -153,25 +154,25 @@ pub struct TradeOff {
     pub value: f64,
     /// The point's other swept factors, when the grid has more than L and d (the best d for an
     /// L is the best over them too).
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub others: BTreeMap<String, f64>,
     /// The names of its categories among them (a motor axis's motor).
-    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub labels: BTreeMap<String, String>,
 }
 
 /// The optimum's findings.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Optimum {
     /// The best grid point.
     pub best: Design,
     /// The best K grid points, best first.
     pub top: Vec<Design>,
     /// Best d for each L (sweeps over L and d).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub best_d_per_l: Vec<TradeOff>,
     /// The refined design, if asked for.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refined: Option<Design>,
 }
 

@@ -66,18 +66,24 @@ pub fn compare(
     };
     let label =
         |t: &ResultsTable| format!("{} ({} convention)", t.plan.name(), t.plan.conventions());
+    let largest = ok
+        .iter()
+        .copied()
+        .max_by(|a, b| a.relative.abs().total_cmp(&b.relative.abs()));
+    let (base_best, other_best) = (best(|g| g.base), best(|g| g.other));
+    let at = |i: Option<u64>| i.map(|i| base.plan.design_text(i));
     Ok(Comparison {
+        largest_at: at(largest.map(|g| g.index)),
+        base_best_at: at(base_best.map(|b| b.0)),
+        other_best_at: at(other_best.map(|b| b.0)),
         metric: metric.to_string(),
         base: label(base),
         other: label(other),
         points: ok.len(),
         median_abs_relative: median,
-        largest: ok
-            .iter()
-            .copied()
-            .max_by(|a, b| a.relative.abs().total_cmp(&b.relative.abs())),
-        base_best: best(|g| g.base),
-        other_best: best(|g| g.other),
+        largest,
+        base_best,
+        other_best,
         gaps,
     })
 }

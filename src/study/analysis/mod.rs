@@ -141,7 +141,7 @@ pub fn finish<E: Evaluator + Sync>(
 
 /// The metrics a finished study in DIR is charted by: `metric`, and the total and yaw rates
 /// when plane t ran at some point of it.
-fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableError> {
+pub fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableError> {
     let yaw = "max_yaw_rate";
     let (_, columns) = ResultsTable::header(dir)?;
     let lateral = columns.iter().any(|c| c == yaw) && {

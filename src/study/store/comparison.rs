@@ -2,7 +2,7 @@
 //! by `tipoff compare --out DIR`).
 
 use super::{COMPARISON_JSON, StoreError, is_results_dir};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// May comparison `cmp` be written into `dir`? Not into a sweep's results directory, and not
@@ -39,7 +39,7 @@ pub fn check_out(dir: &Path, cmp: &Comparison, force: bool) -> Result<(), StoreE
 }
 
 /// One grid point of a comparison.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Gap {
     /// Grid index.
     pub index: u64,
@@ -52,7 +52,8 @@ pub struct Gap {
 }
 
 /// A point-by-point comparison of one metric.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Comparison {
     /// The metric compared.
     pub metric: String,
@@ -70,7 +71,55 @@ pub struct Comparison {
     pub base_best: Option<(u64, f64)>,
     /// The same for the second sweep.
     pub other_best: Option<(u64, f64)>,
+    /// Where the largest difference and the two least values are, in words ("L = 6, d = 4.6").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub largest_at: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_best_at: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub other_best_at: Option<String>,
     /// Every grid point in index order; None where either is not ok.
-    #[serde(skip)]
+    #[serde(skip, default)]
     pub gaps: Vec<Option<Gap>>,
+}
+
+/// Reads DIR/comparison.json, checked: a metric that is one, finite numbers, a point count
+/// that is not exceeded by the indices it names.
+pub fn read(dir: &Path) -> Result<Comparison, StoreError> {
+    let path = dir.join(COMPARISON_JSON);
+    let corrupt = |message: String| StoreError::Corrupt {
+        path: path.display().to_string(),
+        message,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|source| StoreError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    let cmp: Comparison = serde_path_to_error::deserialize(de).map_err(|e| {
+        corrupt(format!(
+            "{}: {}",
+            crate::text::json_path(&e.path().to_string()),
+            crate::text::without_location(e.inner())
+        ))
+    })?;
+    if crate::response::metric(&cmp.metric).is_none() {
+        return Err(corrupt(format!(
+            "$.metric: `{}` is not a metric",
+            cmp.metric
+        )));
+    }
+    let gaps = cmp
+        .largest
+        .iter()
+        .map(|g| ("largest", [g.base, g.other, g.relative]));
+    let bests = [("base_best", cmp.base_best), ("other_best", cmp.other_best)]
+        .into_iter()
+        .filter_map(|(n, b)| b.map(|(_, v)| (n, [v, v, v])));
+    for (name, values) in gaps.chain(bests) {
+        if !values.iter().all(|v| v.is_finite()) {
+            return Err(corrupt(format!("$.{name}: a value is not a finite number")));
+        }
+    }
+    Ok(cmp)
 }

@@ -127,3 +127,44 @@ pub fn write_history(path: &Path, history: &History, stride: usize) -> Result<()
     }
     w.flush().map_err(io)
 }
+
+/// A history directory's summary.json as read back: the run's parameters and convention, and
+/// each guideway's summary by metric.
+#[derive(Debug, Clone, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HistorySummary {
+    /// Every parameter in force.
+    pub params: crate::model::Params,
+    /// The convention it ran in.
+    pub conventions: crate::model::Conventions,
+    /// "elastic" and "rigid": each a summary, by name (a count or a value; None where absent).
+    pub summary:
+        std::collections::BTreeMap<String, std::collections::BTreeMap<String, Option<f64>>>,
+    /// Which run the directory holds.
+    pub run: String,
+}
+
+/// Reads DIR/summary.json of a history directory, its parameters validated.
+pub fn read_summary(dir: &Path) -> Result<HistorySummary, StoreError> {
+    let path = dir.join(HISTORY_SUMMARY);
+    let corrupt = |message: String| StoreError::Corrupt {
+        path: path.display().to_string(),
+        message,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|source| StoreError::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    let s: HistorySummary = serde_path_to_error::deserialize(de).map_err(|e| {
+        corrupt(format!(
+            "{}: {}",
+            crate::text::json_path(&e.path().to_string()),
+            crate::text::without_location(e.inner())
+        ))
+    })?;
+    s.params
+        .validate()
+        .map_err(|e| corrupt(format!("$.params: {e}")))?;
+    Ok(s)
+}
