@@ -487,3 +487,35 @@ fn contour_levels_come_from_the_spec_or_the_command() {
     let e = common::cli::stderr(&o);
     assert!(e.contains("bad.json") && e.contains("chart.levels"), "{e}");
 }
+
+#[test]
+fn a_plane_that_carries_nothing_gets_no_chart() {
+    // On its side the rail carries gravity in plane t only: the pitch rate is rounding noise
+    // (cos 90°), so the yaw and total rates are charted and the pitch rate is not.
+    let tmp = tempfile::tempdir().unwrap();
+    let axes = r#"{"L": {"from": 6, "to": 9, "count": 4}, "d": {"values": [2.6, 3.2, 3.8]}}"#;
+    let spec = common::cli::write_spec(
+        tmp.path(),
+        "side.json",
+        &format!(
+            r#"{{"name": "side", "base": {{"N": 4, "dt": 5e-4, "rail_roll": "90 deg"}}, "axes": {axes}}}"#
+        ),
+    );
+    let side = tmp.path().join("side");
+    common::cli::sweep_ok(&spec, &side);
+    check_chart(&side.join("max_yaw_rate-contour"));
+    check_chart(&side.join("max_angular_rate-contour"));
+    assert!(!side.join("max_pitch_rate-contour.png").exists());
+    // Turned a little off its side, both planes carry load and both are charted.
+    let tilted = common::cli::write_spec(
+        tmp.path(),
+        "tilted.json",
+        &format!(
+            r#"{{"name": "tilted", "base": {{"N": 4, "dt": 5e-4, "rail_roll": "60 deg"}}, "axes": {axes}}}"#
+        ),
+    );
+    let both = tmp.path().join("tilted");
+    common::cli::sweep_ok(&tilted, &both);
+    check_chart(&both.join("max_pitch_rate-contour"));
+    check_chart(&both.join("max_yaw_rate-contour"));
+}

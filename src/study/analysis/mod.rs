@@ -140,7 +140,9 @@ pub fn finish<E: Evaluator + Sync>(
 }
 
 /// The metrics a finished study in DIR is charted by: `metric`, and the total and yaw rates
-/// when plane t ran at some point of it.
+/// when plane t ran at some point of it. A rate that is rounding noise everywhere
+/// (the pitch rate of a rail turned on its side, about 1e-18 rad/s) is left out: its chart
+/// would be a field of one colour scaled to nothing.
 pub fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableError> {
     let yaw = "max_yaw_rate";
     let (_, columns) = ResultsTable::header(dir)?;
@@ -154,10 +156,29 @@ pub fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableErr
     out.extend(
         crate::response::charted(lateral)
             .into_iter()
-            .filter(|m| *m != metric),
+            .filter(|m| *m != metric && columns.iter().any(|c| c == m)),
     );
+    if out.len() == 1 {
+        return Ok(out);
+    }
+    let t = ResultsTable::read_columns(dir, Some(&out))?;
+    let peak = |m: &str| {
+        t.rows
+            .iter()
+            .filter_map(|r| t.value(r, m))
+            .fold(0.0_f64, |a, v| a.max(v.abs()))
+    };
+    let largest = out.iter().map(|m| peak(m)).fold(0.0_f64, f64::max);
+    if largest > 0.0 {
+        out.retain(|m| peak(m) > NEGLIGIBLE * largest);
+    } else {
+        out.truncate(1);
+    }
     Ok(out)
 }
+
+/// A companion metric whose peak is below this fraction of the largest charted one is noise.
+const NEGLIGIBLE: f64 = 1e-9;
 
 /// Draws the charts of `metric` of the results in DIR into `out`; returns the files written.
 pub fn draw(dir: &Path, metric: &str, out: &Path) -> Result<Vec<PathBuf>, AnalysisError> {
