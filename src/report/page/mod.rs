@@ -99,6 +99,10 @@ fn upper(text: &str) -> String {
 }
 
 /// A value as the optimum command prints it (six decimals), full precision in its title.
+/// Six decimals, the full value on hover; a count (steps, modes, a zero) is shown as one.
 pub(super) fn precise(v: f64) -> Cell {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        return Cell::html(format!("{v:.0}"));
+    }
     Cell::html(format!("<span title=\"{v}\">{v:.6}</span>"))
 }
