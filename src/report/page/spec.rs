@@ -161,7 +161,12 @@ pub fn spec(plan: &Plan) -> String {
             .iter()
             .map(|(p, d)| {
                 let name = p.name();
-                let v = |x: f64| plan.value_text(name, x);
+                // An angle the spec wrote in degrees is stored in radians: both are shown.
+                let angle = param(name).is_some_and(|d| d.unit == "rad") && !plan.in_degrees(name);
+                let v = |x: f64| match plan.value_text(name, x) {
+                    t if angle && x != 0.0 => format!("{t} rad ({}°)", short(x.to_degrees())),
+                    t => t,
+                };
                 let law = match *d {
                     Distribution::Normal { mean, sd } => {
                         format!("normal, mean {}, sd {}", v(mean), v(sd))
