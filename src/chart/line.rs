@@ -159,20 +159,64 @@ impl Figure for LineFigure {
                 }
             }
         }
-        // Each point's note, just above it (the best d at each L).
+        // Each series' least point, if it is marked: its note joins the marker's label.
+        let least = |s: &Series| {
+            s.points
+                .iter()
+                .enumerate()
+                .filter_map(|(i, &(x, y))| Some((i, x, y?)))
+                .min_by(|a, b| a.2.total_cmp(&b.2))
+                .filter(|_| self.mark_minimum)
+        };
+        // Each point's note, just above it (the best d at each L), or just below where that
+        // would touch a note already placed; left out where neither fits (a flat stretch whose
+        // d changes at every L would stack them).
+        let mut notes: Vec<(i32, i32, i32, i32)> = Vec::new();
         for s in &self.series {
-            for (&(x, y), note) in s.points.iter().zip(&s.notes) {
-                if let (Some(y), false) = (y, note.is_empty()) {
-                    let style = TextStyle::from((FONT, 11).into_font())
-                        .color(&RGBColor(60, 60, 60))
+            let marked = least(s).map(|m| m.0);
+            for (i, (&(x, y), note)) in s.points.iter().zip(&s.notes).enumerate() {
+                let (Some(y), false) = (y, note.is_empty()) else {
+                    continue;
+                };
+                if marked == Some(i) {
+                    continue;
+                }
+                let font: TextStyle = (FONT, 11).into_font().into();
+                let (w, h) = chart
+                    .plotting_area()
+                    .estimate_text_size(note, &font)
+                    .map_or((8 * note.len() as i32, 11), |(w, h)| (w as i32, h as i32));
+                let (px, py) = chart.backend_coord(&(fx(x), y));
+                let above = (px - w / 2, py - 6 - h, px + w / 2, py - 6);
+                let below = (px - w / 2, py + 6, px + w / 2, py + 6 + h);
+                let clear = |b: &(i32, i32, i32, i32)| {
+                    notes
+                        .iter()
+                        .all(|n| b.2 + 3 < n.0 || b.0 > n.2 + 3 || b.3 + 1 < n.1 || b.1 > n.3 + 1)
+                };
+                let Some((place, dy, v)) = [
+                    (above, -6, plotters::style::text_anchor::VPos::Bottom),
+                    (below, 6, plotters::style::text_anchor::VPos::Top),
+                ]
+                .into_iter()
+                .find(|(b, _, _)| clear(b)) else {
+                    continue;
+                };
+                notes.push(place);
+                occupied.extend(
+                    (place.0..=place.2)
+                        .step_by(3)
+                        .flat_map(|x| (place.1..=place.3).step_by(3).map(move |y| (x, y))),
+                );
+                let style =
+                    font.color(&RGBColor(60, 60, 60))
                         .pos(plotters::style::text_anchor::Pos::new(
                             plotters::style::text_anchor::HPos::Center,
-                            plotters::style::text_anchor::VPos::Bottom,
+                            v,
                         ));
-                    chart.draw_series(std::iter::once(
-                        EmptyElement::at((fx(x), y)) + Text::new(note.clone(), (0, -6), style),
-                    ))?;
-                }
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((fx(x), y)) + Text::new(note.clone(), (0, dy), style),
+                ))?;
             }
         }
         // Points without a result (invalid or failed) are marked just above the bottom edge,
@@ -195,13 +239,9 @@ impl Figure for LineFigure {
         if self.mark_minimum {
             // Each series' least value, in its colour (Figure 13's rigid line is lower there).
             for (k, s) in self.series.iter().enumerate() {
-                let least = s
-                    .points
-                    .iter()
-                    .filter_map(|&(x, y)| Some((x, y?)))
-                    .min_by(|a, b| a.1.total_cmp(&b.1));
-                if let Some((x, y)) = least {
+                if let Some((i, x, y)) = least(s) {
                     let at = (fx(x), y);
+                    let note = s.notes.get(i).filter(|n| !n.is_empty());
                     let label = match self.series.len() {
                         1 => format!("min {} at {}={}", short(y), self.x, self.x_text(x)),
                         _ => format!(
@@ -211,6 +251,10 @@ impl Figure for LineFigure {
                             self.x,
                             self.x_text(x)
                         ),
+                    };
+                    let label = match note {
+                        Some(n) => format!("{label}, {n}"),
+                        None => label,
                     };
                     let label_box =
                         super::draw_marker(&mut chart, at, label, 14, series_color(k), &occupied)?;
