@@ -519,3 +519,34 @@ fn a_plane_that_carries_nothing_gets_no_chart() {
     check_chart(&both.join("max_pitch_rate-contour"));
     check_chart(&both.join("max_yaw_rate-contour"));
 }
+
+#[test]
+fn no_shipped_chart_writes_a_tick_as_9800_0() {
+    // Numbers on a chart are written short ("9800", "0.5"), never with a trailing ".0".
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    let mut seen = 0;
+    for f in common::cli::files(&root) {
+        if f.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        let svg = std::fs::read_to_string(root.join(&f)).unwrap();
+        for piece in svg.split("<text").skip(1) {
+            let Some(text) = piece
+                .split_once('>')
+                .and_then(|(_, t)| t.split_once("</text>"))
+            else {
+                continue;
+            };
+            let t = text.0.trim();
+            seen += 1;
+            let padded = t.strip_suffix(".0").is_some_and(|n| {
+                !n.is_empty()
+                    && n.trim_start_matches('-')
+                        .chars()
+                        .all(|c| c.is_ascii_digit())
+            });
+            assert!(!padded, "{}: a label written \"{t}\"", f.display());
+        }
+    }
+    assert!(seen > 1000, "only {seen} labels read");
+}

@@ -96,6 +96,8 @@ impl Figure for HistoryFigure {
                 .x_desc("t (s)")
                 .y_desc(unit)
                 .label_style((FONT, 12))
+                .x_label_formatter(&|v| crate::text::short(*v))
+                .y_label_formatter(&|v| crate::text::short(*v))
                 .light_line_style(RGBColor(240, 240, 240))
                 .max_light_lines(2)
                 .draw()?;
