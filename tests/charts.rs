@@ -498,3 +498,146 @@ fn a_comparison_over_motors_draws_a_panel_per_motor() {
     let cmp = tipoff::study::analysis::compare::compare(&t, &t, "max_pitch_rate").unwrap();
     assert!(comparison_figure(&t, &t, &cmp).is_err());
 }
+
+/// The texts of an SVG (its labels), trimmed.
+fn svg_texts(path: &std::path::Path) -> Vec<String> {
+    let svg = std::fs::read_to_string(path).unwrap();
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').map(|(_, rest)| rest))
+        .filter_map(|t| {
+            t.split_once("</text>")
+                .map(|(inner, _)| inner.trim().to_string())
+        })
+        .collect()
+}
+
+/// Levels a spec gives (`"chart": {"levels": [...]}`) are the contour's, exactly; `plot
+/// --levels` draws others without touching the spec's charts; and bad levels are refused by the
+/// field or the flag, with what would be valid.
+#[test]
+fn contour_levels_come_from_the_spec_or_the_command() {
+    let tmp = tempfile::tempdir().unwrap();
+    let axes =
+        r#"{"L": {"from": 6, "to": 12, "count": 4}, "d": {"from": 2.6, "to": 4.6, "count": 3}}"#;
+    let spec = common::cli::write_spec(
+        tmp.path(),
+        "levels.json",
+        &format!(
+            r#"{{"name": "levels", "base": {{"N": 4, "dt": 5e-4}}, "axes": {axes},
+                "chart": {{"levels": [0.2125, 0.2375, 0.2625]}}}}"#
+        ),
+    );
+    let out = tmp.path().join("levels");
+    common::cli::sweep_ok(&spec, &out);
+    let contour = out.join("max_pitch_rate-contour.svg");
+    let texts = svg_texts(&contour);
+    for level in ["0.2125", "0.2375", "0.2625"] {
+        assert!(
+            texts.iter().any(|t| t == level),
+            "{level} not on the colour bar: {texts:?}"
+        );
+    }
+    // Levels from the command, drawn elsewhere: the spec's chart is as it was.
+    let before = std::fs::read(&contour).unwrap();
+    let other = tmp.path().join("other");
+    let o = common::cli::run(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--levels",
+        "0.2111,0.2333",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", common::cli::stderr(&o));
+    let texts = svg_texts(&other.join("max_pitch_rate-contour.svg"));
+    assert!(texts.iter().any(|t| t == "0.2333") && !texts.iter().any(|t| t == "0.2375"));
+    assert_eq!(std::fs::read(&contour).unwrap(), before);
+    // Bad levels: a flag that is not numbers, a spec field of the wrong shape.
+    let o = common::cli::run(&[
+        "plot",
+        out.to_str().unwrap(),
+        "--levels",
+        "0.2,low",
+        "--out",
+        other.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        common::cli::stderr(&o).contains("`low` is not a number"),
+        "{}",
+        common::cli::stderr(&o)
+    );
+    let bad = common::cli::write_spec(
+        tmp.path(),
+        "bad.json",
+        &format!(r#"{{"name": "bad", "axes": {axes}, "chart": {{"levels": "many"}}}}"#),
+    );
+    let o = common::cli::sweep(&bad, &tmp.path().join("bad"), &[]);
+    assert!(!o.status.success());
+    let e = common::cli::stderr(&o);
+    assert!(e.contains("bad.json") && e.contains("chart.levels"), "{e}");
+}
+
+#[test]
+fn a_plane_that_carries_nothing_gets_no_chart() {
+    // On its side the rail carries gravity in plane t only: the pitch rate is rounding noise
+    // (cos 90°), so the yaw and total rates are charted and the pitch rate is not.
+    let tmp = tempfile::tempdir().unwrap();
+    let axes = r#"{"L": {"from": 6, "to": 9, "count": 4}, "d": {"values": [2.6, 3.2, 3.8]}}"#;
+    let spec = common::cli::write_spec(
+        tmp.path(),
+        "side.json",
+        &format!(
+            r#"{{"name": "side", "base": {{"N": 4, "dt": 5e-4, "rail_roll": "90 deg"}}, "axes": {axes}}}"#
+        ),
+    );
+    let side = tmp.path().join("side");
+    common::cli::sweep_ok(&spec, &side);
+    check_chart(&side.join("max_yaw_rate-contour"));
+    check_chart(&side.join("max_angular_rate-contour"));
+    assert!(!side.join("max_pitch_rate-contour.png").exists());
+    // Turned a little off its side, both planes carry load and both are charted.
+    let tilted = common::cli::write_spec(
+        tmp.path(),
+        "tilted.json",
+        &format!(
+            r#"{{"name": "tilted", "base": {{"N": 4, "dt": 5e-4, "rail_roll": "60 deg"}}, "axes": {axes}}}"#
+        ),
+    );
+    let both = tmp.path().join("tilted");
+    common::cli::sweep_ok(&tilted, &both);
+    check_chart(&both.join("max_pitch_rate-contour"));
+    check_chart(&both.join("max_yaw_rate-contour"));
+}
+
+#[test]
+fn no_shipped_chart_writes_a_tick_as_9800_0() {
+    // Numbers on a chart are written short ("9800", "0.5"), never with a trailing ".0".
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    let mut seen = 0;
+    for f in common::cli::files(&root) {
+        if f.extension().is_none_or(|e| e != "svg") {
+            continue;
+        }
+        let svg = std::fs::read_to_string(root.join(&f)).unwrap();
+        for piece in svg.split("<text").skip(1) {
+            let Some(text) = piece
+                .split_once('>')
+                .and_then(|(_, t)| t.split_once("</text>"))
+            else {
+                continue;
+            };
+            let t = text.0.trim();
+            seen += 1;
+            let padded = t.strip_suffix(".0").is_some_and(|n| {
+                !n.is_empty()
+                    && n.trim_start_matches('-')
+                        .chars()
+                        .all(|c| c.is_ascii_digit())
+            });
+            assert!(!padded, "{}: a label written \"{t}\"", f.display());
+        }
+    }
+    assert!(seen > 1000, "only {seen} labels read");
+}
