@@ -4,7 +4,8 @@
 
 use super::geometry::{clip_line, clip_ring, interp, keyhole};
 use super::levels::{
-    Levels, diverging, diverging_colour, edges, sequential, toward_best, toward_each,
+    Levels, diverging, diverging_colour, diverging_span, edges, sequential, toward_best,
+    toward_each,
 };
 use super::readout::{ReadoutCell, coordinate, quantity};
 use super::{DrawResult, FONT, Figure};
@@ -285,13 +286,13 @@ impl ContourFigure {
                 (v, a, b, false)
             }
             Levels::Diverging => {
-                let m = lo.abs().max(hi.abs());
+                let (a, b) = diverging_span(lo, hi);
                 let levels = diverging(lo, hi);
-                let colours = diverging_colours(&edges(&levels, -m, m));
+                let colours = diverging_colours(&edges(&levels, a, b));
                 return Scale {
                     levels,
-                    lo: -m,
-                    hi: m,
+                    lo: a,
+                    hi: b,
                     colours,
                     diverging: true,
                 };

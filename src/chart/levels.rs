@@ -131,13 +131,35 @@ pub fn toward_each(lo: f64, hi: f64, higher: bool, near: &[f64]) -> Vec<f64> {
     all
 }
 
-/// Levels symmetric about zero covering ±max(|lo|, |hi|): zero and ±(1, 2, 5) × 10ᵏ, the
-/// smallest a hundredth of the largest, six a side at most (finer ones would crowd the zero
-/// line, the one that matters).
+/// The span a difference's colour bar covers: ±max(|lo|, |hi|) when the data change sign, from
+/// zero to the far end when they do not (a difference of one sign everywhere is told apart by
+/// its size, and half a bar of unused colours would only wash it out).
+pub fn diverging_span(lo: f64, hi: f64) -> (f64, f64) {
+    let m = lo.abs().max(hi.abs());
+    if hi <= 0.0 {
+        (-m, 0.0)
+    } else if lo >= 0.0 {
+        (0.0, m)
+    } else {
+        (-m, m)
+    }
+}
+
+/// Levels for a difference. When it changes sign: symmetric about zero, covering
+/// ±max(|lo|, |hi|), zero and ±(1, 2, 5) × 10ᵏ, the smallest a hundredth of the largest, six a
+/// side at most (finer ones would crowd the zero line, the one that matters). When it has one
+/// sign: about ten round numbers from zero to its far end.
 pub fn diverging(lo: f64, hi: f64) -> Vec<f64> {
     let m = lo.abs().max(hi.abs());
     if !(m.is_finite() && m > 0.0) {
         return vec![0.0];
+    }
+    let (a, b) = diverging_span(lo, hi);
+    if a == 0.0 || b == 0.0 {
+        return super::nice_levels(a, b, 10)
+            .into_iter()
+            .filter(|&v| v >= a && v <= b && v.abs() < m)
+            .collect();
     }
     let mut pos: Vec<f64> = (-6..=6)
         .flat_map(|k| [1.0, 2.0, 5.0].into_iter().map(move |x| x * 10f64.powi(k)))
@@ -252,6 +274,13 @@ mod tests {
         }
         assert!(l.iter().any(|&v| v <= -50.0) && l.iter().all(|&v| v > -53.0));
         assert!(diverging_colour(0, 3, true).0 > diverging_colour(2, 3, true).0);
+        // One sign everywhere: the bar runs from zero to the far end, in about ten bands, all
+        // of them over the data's side.
+        let one = diverging(-2.674, -0.31);
+        assert_eq!(diverging_span(-2.674, -0.31), (-2.674, 0.0));
+        assert!(one.len() >= 8 && one.contains(&0.0), "{one:?}");
+        assert!(one.iter().all(|&v| v <= 0.0 && v > -2.674), "{one:?}");
+        assert!(diverging(0.2, 3.0).iter().all(|&v| v >= 0.0 && v < 3.0));
     }
 
     #[test]
