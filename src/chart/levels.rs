@@ -156,7 +156,7 @@ pub fn diverging(lo: f64, hi: f64) -> Vec<f64> {
     }
     let (a, b) = diverging_span(lo, hi);
     if a == 0.0 || b == 0.0 {
-        return super::nice_levels(a, b, 10)
+        return super::nice_levels(a, b, 12)
             .into_iter()
             .filter(|&v| v >= a && v <= b && v.abs() < m)
             .collect();
@@ -280,7 +280,7 @@ mod tests {
         assert_eq!(diverging_span(-2.674, -0.31), (-2.674, 0.0));
         assert!(one.len() >= 8 && one.contains(&0.0), "{one:?}");
         assert!(one.iter().all(|&v| v <= 0.0 && v > -2.674), "{one:?}");
-        assert!(diverging(0.2, 3.0).iter().all(|&v| v >= 0.0 && v < 3.0));
+        assert!(diverging(0.2, 3.0).iter().all(|v| (0.0..3.0).contains(v)));
     }
 
     #[test]
