@@ -7,7 +7,9 @@ use crate::solver::Observer;
 use serde::{Deserialize, Serialize};
 
 mod history;
+mod peak;
 pub use history::{HISTORY_COLUMNS, History, LATERAL_COLUMNS};
+use peak::Peak;
 
 /// The summary of one run. Field names are the public metric names (CLI `--json`, results.csv).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -472,7 +474,7 @@ pub fn total_rate(pitch_rate: f64, yaw_rate: f64) -> f64 {
 /// Accumulates a [`Summary`] from samples.
 #[derive(Debug, Clone, Copy)]
 pub struct SummaryObserver {
-    max_pitch_rate: f64,
+    max_pitch_rate: Peak,
     max_cg: f64,
     min_rear: f64,
     min_front: f64,
@@ -483,8 +485,8 @@ pub struct SummaryObserver {
     track_max: bool,
     last: Option<Sample>,
     /// Plane t's, when it runs: max |ψ̄̇|, max ω, max |lateral R|, max |lateral F|, last sample.
-    max_yaw_rate: f64,
-    max_angular_rate: f64,
+    max_yaw_rate: Peak,
+    max_angular_rate: Peak,
     max_lateral: [f64; 2],
     /// ψ̄ and ψ̄̇ of plane t's last sample.
     last_yaw: Option<(f64, f64)>,
@@ -493,7 +495,7 @@ pub struct SummaryObserver {
 impl Default for SummaryObserver {
     fn default() -> Self {
         SummaryObserver {
-            max_pitch_rate: 0.0,
+            max_pitch_rate: Peak::default(),
             max_cg: 0.0,
             min_rear: f64::INFINITY,
             min_front: f64::INFINITY,
@@ -501,8 +503,8 @@ impl Default for SummaryObserver {
             max_front: f64::NEG_INFINITY,
             track_max: true,
             last: None,
-            max_yaw_rate: 0.0,
-            max_angular_rate: 0.0,
+            max_yaw_rate: Peak::default(),
+            max_angular_rate: Peak::default(),
             max_lateral: [0.0; 2],
             last_yaw: None,
         }
@@ -512,7 +514,7 @@ impl Default for SummaryObserver {
 impl Observer for SummaryObserver {
     #[inline]
     fn observe(&mut self, s: &Sample) {
-        self.max_pitch_rate = self.max_pitch_rate.max(s.pitch_rate.abs());
+        self.max_pitch_rate.push(s.phase, s.t, s.pitch_rate.abs());
         self.max_cg = self.max_cg.max(s.cg.abs());
         self.min_rear = self.min_rear.min(s.rear_force);
         if self.track_max {
@@ -530,10 +532,13 @@ impl Observer for SummaryObserver {
     #[inline(always)]
     fn observe_planes(&mut self, pitch: &Sample, yaw: &Sample) {
         self.observe(pitch);
-        self.max_yaw_rate = self.max_yaw_rate.max(yaw.pitch_rate.abs());
-        self.max_angular_rate = self
-            .max_angular_rate
-            .max(total_rate(pitch.pitch_rate, yaw.pitch_rate));
+        self.max_yaw_rate
+            .push(yaw.phase, yaw.t, yaw.pitch_rate.abs());
+        self.max_angular_rate.push(
+            pitch.phase,
+            pitch.t,
+            total_rate(pitch.pitch_rate, yaw.pitch_rate),
+        );
         self.max_lateral[0] = self.max_lateral[0].max(yaw.rear_force.abs());
         if let Some(f) = yaw.front_force {
             self.max_lateral[1] = self.max_lateral[1].max(f.abs());
@@ -565,10 +570,10 @@ impl SummaryObserver {
             Some((yaw, rate)) => (
                 rate,
                 yaw,
-                self.max_angular_rate,
+                self.max_angular_rate.max(),
                 total_rate(last.pitch_rate, rate),
             ),
-            None => (0.0, 0.0, self.max_pitch_rate, last.pitch_rate.abs()),
+            None => (0.0, 0.0, self.max_pitch_rate.max(), last.pitch_rate.abs()),
         };
         let [rear, front] = launch.static_forces();
         let pull_off = reverses(rear, self.min_rear, self.max_rear)
@@ -576,14 +581,14 @@ impl SummaryObserver {
         Summary {
             t_front_off: launch.t_front_off,
             t_rear_off: last.t,
-            max_pitch_rate: self.max_pitch_rate,
+            max_pitch_rate: self.max_pitch_rate.max(),
             pitch_rate_at_tipoff: last.pitch_rate,
             pitch_at_tipoff: last.pitch,
             max_cg_displacement: self.max_cg,
             exit_speed: last.zeta_rate,
             min_rear_force: self.min_rear,
             min_front_force: self.min_front,
-            max_yaw_rate: self.max_yaw_rate,
+            max_yaw_rate: self.max_yaw_rate.max(),
             yaw_rate_at_tipoff: yaw_rate,
             yaw_at_tipoff: yaw,
             max_angular_rate: max_angular,

@@ -6,9 +6,12 @@
 use rayon::prelude::*;
 use tipoff::model::{Options, Params};
 
+/// A point of the box: L, d, ξ, θ_E.
+type Point = (f64, f64, f64, f64);
+
 /// Points of the box: a 4 × 3 × 3 × 3 lattice over its corners and edges, then 150 random points
 /// from a fixed-seed generator.
-fn points() -> Vec<(f64, f64, f64, f64)> {
+fn points() -> Vec<Point> {
     let mut out = Vec::new();
     for l in [5.0, 6.5, 10.0, 15.0] {
         for d in [1.5, 3.2, 5.0] {
@@ -39,7 +42,7 @@ fn points() -> Vec<(f64, f64, f64, f64)> {
 
 #[test]
 fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
-    let errors: Vec<(f64, (f64, f64, f64, f64))> = points()
+    let errors: Vec<(f64, Point)> = points()
         .into_par_iter()
         .filter_map(|pt @ (l, d, xi, theta_e)| {
             let p = Params {
@@ -71,4 +74,60 @@ fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
         errors.len()
     );
     assert!(worst < 1e-3, "{worst:e} at {at:?}");
+}
+
+/// The box's errors at other steps, for choosing the default: `TIPOFF_SCAN="paper 10 1e-4,2e-4"`
+/// (convention, N, steps) prints the worst and median error of max_pitch_rate against dt = 5e-6
+/// at each step. `cargo test --release --test accuracy scan -- --ignored --nocapture`.
+#[test]
+#[ignore = "a measurement, not a check: prints the box's errors at the steps asked for"]
+fn scan() {
+    let spec = std::env::var("TIPOFF_SCAN").unwrap_or_else(|_| "consistent 24 1e-4".into());
+    let words: Vec<&str> = spec.split_whitespace().collect();
+    let conventions = match words[0] {
+        "paper" => tipoff::model::Conventions::Paper,
+        _ => tipoff::model::Conventions::Consistent,
+    };
+    let n: usize = words[1].parse().unwrap();
+    let steps: Vec<f64> = words[2].split(',').map(|s| s.parse().unwrap()).collect();
+    let options = Options {
+        conventions,
+        ..Options::default()
+    };
+    let rows: Vec<(Vec<f64>, Point)> = points()
+        .into_par_iter()
+        .filter_map(|pt @ (l, d, xi, theta_e)| {
+            let p = Params {
+                l,
+                d,
+                xi,
+                theta_e,
+                n,
+                d1: Params::default().d1.min(d),
+                ..Params::default()
+            };
+            let run = |dt: f64| {
+                tipoff::simulate(&Params { dt, ..p }, options.clone())
+                    .ok()
+                    .map(|s| s.max_pitch_rate)
+            };
+            let converged = run(5e-6)?;
+            let e = steps
+                .iter()
+                .map(|&dt| Some((run(dt)? / converged - 1.0).abs()))
+                .collect::<Option<Vec<f64>>>()?;
+            Some((e, pt))
+        })
+        .collect();
+    for (k, dt) in steps.iter().enumerate() {
+        let mut e: Vec<(f64, Point)> = rows.iter().map(|(e, pt)| (e[k], *pt)).collect();
+        e.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let (worst, at) = e[e.len() - 1];
+        eprintln!(
+            "{} N = {n} dt = {dt:e}: worst {worst:.2e} at L, d, xi, theta_E = {at:?}; median {:.2e}; 99th {:.2e}",
+            words[0],
+            e[e.len() / 2].0,
+            e[e.len() * 99 / 100].0,
+        );
+    }
 }

@@ -34,7 +34,8 @@ fn table_1_exit_times_match_the_paper() {
         "t_R = {}",
         s.t_rear_off
     );
-    assert!(s.steps > 6800 && s.steps < 6900, "{}", s.steps);
+    // 0.69 s in steps of 2e-4, the last 16 of each phase cut in four.
+    assert!(s.steps > 3500 && s.steps < 3600, "{}", s.steps);
 }
 
 #[test]
@@ -519,7 +520,7 @@ fn a_sinusoidal_rail_on_the_rigid_guideway_has_its_closed_form() {
             );
             checked += 1;
         }
-        assert!(checked > 5000);
+        assert!(checked > 2500);
         let flat = Params {
             rail_wavelength: 2.3,
             rail_phase: 0.4,

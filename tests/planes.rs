@@ -486,7 +486,7 @@ fn a_lateral_rail_on_the_rigid_guideway_has_its_closed_form() {
             );
             checked += 1;
         }
-        assert!(checked > 5000);
+        assert!(checked > 2500);
     }
     // The same surface measured every 2 cm, on the elastic guideway.
     let x: Vec<f64> = (0..=410).map(|i| -0.1 + i as f64 * 0.02).collect();

@@ -172,6 +172,62 @@ fn results_are_identical_for_one_and_two_threads() {
     assert_eq!(rows(&a).len(), 99);
 }
 
+/// A design's row is the same bits whichever designs share its chunk and thread: L = 8, d = 3.2
+/// run in a 5 × 4 grid on two threads, in a 2 × 3 grid on one, and alone by `tipoff simulate
+/// --json`, at the default N and dt.
+#[test]
+fn a_designs_row_does_not_depend_on_its_neighbours() {
+    let tmp = tempfile::tempdir().unwrap();
+    let specs = [
+        (
+            r#"{"L": {"values": [6, 7, 8, 9, 10]}, "d": {"values": [2.6, 3.2, 3.8, 4.4]}}"#,
+            "2",
+        ),
+        (
+            r#"{"L": {"values": [8, 8.5]}, "d": {"values": [3.0, 3.2, 3.4]}}"#,
+            "1",
+        ),
+    ];
+    let mut seen = Vec::new();
+    for (k, (axes, threads)) in specs.iter().enumerate() {
+        let name = format!("n{k}");
+        let spec = write_spec(
+            tmp.path(),
+            &format!("{name}.json"),
+            &format!(r#"{{"name": "{name}", "axes": {axes}}}"#),
+        );
+        let out = tmp.path().join(&name);
+        let o = sweep(&spec, &out, &["--threads", threads]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let mut r = csv::Reader::from_path(out.join("results.csv")).unwrap();
+        let h = r.headers().unwrap().clone();
+        let col = |n: &str| h.iter().position(|c| c == n).unwrap();
+        let (l, d, rate, force) = (
+            col("L"),
+            col("d"),
+            col("max_pitch_rate"),
+            col("min_rear_force"),
+        );
+        let row = r
+            .records()
+            .map(|r| r.unwrap())
+            .find(|r| r[l].parse::<f64>().unwrap() == 8.0 && r[d].parse::<f64>().unwrap() == 3.2)
+            .unwrap();
+        seen.push((row[rate].to_string(), row[force].to_string()));
+    }
+    let o = tipoff()
+        .args(["simulate", "--json", "--set", "L=8", "--set", "d=3.2"])
+        .output()
+        .unwrap();
+    let alone: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let num = |s: &str| s.parse::<f64>().unwrap();
+    for (rate, force) in &seen {
+        assert_eq!(num(rate), alone["max_pitch_rate"].as_f64().unwrap());
+        assert_eq!(num(force), alone["min_rear_force"].as_f64().unwrap());
+    }
+    assert_eq!(seen[0], seen[1]);
+}
+
 #[test]
 fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
     let tmp = tempfile::tempdir().unwrap();

@@ -49,7 +49,10 @@ pub struct Params {
     pub p_max: f64,
     /// Gravitational acceleration, m/s² (> 0; default 9.81).
     pub g: f64,
-    /// Time step, s (> 0; default 1e-4; a phase shorter than it is taken in one shorter step).
+    /// Time step, s (> 0; default 2e-4, not Table 1's 1e-4: with the scheme's second-order
+    /// corrections it keeps max_pitch_rate within 0.1 % of its dt → 0 limit over the design
+    /// box). Each phase takes equal steps of at most dt, then its last 16 dt in steps of at most
+    /// dt/4 (a phase shorter than that is all fine steps).
     pub dt: f64,
     /// Number of guideway modes (1 ≤ N ≤ 2000; default 24, chosen for the contact forces: the
     /// paper's 10 converges the pitch rate but leaves the least forces up to 4 % off).
@@ -256,7 +259,7 @@ impl Default for Params {
             t_b: 0.1,
             p_max: 7.0e4,
             g: 9.81,
-            dt: 1e-4,
+            dt: 2e-4,
             n: 24,
             thrust_angle: 0.0,
             thrust_arm: 0.0,

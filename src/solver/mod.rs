@@ -9,9 +9,11 @@
 mod batch;
 #[cfg(test)]
 mod dense;
+mod plan;
 mod stepper;
 
 pub use batch::StepMotion;
+pub use plan::{Segment, StepPlan};
 pub use stepper::Stepper;
 
 #[cfg(target_arch = "x86_64")]
@@ -228,19 +230,23 @@ impl<'a> PlaneRun<'a> {
     /// The rail's motion under the shoes at t from the current state.
     fn shoes(&self, t: f64) -> ShoeMotion {
         if self.elastic {
-            self.launch.rail_motion(&self.st.state, t)
+            self.st.motion_at(self.launch, t)
         } else {
             self.launch.rigid_shoe_motion(t)
         }
     }
 
-    /// Prepares the steps of length h of `phase`, which starts at t0.
-    fn begin(&mut self, phase: Phase, t0: f64, h: f64) {
+    /// Starts `phase` at t0 (the tip-off phase re-solves the accelerations there).
+    fn begin(&mut self, phase: Phase, t0: f64) {
+        if self.elastic && phase == Phase::TipOff {
+            self.st
+                .restart(self.launch, phase, t0, self.tracker.predict(t0));
+        }
+    }
+
+    /// Prepares steps of length h in `phase`.
+    fn set_step(&mut self, phase: Phase, h: f64) {
         if self.elastic {
-            if phase == Phase::TipOff {
-                self.st
-                    .restart(self.launch, phase, t0, self.tracker.predict(t0));
-            }
             self.st.set_step(self.launch, phase, h);
         }
     }
@@ -371,41 +377,45 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
     ];
     for (phase, t0, t1) in phases {
-        let n = steps_for(t1 - t0, p.dt);
-        let h = (t1 - t0) / n as f64;
-        // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
-        let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
-        pitch.begin(phase, t0, h);
+        pitch.begin(phase, t0);
         if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
-            y.begin(phase, t0, h);
+            y.begin(phase, t0);
         }
-        // A step returns the rail's motion at its start (see Stepper::step): the sample at
-        // time(i) comes from step i, and the phase's last is taken after its last step.
-        for first in (0..n).step_by(BATCH) {
-            let last = (first + BATCH).min(n);
-            pitch.plan::<V>(phase, (first, last), time);
+        for Segment { t0, t1, n, h } in StepPlan::new(t0, t1, p.dt).segments() {
+            // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
+            let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
+            pitch.set_step(phase, h);
             if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
-                y.plan::<V>(phase, (first, last), time);
+                y.set_step(phase, h);
             }
-            // No closures here: a closure's body does not inherit the AVX2 copy's target
-            // features, and its vector operations would run out of line.
-            for i in first..last {
-                match yaw.as_mut() {
-                    Some(y) if LATERAL => {
-                        let s = pitch.step::<V>(phase, i, time)?;
-                        obs.observe_planes(&s, &y.step::<V>(phase, i, time)?);
+            // A step returns the rail's motion at its start (see Stepper::step): the sample at
+            // time(i) comes from step i, and the phase's last is taken after its last step.
+            for first in (0..n).step_by(BATCH) {
+                let last = (first + BATCH).min(n);
+                pitch.plan::<V>(phase, (first, last), time);
+                if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
+                    y.plan::<V>(phase, (first, last), time);
+                }
+                // No closures here: a closure's body does not inherit the AVX2 copy's target
+                // features, and its vector operations would run out of line.
+                for i in first..last {
+                    match yaw.as_mut() {
+                        Some(y) if LATERAL => {
+                            let s = pitch.step::<V>(phase, i, time)?;
+                            obs.observe_planes(&s, &y.step::<V>(phase, i, time)?);
+                        }
+                        _ => pitch.step_into::<V, O>(phase, i, time, obs)?,
                     }
-                    _ => pitch.step_into::<V, O>(phase, i, time, obs)?,
                 }
             }
+            steps += n;
+            max_step = max_step.max(h);
         }
         let s = pitch.end(phase, t1)?;
         match yaw.as_mut() {
             Some(y) if LATERAL => obs.observe_planes(&s, &y.end(phase, t1)?),
             _ => obs.observe(&s),
         }
-        steps += n;
-        max_step = max_step.max(h);
     }
     Ok(RunEnd {
         reason: Termination::RearShoeOff,

@@ -23,6 +23,9 @@ struct Work {
     /// Scratch of the current step: D⁻¹ r₀ and D⁻¹ s_c under each shoe.
     dr: Lanes,
     ds: [Lanes; 2],
+    /// Ÿ of the step before (Ÿ itself after a restart): what the rail's acceleration at a step's
+    /// start is corrected with (see [`Coefficients::lag`]).
+    prev: Lanes,
 }
 
 /// Step-length coefficients of the generalized-α update, as lanes.
@@ -41,6 +44,10 @@ struct Coefficients {
     /// α_m and 1 − α_m.
     am: Lanes,
     one_am: Lanes,
+    /// α_f − α_m. The scheme's Ÿ_n is a second-order value of ÿ at t_n + (α_m − α_f) h, not at
+    /// t_n; Ÿ_n + (α_f − α_m)(Ÿ_n − Ÿ_{n−1}) is one at t_n, which makes the shoe accelerations,
+    /// and θ̈* and the forces that read them, second order (docs/model.md, "The time step").
+    lag: Lanes,
     /// (1 − α_f) h: from a step's start to its intermediate time.
     lead: f64,
     /// 1 − α_f, 2hγ, h²β and (1 − α_f) h²β, for W's coefficients.
@@ -72,6 +79,7 @@ impl Coefficients {
             hg: l(h * gamma),
             am: l(am),
             one_am: l(1.0 - am),
+            lag: l(af - am),
             lead: (1.0 - af) * h,
             one_af: 1.0 - af,
             hg2: h * gamma * 2.0,
@@ -187,9 +195,22 @@ impl Stepper {
         }
         let pm = pm.map(|row| row.map(Vector::sum));
         let bz = mat_vec(&o.b, solve_capacitance(pm, o.b, qv.map(Vector::sum)));
-        for ((m, sh), r) in self.state.groups.iter_mut().zip(&o.shapes.groups).zip(&rhs) {
+        let state = self.state.groups.iter_mut().zip(&mut self.work);
+        for (((m, w), sh), r) in state.zip(&o.shapes.groups).zip(&rhs) {
             m.a = *r - (sh.s[0] * Lanes::splat(bz[0]) + sh.s[1] * Lanes::splat(bz[1]));
+            // The phase starts from the exact Ÿ: nothing to correct.
+            w.prev = m.a;
         }
+    }
+
+    /// The rail's motion under the shoes at t from the state as it stands (after a phase's
+    /// last step, or before the first), with the accelerations corrected as a step's are.
+    pub fn motion_at(&self, launch: &Launch, t: f64) -> ShoeMotion {
+        let mut at = self.state.clone();
+        for (m, w) in at.groups.iter_mut().zip(&self.work) {
+            m.a = self.coef.lag.mul_add(m.a - w.prev, m.a);
+        }
+        launch.rail_motion(&at, t)
     }
 
     /// Prepares the per-phase coefficients for steps of length h in `phase`: the diagonal of the
@@ -340,6 +361,7 @@ impl Stepper {
             [b[0][0] * sig[0].sum() / (1.0 + pm[0].sum() * b[0][0]), 0.0]
         };
         let (k0, k1) = (l(coupled[0]), l(coupled[1]));
+        let lag = V::load(&c.lag);
         let (hh, hhb, hg1, hg, hs) = (
             V::load(&c.hh),
             V::load(&c.hhb),
@@ -353,11 +375,19 @@ impl Stepper {
         let mut rail = RailSums::<V>::zero();
         let mut walk = Walk::<V>::new(motion.sc_start);
         let groups = self.state.groups.iter_mut().zip(&launch.modes.groups);
-        for ((m, g), w) in groups.zip(&self.work) {
+        for ((m, g), w) in groups.zip(&mut self.work) {
             let (y, v, a) = (V::load(&m.y), V::load(&m.v), V::load(&m.a));
             let rear = walk.advance();
             let front = if FRONT { g.ahead(rear) } else { rear };
-            project_group::<V, FRONT, CONSISTENT>(&mut rail, [y, v, a], g, [rear, front], &weights);
+            let at = lag.mul_add(a - V::load(&w.prev), a);
+            a.put(&mut w.prev);
+            project_group::<V, FRONT, CONSISTENT>(
+                &mut rail,
+                [y, v, at],
+                g,
+                [rear, front],
+                &weights,
+            );
             let (dr, ds0) = (V::load(&w.dr), V::load(&w.ds[0]));
             let x = if FRONT {
                 V::load(&w.ds[1]).neg_mul_add(k1, ds0.neg_mul_add(k0, dr))

@@ -286,7 +286,7 @@ pub const PARAMS: &[ParamDef] = &[
         unit: "s",
         kind: Kind::Real,
         title: "Time step",
-        description: "time step of the integrator (a phase shorter than dt is taken in one shorter step)",
+        description: "longest time step of the integrator: each phase is stepped at dt, its last 16 dt at dt/4 (not Table 1's 1e-4, which the paper-convention reproductions keep: 2e-4 keeps max_pitch_rate within 0.1 % of converged over the design box)",
         min: POS,
         max: FREE,
         relation: "",
