@@ -1,4 +1,4 @@
-//! One Table 1 simulation (default N = 24, dt = 1e-4, about 6 900 steps), in the default
+//! One Table 1 simulation (default N = 24, dt = 2e-4, about 3 550 steps), in the default
 //! (consistent) convention unless named: elastic on the copy of the solver this CPU runs (AVX2
 //! where it has it) and on the portable copy, with the paper's ten modes, the paper convention
 //! (at its ten modes), rigid, and with imperfections: a misaligned thrust, every imperfection at

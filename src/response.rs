@@ -512,7 +512,7 @@ impl Default for SummaryObserver {
 }
 
 impl Observer for SummaryObserver {
-    #[inline]
+    #[inline(always)]
     fn observe(&mut self, s: &Sample) {
         self.max_pitch_rate.push(s.phase, s.t, s.pitch_rate.abs());
         self.max_cg = self.max_cg.max(s.cg.abs());
