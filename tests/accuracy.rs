@@ -40,9 +40,11 @@ fn points() -> Vec<Point> {
     out
 }
 
-#[test]
-fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
-    let errors: Vec<(f64, Point)> = points()
+/// Each valid point of the box with the relative error of max_pitch_rate at each of `steps`
+/// against dt = 5e-6, at N modes (None: the default) under `options`. Points the model refuses
+/// (the front shoe off the rail at t = 0) are not designs and are left out.
+fn box_errors(options: &Options, n: Option<usize>, steps: &[f64]) -> Vec<(Vec<f64>, Point)> {
+    points()
         .into_par_iter()
         .filter_map(|pt @ (l, d, xi, theta_e)| {
             let p = Params {
@@ -50,18 +52,30 @@ fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
                 d,
                 xi,
                 theta_e,
+                n: n.unwrap_or(Params::default().n),
                 d1: Params::default().d1.min(d),
                 ..Params::default()
             };
             let run = |dt: f64| {
-                tipoff::simulate(&Params { dt, ..p }, Options::default())
+                tipoff::simulate(&Params { dt, ..p }, options.clone())
                     .ok()
                     .map(|s| s.max_pitch_rate)
             };
-            // Points the model refuses (the front shoe off the rail at t = 0) are not designs.
-            let (default, converged) = (run(p.dt)?, run(5e-6)?);
-            Some(((default / converged - 1.0).abs(), pt))
+            let converged = run(5e-6)?;
+            let e = steps
+                .iter()
+                .map(|&dt| Some((run(dt)? / converged - 1.0).abs()))
+                .collect::<Option<Vec<f64>>>()?;
+            Some((e, pt))
         })
+        .collect()
+}
+
+#[test]
+fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
+    let errors: Vec<(f64, Point)> = box_errors(&Options::default(), None, &[Params::default().dt])
+        .into_iter()
+        .map(|(e, pt)| (e[0], pt))
         .collect();
     assert!(errors.len() > 240, "{} valid points", errors.len());
     let (worst, at) = errors
@@ -94,31 +108,7 @@ fn scan() {
         conventions,
         ..Options::default()
     };
-    let rows: Vec<(Vec<f64>, Point)> = points()
-        .into_par_iter()
-        .filter_map(|pt @ (l, d, xi, theta_e)| {
-            let p = Params {
-                l,
-                d,
-                xi,
-                theta_e,
-                n,
-                d1: Params::default().d1.min(d),
-                ..Params::default()
-            };
-            let run = |dt: f64| {
-                tipoff::simulate(&Params { dt, ..p }, options.clone())
-                    .ok()
-                    .map(|s| s.max_pitch_rate)
-            };
-            let converged = run(5e-6)?;
-            let e = steps
-                .iter()
-                .map(|&dt| Some((run(dt)? / converged - 1.0).abs()))
-                .collect::<Option<Vec<f64>>>()?;
-            Some((e, pt))
-        })
-        .collect();
+    let rows = box_errors(&options, Some(n), &steps);
     for (k, dt) in steps.iter().enumerate() {
         let mut e: Vec<(f64, Point)> = rows.iter().map(|(e, pt)| (e[k], *pt)).collect();
         e.sort_by(|a, b| a.0.total_cmp(&b.0));

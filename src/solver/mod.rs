@@ -13,7 +13,6 @@ mod plan;
 mod stepper;
 
 pub use batch::StepMotion;
-pub use plan::{Segment, StepPlan};
 pub use stepper::Stepper;
 
 #[cfg(target_arch = "x86_64")]
@@ -22,6 +21,7 @@ use crate::model::{
     Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
 };
 use batch::{BATCH, Batch};
+use plan::{Segment, StepPlan};
 use thiserror::Error;
 
 /// Spectral radius at infinite frequency of the generalized-α scheme.

@@ -6,9 +6,9 @@
 //! carries over to it.
 
 /// Steps of dt in the last `TAIL` dt of a phase are cut `REFINE` times finer.
-pub const TAIL: f64 = 16.0;
+const TAIL: f64 = 16.0;
 /// How many times finer the tail's steps are.
-pub const REFINE: f64 = 4.0;
+const REFINE: f64 = 4.0;
 
 /// One stretch of equal steps: from t0 to t1 in n steps of h.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -46,27 +46,22 @@ impl StepPlan {
     /// The plan of a phase from t0 to t1: steps of at most dt, then steps of at most dt/REFINE
     /// over the last TAIL·dt (a phase no longer than that is all tail).
     pub fn new(t0: f64, t1: f64, dt: f64) -> Self {
-        let (tail, refine) = (TAIL, REFINE);
-        let split = t1 - tail * dt;
+        let split = t1 - TAIL * dt;
+        let fine = dt / REFINE;
         if split <= t0 {
             return StepPlan {
                 body: None,
-                tail: Segment::new(t0, t1, dt / refine),
+                tail: Segment::new(t0, t1, fine),
             };
         }
         StepPlan {
             body: Some(Segment::new(t0, split, dt)),
-            tail: Segment::new(split, t1, dt / refine),
+            tail: Segment::new(split, t1, fine),
         }
     }
 
     /// Its segments in time order.
     pub fn segments(&self) -> impl Iterator<Item = Segment> + use<> {
         self.body.into_iter().chain([self.tail])
-    }
-
-    /// How many steps it takes.
-    pub fn steps(&self) -> usize {
-        self.segments().map(|s| s.n).sum()
     }
 }
