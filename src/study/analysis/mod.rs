@@ -146,27 +146,41 @@ pub fn finish<E: Evaluator + Sync>(
 pub fn charted<'a>(dir: &Path, metric: &'a str) -> Result<Vec<&'a str>, TableError> {
     let yaw = "max_yaw_rate";
     let (_, columns) = ResultsTable::header(dir)?;
-    let lateral = columns.iter().any(|c| c == yaw) && {
-        let t = ResultsTable::read_columns(dir, Some(&[yaw]))?;
-        t.rows
-            .iter()
-            .any(|r| t.value(r, yaw).is_some_and(|v| v != 0.0))
+    let candidates = |lateral: bool| {
+        let mut out = vec![metric];
+        out.extend(
+            crate::response::charted(lateral)
+                .into_iter()
+                .filter(|m| *m != metric && columns.iter().any(|c| c == m)),
+        );
+        out
     };
-    let mut out = vec![metric];
-    out.extend(
-        crate::response::charted(lateral)
-            .into_iter()
-            .filter(|m| *m != metric && columns.iter().any(|c| c == m)),
-    );
+    let mut wanted = candidates(true);
+    if wanted.len() == 1 {
+        return Ok(wanted);
+    }
+    // One pass over the rows, a block at a time (a study of 10⁶ rows holds 4 096): whether
+    // plane t ran anywhere, and each candidate's largest magnitude.
+    wanted.push(yaw);
+    let (mut lateral, mut peaks) = (false, vec![0.0_f64; wanted.len()]);
+    ResultsTable::for_each_block(dir, &wanted, &mut |t| {
+        for r in &t.rows {
+            lateral |= t.value(r, yaw).is_some_and(|v| v != 0.0);
+            for (p, m) in peaks.iter_mut().zip(&wanted) {
+                *p = t.value(r, m).map_or(*p, |v| p.max(v.abs()));
+            }
+        }
+        Ok(())
+    })?;
+    let mut out = candidates(lateral);
     if out.len() == 1 {
         return Ok(out);
     }
-    let t = ResultsTable::read_columns(dir, Some(&out))?;
     let peak = |m: &str| {
-        t.rows
+        wanted
             .iter()
-            .filter_map(|r| t.value(r, m))
-            .fold(0.0_f64, |a, v| a.max(v.abs()))
+            .position(|w| *w == m)
+            .map_or(0.0, |k| peaks[k])
     };
     let largest = out.iter().map(|m| peak(m)).fold(0.0_f64, f64::max);
     if largest > 0.0 {

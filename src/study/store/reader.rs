@@ -25,6 +25,9 @@ pub enum TableError {
     Store(#[from] super::StoreError),
 }
 
+/// Rows per block of [`ResultsTable::for_each_block`].
+const STREAM_BLOCK: u64 = 4096;
+
 /// One row of results.csv.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResultRow {
@@ -134,6 +137,17 @@ impl ResultsTable {
         each: &mut dyn FnMut(&ResultsTable) -> Result<(), TableError>,
     ) -> Result<(), TableError> {
         Self::scan(dir, None, Some((per.max(1), each))).map(|_| ())
+    }
+
+    /// Streams the numeric columns `wanted` of DIR/results.csv through `each`, a block of rows
+    /// at a time, holding none after: what a question about every row (the largest value of a
+    /// column) needs, in memory that does not grow with the rows.
+    pub fn for_each_block(
+        dir: &Path,
+        wanted: &[&str],
+        each: &mut dyn FnMut(&ResultsTable) -> Result<(), TableError>,
+    ) -> Result<(), TableError> {
+        Self::scan(dir, Some(wanted), Some((STREAM_BLOCK, each))).map(|_| ())
     }
 
     /// Reads DIR/results.csv; with `group`, hands each group of rows to its callback and keeps
