@@ -68,7 +68,12 @@ fn scan_lines(
             difference: "its first line is not a results header".into(),
         });
     }
-    let found: Vec<String> = parse_line(&line)
+    let found: Vec<String> = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_reader(line.as_slice())
+        .records()
+        .next()
+        .and_then(Result::ok)
         .map(|r| r.iter().map(String::from).collect())
         .unwrap_or_default();
     if let Some(difference) = schema.header_difference(&found) {
@@ -83,19 +88,22 @@ fn scan_lines(
         end: head_len as u64,
         ..Scan::default()
     };
-    let mut at = head_len;
+    // One CSV reader over the rows (building one per line cost more than reading the line).
+    let mut rows = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(Tail::new(text));
+    let mut rec = csv::ByteRecord::new();
     let mut line_no = 1;
     loop {
-        line.clear();
-        let len = text.read_until(b'\n', &mut line).map_err(io(path))?;
-        if len == 0 {
+        let read = rows.read_byte_record(&mut rec);
+        // A last record that does not end its line is a kill mid-write, whatever it holds.
+        let tail = rows.get_ref();
+        if tail.eof && rows.position().byte() == tail.read && tail.last != Some(b'\n') {
+            scan.torn = read.as_ref().is_ok_and(|more| *more) || tail.read > 0;
             break;
         }
         line_no += 1;
-        if line.last() != Some(&b'\n') {
-            scan.torn = true;
-            break;
-        }
         let expected = range.start + scan.rows;
         let bad = |what: &str| {
             corrupt(format!(
@@ -103,13 +111,15 @@ fn scan_lines(
                  --out, or repair or remove the file yourself"
             ))
         };
+        if !read.map_err(|_| bad("is not a CSV record"))? {
+            break;
+        }
         if expected >= range.end {
             return Err(bad(&format!(
                 "is past the last of the {} points this part holds",
                 range.end - range.start
             )));
         }
-        let rec = parse_line(&line).ok_or_else(|| bad("is not a CSV record"))?;
         if rec.len() != schema.len() {
             return Err(bad(&format!(
                 "has {} fields where the header has {}",
@@ -117,30 +127,55 @@ fn scan_lines(
                 schema.len()
             )));
         }
-        if rec.get(0).and_then(|s| s.parse::<u64>().ok()) != Some(expected) {
+        let field = |k: usize| std::str::from_utf8(&rec[k]).ok();
+        if field(0).and_then(|s| s.parse::<u64>().ok()) != Some(expected) {
             return Err(bad(&format!(
                 "is not point {expected} (rows are written in order)"
             )));
         }
         let status = status_col
-            .and_then(|k| Status::parse(&rec[k]))
+            .and_then(|k| field(k).and_then(Status::parse))
             .ok_or_else(|| bad("has no status ok, invalid or failed"))?;
-        let value = objective.and_then(|k| rec[k].parse().ok());
+        let value = objective.and_then(|k| field(k)?.parse().ok());
         scan.tally.add(expected, status, value);
         scan.rows += 1;
-        at += len;
-        scan.end = at as u64;
+        scan.end = head_len as u64 + rows.position().byte();
     }
     Ok(scan)
 }
 
-fn parse_line(line: &[u8]) -> Option<csv::StringRecord> {
-    csv::ReaderBuilder::new()
-        .has_headers(false)
-        .from_reader(line)
-        .records()
-        .next()?
-        .ok()
+/// What a reader has handed on: how many bytes, the last of them, and whether it has reached
+/// the end, which is what tells a torn last line from a complete one.
+struct Tail<R> {
+    inner: R,
+    read: u64,
+    last: Option<u8>,
+    eof: bool,
+}
+
+impl<R> Tail<R> {
+    fn new(inner: R) -> Self {
+        Tail {
+            inner,
+            read: 0,
+            last: None,
+            eof: false,
+        }
+    }
+}
+
+impl<R: std::io::Read> std::io::Read for Tail<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        match n {
+            0 => self.eof = true,
+            n => {
+                self.read += n as u64;
+                self.last = Some(buf[n - 1]);
+            }
+        }
+        Ok(n)
+    }
 }
 
 /// What a run does with rows of its own spec already in the directory.
