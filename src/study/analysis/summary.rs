@@ -36,35 +36,55 @@ pub fn percentile(sorted: &[f64], q: f64) -> f64 {
 
 /// 95 % percentile-bootstrap intervals on the `qs` percentiles of `sorted` (ascending), from
 /// the same [`BOOTSTRAP`] resamples. A resample is drawn as how many times each order statistic
-/// is picked, so its percentiles are read off the cumulative counts without sorting: O(n) each.
+/// is picked, so its percentiles are read off the cumulative counts without sorting, in one walk
+/// down from the top (the ranks a p95 or p99 needs are near it).
 pub fn bootstrap_intervals(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> Vec<(f64, f64)> {
     let n = sorted.len();
     if n < 2 {
         return vec![(f64::NAN, f64::NAN); qs.len()];
     }
+    // Each percentile interpolates between ranks lo and lo + 1; `wanted` holds them all,
+    // highest first, and `at[r]` is the resample's value of the r-th of them.
+    let spans: Vec<(usize, f64)> = qs
+        .iter()
+        .map(|q| {
+            let h = (n - 1) as f64 * q / 100.0;
+            let lo = (h.floor() as usize).min(n - 2);
+            (lo, h - lo as f64)
+        })
+        .collect();
+    let mut wanted: Vec<usize> = spans.iter().flat_map(|&(lo, _)| [lo, lo + 1]).collect();
+    wanted.sort_unstable_by(|a, b| b.cmp(a));
+    wanted.dedup();
+    let slot = |r: usize| wanted.iter().position(|&w| w == r).unwrap_or(0);
+    let slots: Vec<(usize, usize, f64)> = spans
+        .iter()
+        .map(|&(lo, frac)| (slot(lo), slot(lo + 1), frac))
+        .collect();
+    let mut at = vec![0.0; wanted.len()];
     let mut stats = vec![Vec::with_capacity(BOOTSTRAP); qs.len()];
     let mut counts = vec![0u32; n];
     for _ in 0..BOOTSTRAP {
-        counts.iter_mut().for_each(|c| *c = 0);
+        counts.fill(0);
         for _ in 0..n {
             counts[(rng.next_u64() % n as u64) as usize] += 1;
         }
-        // The value of rank r (0-based) in the resample.
-        let at = |r: usize| {
-            let mut seen = 0usize;
-            for (k, &c) in counts.iter().enumerate() {
-                seen += c as usize;
-                if seen > r {
-                    return sorted[k];
-                }
+        // Rank r's value is that of the last order statistic k (walking down) with fewer
+        // than r + 1 picks below it.
+        let (mut below, mut w) = (n, 0);
+        for (k, &c) in counts.iter().enumerate().rev() {
+            below -= c as usize;
+            while w < wanted.len() && below <= wanted[w] {
+                at[w] = sorted[k];
+                w += 1;
             }
-            sorted[n - 1]
-        };
-        for (q, out) in qs.iter().zip(&mut stats) {
-            let h = (n - 1) as f64 * q / 100.0;
-            let lo = (h.floor() as usize).min(n - 2);
-            let (a, b) = (at(lo), at(lo + 1));
-            out.push(a + (h - lo as f64) * (b - a));
+            if w == wanted.len() {
+                break;
+            }
+        }
+        for (&(a, b, frac), out) in slots.iter().zip(&mut stats) {
+            let (a, b) = (at[a], at[b]);
+            out.push(a + frac * (b - a));
         }
     }
     stats
@@ -241,5 +261,58 @@ mod tests {
             ci,
             bootstrap_intervals(&s, &[95.0, 99.0], &mut ChaCha8Rng::seed_from_u64(1))
         );
+    }
+
+    /// The first implementation, which walked up from the bottom once per rank: the one
+    /// walk down must give the same bits (summary.csv files on disk depend on them).
+    fn walk_up_per_rank(sorted: &[f64], qs: &[f64], rng: &mut ChaCha8Rng) -> Vec<(f64, f64)> {
+        let n = sorted.len();
+        let mut stats = vec![Vec::new(); qs.len()];
+        let mut counts = vec![0u32; n];
+        for _ in 0..BOOTSTRAP {
+            counts.iter_mut().for_each(|c| *c = 0);
+            for _ in 0..n {
+                counts[(rng.next_u64() % n as u64) as usize] += 1;
+            }
+            let at = |r: usize| {
+                let mut seen = 0usize;
+                for (k, &c) in counts.iter().enumerate() {
+                    seen += c as usize;
+                    if seen > r {
+                        return sorted[k];
+                    }
+                }
+                sorted[n - 1]
+            };
+            for (q, out) in qs.iter().zip(&mut stats) {
+                let h = (n - 1) as f64 * q / 100.0;
+                let lo = (h.floor() as usize).min(n - 2);
+                let (a, b) = (at(lo), at(lo + 1));
+                out.push(a + (h - lo as f64) * (b - a));
+            }
+        }
+        stats
+            .into_iter()
+            .map(|mut v| {
+                v.sort_by(f64::total_cmp);
+                (percentile(&v, 2.5), percentile(&v, 97.5))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_walk_down_gives_the_bits_of_the_walk_up() {
+        for n in [2usize, 3, 7, 20, 101, 1000] {
+            let mut s: Vec<f64> = (0..n).map(|i| ((i * 7919) % 113) as f64 * 0.5).collect();
+            s.sort_by(f64::total_cmp);
+            for qs in [&[95.0, 99.0][..], &[0.0, 50.0, 100.0], &[99.0, 95.0, 99.9]] {
+                let got = bootstrap_intervals(&s, qs, &mut ChaCha8Rng::seed_from_u64(n as u64));
+                let want = walk_up_per_rank(&s, qs, &mut ChaCha8Rng::seed_from_u64(n as u64));
+                let bits = |v: &[(f64, f64)]| -> Vec<(u64, u64)> {
+                    v.iter().map(|p| (p.0.to_bits(), p.1.to_bits())).collect()
+                };
+                assert_eq!(bits(&got), bits(&want), "n = {n}, qs = {qs:?}");
+            }
+        }
     }
 }
