@@ -14,6 +14,7 @@ use crate::study::store::summary::{PERCENTILES, SummaryRow, SummaryWriter};
 use crate::study::store::{ResultRow, ResultsTable, SUMMARY_CSV, SweepMeta, TableError};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
 /// Resamples of the bootstrap intervals, and their fixed seed.
@@ -117,18 +118,16 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
     let axes = plan.design_factors();
     let mut w = SummaryWriter::create(dir, &axes)?;
     // One stream shared by the metrics that shipped before any had its own, and one per
-    // metric that has (see Bootstrap).
-    let mut shared = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
-    let mut own: Vec<ChaCha8Rng> = metrics
+    // metric that has (see Bootstrap); each metric's resamples start where the stream's
+    // previous draws ended, so the metrics of a design can be resampled side by side.
+    let streams: Vec<u64> = metrics
         .iter()
-        .map(|m| {
-            let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
-            if let Some(Bootstrap::Own(k)) = metric(m).map(|d| d.bootstrap) {
-                rng.set_stream(k);
-            }
-            rng
+        .map(|m| match metric(m).map(|d| d.bootstrap) {
+            Some(Bootstrap::Own(k)) => k,
+            _ => 0,
         })
         .collect();
+    let mut words: Vec<u128> = vec![0; metrics.len()];
     let mut objective = Vec::new();
     ResultsTable::for_each_design(dir, per, &mut |table| {
         let rows = &table.rows;
@@ -143,19 +142,43 @@ pub fn write_summary(dir: &Path) -> Result<PathBuf, TableError> {
         let pull_off =
             ok.iter().filter(|r| pulled_off(table, r)).count() as f64 / ok.len().max(1) as f64;
         let fields = plan.design_fields(design);
+        let sorted: Vec<Vec<f64>> = metrics
+            .iter()
+            .map(|m| {
+                let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
+                v.sort_by(f64::total_cmp);
+                v
+            })
+            .collect();
+        // Where each metric's draws start: a draw is two words of its stream, and a
+        // resample draws one per value.
+        let starts: Vec<u128> = sorted
+            .iter()
+            .zip(&streams)
+            .map(|(v, &stream)| {
+                let owner = streams.iter().position(|&s| s == stream).unwrap_or(0);
+                let at = words[owner];
+                if v.len() >= 2 {
+                    words[owner] += 2 * (BOOTSTRAP * v.len()) as u128;
+                }
+                at
+            })
+            .collect();
+        let intervals: Vec<Vec<(f64, f64)>> = (sorted.par_iter().zip(&starts).zip(&streams))
+            .map(|((v, &at), &stream)| {
+                let mut rng = ChaCha8Rng::seed_from_u64(BOOTSTRAP_SEED);
+                rng.set_stream(stream);
+                rng.set_word_pos(at);
+                bootstrap_intervals(v, &[95.0, 99.0], &mut rng)
+            })
+            .collect();
         for (k, m) in metrics.iter().enumerate() {
-            let mut v: Vec<f64> = ok.iter().filter_map(|r| table.value(r, m)).collect();
-            v.sort_by(f64::total_cmp);
+            let v = &sorted[k];
             let n = v.len() as f64;
             let mean = v.iter().sum::<f64>() / n;
             let sd = (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
-            let rng = match metric(m).map(|d| d.bootstrap) {
-                Some(Bootstrap::Own(_)) => &mut own[k],
-                _ => &mut shared,
-            };
-            let ci = bootstrap_intervals(&v, &[95.0, 99.0], rng);
-            let (p95, p99) = (ci[0], ci[1]);
-            let pct: Vec<f64> = PERCENTILES.iter().map(|p| percentile(&v, p.1)).collect();
+            let (p95, p99) = (intervals[k][0], intervals[k][1]);
+            let pct: Vec<f64> = PERCENTILES.iter().map(|p| percentile(v, p.1)).collect();
             let mut values = vec![mean, sd, v.first().copied().unwrap_or(f64::NAN)];
             values.extend(&pct);
             values.extend([
