@@ -286,10 +286,10 @@ fn the_elastic_reference_figures() {
     assert_eq!(constant.mass_at_tipoff, p.m);
 }
 
-/// Motor runs at constant mass as the engine printed them when the step plan landed (default
-/// dt 2e-4 with finer phase ends, and the scheme's acceleration lag corrected; until then this
-/// table held the bits of the engine before the mass could deplete, commit 06c6e2a, and the test
-/// showed depletion's arrival had not moved them): `tipoff simulate --json --motor FILE --set
+/// Motor runs at constant mass as the engine printed them when the two phases were stepped
+/// apart (default dt 8e-4, the tip-off phase at dt/6; before that the step plan of commit
+/// 14959cf, and before that the bits of the engine before the mass could deplete, commit
+/// 06c6e2a, which the test showed depletion's arrival had not moved): `tipoff simulate --json --motor FILE --set
 /// mass_depletion=0 --set L=.. --set d=..` with `--conventions paper` or `--rigid` as named.
 /// (motor, convention, guideway, L, d, [max_pitch_rate, t_rear_off, min_rear_force, exit_speed])
 type Before = (&'static str, Conventions, Guideway, f64, f64, [f64; 4]);
@@ -297,25 +297,25 @@ type Before = (&'static str, Conventions, Guideway, f64, f64, [f64; 4]);
 #[rustfmt::skip]
 const BEFORE_DEPLETION: &[Before] = &[
     ("boost-sustain", Conventions::Consistent, Guideway::Elastic, 8.0, 3.7,
-        [0.39362106109352535, 0.6468201246953668, 2974.846902509151, 24.89240850726368]),
+        [0.3936210060515947, 0.6468201246953668, 2974.694004959719, 24.89240850726368]),
     ("boost-sustain", Conventions::Consistent, Guideway::Elastic, 14.0, 2.8,
-        [0.16826604334790715, 0.8548858109103687, -10534.069099801907, 32.482139975543575]),
+        [0.16826702918704461, 0.8548858109103687, -10554.124068556603, 32.482139975543575]),
     ("regressive", Conventions::Consistent, Guideway::Elastic, 8.0, 3.7,
-        [0.3790417765265433, 0.6117331740739018, 2901.09936757679, 25.792189700440364]),
+        [0.3790417609039809, 0.6117331740739018, 2901.1504439084815, 25.792189700440364]),
     ("regressive", Conventions::Consistent, Guideway::Elastic, 14.0, 2.8,
-        [0.16745287629454653, 0.8132278072010556, -12548.64210439374, 33.699308761453544]),
+        [0.1674505601374374, 0.8132278072010556, -12587.876657773511, 33.699308761453544]),
     ("progressive", Conventions::Consistent, Guideway::Elastic, 8.0, 3.7,
-        [0.4383049608719979, 0.7526062226671222, 3270.004548136918, 22.58699451090872]),
+        [0.43830481501888774, 0.7526062226671222, 3269.33589285698, 22.58699451090872]),
     ("progressive", Conventions::Consistent, Guideway::Elastic, 14.0, 2.8,
-        [0.16167646302503969, 0.9783836563443685, -5036.971394491855, 30.647651874601536]),
+        [0.161691792927795, 0.9783836563443685, -5043.293776283654, 30.647651874601536]),
     ("boost-sustain", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.38662595513979736, 0.6429433629935041, 2508.7808931233017, 24.737161722645286]),
+        [0.3865401472353906, 0.6429433629935041, 3023.4114708167444, 24.737161722645286]),
     ("regressive", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.3881764662732988, 0.6079490419829667, 2528.59706565586, 25.63562632635708]),
+        [0.38812309240638804, 0.6079490419829667, 2980.4135415370474, 25.63562632635708]),
     ("progressive", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.39427585663065107, 0.7485564473096642, 2372.1570441833037, 22.435266841661473]),
+        [0.3943725785886595, 0.7485564473096642, 3048.9750296479097, 22.435266841661473]),
     ("boost-sustain", Conventions::Consistent, Guideway::Rigid, 8.0, 3.7,
-        [0.4018591293819344, 0.6468201246953668, 4404.103312226332, 24.89240850726368]),
+        [0.40185912938193197, 0.6468201246953668, 4404.103312226332, 24.89240850726368]),
 ];
 
 /// mass_depletion = 0 gives every motor run its recorded constant-mass bits, whatever the

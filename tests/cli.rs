@@ -96,8 +96,8 @@ fn time_history_csv_has_a_header_and_both_phases() {
         "t,phase,zeta,zeta_rate,cg,cg_rate,pitch,pitch_rate,pitch_acc,rear_force,front_force,contact"
     );
     assert!(text.contains(",two_shoe,") && text.contains(",tip_off,"));
-    // About 3 550 steps at the default dt (its last 16 dt of each phase at dt/4).
-    assert!(text.lines().count() > 3400);
+    // About 2 180 steps at the default dt (the tip-off phase's at dt/6).
+    assert!(text.lines().count() > 2100);
 }
 
 #[test]
@@ -222,8 +222,9 @@ fn a_phase_shorter_than_dt_runs_and_the_step_used_is_recorded() {
         "the tip-off phase ({tip_off} s) is shorter than dt"
     );
     let used = v["dt_used"].as_f64().unwrap();
-    // The two-shoe phase's steps of dt (the default 2e-4) are the longest.
-    assert!(used <= 2e-4 && used > 0.99 * 2e-4, "{used}");
+    // The two-shoe phase's steps of dt (the default) are the longest.
+    let dt = tipoff::model::Params::default().dt;
+    assert!(used <= dt && used > 0.99 * dt, "{used}");
     assert_eq!(
         v["modes_used"].as_f64(),
         Some(tipoff::model::Params::default().n as f64)

@@ -34,8 +34,9 @@ fn table_1_exit_times_match_the_paper() {
         "t_R = {}",
         s.t_rear_off
     );
-    // 0.69 s in steps of 2e-4, the last 16 of each phase cut in four.
-    assert!(s.steps > 3500 && s.steps < 3600, "{}", s.steps);
+    // The two-shoe phase's 0.51 s in 610 steps of 8e-4 and its last 25.6 ms in 256 of 1e-4;
+    // the tip-off phase's 0.17 s in 1 301 steps of 1.33e-4 and 16 finer ones.
+    assert!(s.steps > 2150 && s.steps < 2220, "{}", s.steps);
 }
 
 #[test]

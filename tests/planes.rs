@@ -40,6 +40,20 @@ fn history(p: &Params, o: &Options) -> History {
     simulate_with_history(p, o.clone()).unwrap().1
 }
 
+/// `o` with a measured profile that is flat (zero everywhere): it adds nothing to either plane
+/// but makes the surface rough, which steps a run as any rough surface's is. The planar model
+/// stepped like that is what a run over a lateral irregularity keeps in its pitch plane.
+fn stepped_as_rough(o: &Options) -> Options {
+    let x: Vec<f64> = (0..=80).map(|i| -2.0 + i as f64 * 0.5).collect();
+    let zero = vec![0.0; x.len()];
+    Options {
+        rail_profile: Some(std::sync::Arc::new(
+            MeasuredRail::new("flat", x, zero).unwrap(),
+        )),
+        ..o.clone()
+    }
+}
+
 /// The Table 1 vehicle's aerodynamic area and normal-force slope used in the studies (README,
 /// "Pitch and yaw"); the centre of pressure is the caller's.
 fn aero(p: Params) -> Params {
@@ -472,7 +486,7 @@ fn a_lateral_rail_on_the_rigid_guideway_has_its_closed_form() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
         let o = options(conventions, Guideway::Rigid);
         let h = history(&p, &o);
-        let planar = history(&Params::default(), &o);
+        let planar = history(&Params::default(), &stepped_as_rough(&o));
         assert_eq!(h.samples, planar.samples);
         let mut checked = 0;
         for s in h.yaw.iter().filter(|s| s.phase == Phase::TwoShoe) {
@@ -525,7 +539,10 @@ fn the_lateral_random_rail_is_its_own_profile() {
     };
     let (s, h) = simulate_with_history(&lateral, o.clone()).unwrap();
     assert!(s.max_yaw_rate > 0.0);
-    assert_eq!(h.samples, history(&Params::default(), &o).samples);
+    assert_eq!(
+        h.samples,
+        history(&Params::default(), &stepped_as_rough(&o)).samples
+    );
     // The vertical profile of the same level and seed: the model is linear, so its share of
     // the pitch (the run less the smooth rail's) would be the yaw if the profiles were one.
     let vertical = Params {

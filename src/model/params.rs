@@ -49,10 +49,12 @@ pub struct Params {
     pub p_max: f64,
     /// Gravitational acceleration, m/s² (> 0; default 9.81).
     pub g: f64,
-    /// Time step, s (> 0; default 2e-4, not Table 1's 1e-4: with the scheme's second-order
-    /// corrections it keeps max_pitch_rate within 0.1 % of its dt → 0 limit over the design
-    /// box). Each phase takes equal steps of at most dt, then its last 16 dt in steps of at most
-    /// dt/4 (a phase shorter than that is all fine steps).
+    /// Time step, s (> 0; default 8e-4, not Table 1's 1e-4: with the scheme's second-order
+    /// corrections and the plan below it keeps max_pitch_rate within 0.1 % of its dt → 0 limit
+    /// over the design box). The two-shoe phase takes steps of at most dt, its last 32 dt
+    /// steps of dt/8; the tip-off phase steps of dt/6, its last 4 of them cut in four. On a
+    /// rough running surface (sine, random or measured profile) both phases take steps of at
+    /// most min(dt, 2e-4), their last 16 cut in four (docs/model.md, "The time step").
     pub dt: f64,
     /// Number of guideway modes (1 ≤ N ≤ 2000; default 24, chosen for the contact forces: the
     /// paper's 10 converges the pitch rate but leaves the least forces up to 4 % off).
@@ -259,7 +261,7 @@ impl Default for Params {
             t_b: 0.1,
             p_max: 7.0e4,
             g: 9.81,
-            dt: 2e-4,
+            dt: 8e-4,
             n: 24,
             thrust_angle: 0.0,
             thrust_arm: 0.0,

@@ -453,6 +453,12 @@ impl Surface {
             && self.sag.is_none()
     }
 
+    /// Whether the shoes ride over an irregularity (a sine, a random or a measured profile):
+    /// the sag under the rail's own weight is smooth and does not count.
+    pub fn is_rough(&self) -> bool {
+        self.sine.is_some() || self.random.is_some() || self.measured.is_some()
+    }
+
     /// r, r′, r″ at [`LANES`] points at once, on vectors: every irregularity summed.
     #[inline(always)]
     pub fn at_lanes<V: Vector>(&self, x: [f64; LANES]) -> [V; 3] {

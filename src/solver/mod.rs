@@ -372,6 +372,8 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
     let mut pitch = PlaneRun::new(launch);
     let mut yaw = lateral.filter(|_| LATERAL).map(PlaneRun::new);
     let (mut steps, mut max_step) = (0, 0.0f64);
+    let rough =
+        launch.surface.is_rough() || yaw.as_ref().is_some_and(|y| y.launch.surface.is_rough());
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
@@ -381,7 +383,7 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
         if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
             y.begin(phase, t0);
         }
-        for Segment { t0, t1, n, h } in StepPlan::new(t0, t1, p.dt).segments() {
+        for Segment { t0, t1, n, h } in StepPlan::new(phase, t0, t1, p.dt, rough).segments() {
             // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
             let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
             pitch.set_step(phase, h);
