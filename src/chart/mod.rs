@@ -84,33 +84,45 @@ pub fn register_fonts() {
     });
 }
 
-/// Draws `fig` to `stem.png` and `stem.svg`; returns both paths.
-pub fn save(fig: &impl Figure, stem: &Path) -> Result<[PathBuf; 2], ChartError> {
+/// Draws `fig` to `stem.png` and `stem.svg`, side by side (a sweep's charts are drawn after its
+/// runs, while the other cores would idle); returns both paths.
+pub fn save(fig: &(impl Figure + Sync), stem: &Path) -> Result<[PathBuf; 2], ChartError> {
     register_fonts();
     let png = stem.with_extension("png");
     let svg = stem.with_extension("svg");
-    let err = |path: &Path, e: &dyn std::fmt::Display| ChartError {
+    let (a, b) = rayon::join(|| save_png(fig, &png), || save_svg(fig, &svg));
+    a.and(b)?;
+    Ok([png, svg])
+}
+
+fn chart_error(path: &Path, e: &dyn std::fmt::Display) -> ChartError {
+    ChartError {
         path: path.to_path_buf(),
         message: e.to_string(),
-    };
-    {
-        let root = GlyphText(BitMapBackend::new(&png, fig.size())).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(&png, &e))?;
-        fig.draw(&root).map_err(|e| err(&png, &e))?;
-        root.present().map_err(|e| err(&png, &e))?;
     }
-    // The SVG carries the readout cells over its drawing (see [`readout`]).
+}
+
+fn save_png(fig: &impl Figure, png: &Path) -> Result<(), ChartError> {
+    let err = chart_error;
+    let root = GlyphText(BitMapBackend::new(png, fig.size())).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| err(png, &e))?;
+    fig.draw(&root).map_err(|e| err(png, &e))?;
+    root.present().map_err(|e| err(png, &e))
+}
+
+/// The SVG carries the readout cells over its drawing (see [`readout`]).
+fn save_svg(fig: &impl Figure, svg: &Path) -> Result<(), ChartError> {
+    let err = chart_error;
     let mut text = String::new();
     let mut cells = Vec::new();
     {
         let root = SVGBackend::with_string(&mut text, fig.size()).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(&svg, &e))?;
+        root.fill(&WHITE).map_err(|e| err(svg, &e))?;
         fig.draw_readout(&root, &mut cells)
-            .map_err(|e| err(&svg, &e))?;
-        root.present().map_err(|e| err(&svg, &e))?;
+            .map_err(|e| err(svg, &e))?;
+        root.present().map_err(|e| err(svg, &e))?;
     }
-    std::fs::write(&svg, readout::annotate(&text, &cells)).map_err(|e| err(&svg, &e))?;
-    Ok([png, svg])
+    std::fs::write(svg, readout::annotate(&text, &cells)).map_err(|e| err(svg, &e))
 }
 
 /// Draws the title and subtitle lines across the top of `root`; returns the area below them.
