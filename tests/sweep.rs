@@ -268,7 +268,12 @@ fn a_sweep_killed_with_sigkill_resumes_to_the_same_bytes() {
     }
     child.kill().unwrap(); // SIGKILL
     child.wait().unwrap();
-    let partial = rows(&killed).len();
+    // Complete rows only: the kill may land mid-line, and a torn last line has no newline.
+    let partial = std::fs::read_to_string(&results)
+        .unwrap()
+        .matches('\n')
+        .count()
+        - 1;
     assert!(
         partial > 0 && partial < 2000,
         "killed mid-run ({partial} rows)"
