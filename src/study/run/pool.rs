@@ -1,6 +1,7 @@
 //! Runs a plan's points in parallel and hands finished rows, in grid order, to a sink. Points are
-//! taken in chunks: each chunk runs on the rayon pool, then its rows are written before the next
-//! starts, so memory holds one chunk and a kill loses at most the chunk in flight.
+//! taken in chunks: each chunk runs on the rayon pool while the one before it is written (a
+//! write between chunks would leave every core but one idle for it), so memory holds two chunks
+//! and a kill loses at most those two.
 
 use crate::evaluate::Evaluator;
 pub use crate::evaluate::Row;
@@ -30,18 +31,38 @@ pub fn run<E: Evaluator, S: Sink>(
 ) -> std::io::Result<()> {
     let chunk = chunk_size(pool.current_num_threads());
     let mut start = range.start;
-    while start < range.end {
-        let part = start..(start + chunk).min(range.end);
-        start = part.end;
-        let rows: Vec<Row> = pool.install(|| {
-            part.into_par_iter()
-                .map(|i| plan.evaluate(i, eval))
-                .collect()
+    // The chunk computed and not yet written.
+    let mut done: Option<Vec<Row>> = None;
+    loop {
+        let part = (start < range.end).then(|| {
+            let part = start..(start + chunk).min(range.end);
+            start = part.end;
+            part
         });
-        sink.write(&rows)?;
-        progress(rows.len() as u64);
+        if part.is_none() && done.is_none() {
+            return Ok(());
+        }
+        // The next chunk runs on the pool while this thread writes the one before it.
+        let mut rows: Option<Vec<Row>> = None;
+        let written = pool.in_place_scope(|scope| {
+            if let Some(part) = part {
+                let rows = &mut rows;
+                scope.spawn(move |_| {
+                    *rows = Some(
+                        part.into_par_iter()
+                            .map(|i| plan.evaluate(i, eval))
+                            .collect(),
+                    );
+                });
+            }
+            done.take()
+                .map(|done| sink.write(&done).map(|()| done.len()))
+        });
+        if let Some(written) = written {
+            progress(written? as u64);
+        }
+        done = rows;
     }
-    Ok(())
 }
 
 #[cfg(test)]
