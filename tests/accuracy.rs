@@ -121,3 +121,152 @@ fn scan() {
         );
     }
 }
+
+/// A random rail's errors at the default step and at steps of 2e-4 s throughout (the plan such
+/// a rail had before its two-shoe steps grew with the irregularities' passing time), against
+/// dt = 1e-5: the worst relative error of max_pitch_rate, and the worst and mean errors of the
+/// least front and rear forces per 10 kN (a force that crosses zero has no relative error); and
+/// the steps each took in all.
+fn random_rail_errors() -> ([[f64; 5]; 2], [f64; 2]) {
+    let cases: Vec<(f64, f64, u64)> = [6.0, 9.0, 12.0, 15.0]
+        .into_iter()
+        .flat_map(|l| [2.6, 3.5, 4.6].map(|d| (l, d)))
+        .flat_map(|(l, d)| [1, 2, 3, 4].map(|seed| (l, d, seed)))
+        .collect();
+    let runs: Vec<[[f64; 4]; 2]> = cases
+        .par_iter()
+        .map(|&(l, d, rail_seed)| {
+            let p = Params {
+                l,
+                d,
+                xi: 0.03,
+                theta_e: 0.5,
+                rail_psd: 2e-8,
+                rail_seed,
+                ..Params::default()
+            };
+            let run = |dt: f64| {
+                let s = tipoff::simulate(&Params { dt, ..p }, Options::default()).unwrap();
+                [
+                    s.max_pitch_rate,
+                    s.min_front_force,
+                    s.min_rear_force,
+                    s.steps as f64,
+                ]
+            };
+            let converged = run(1e-5);
+            [run(p.dt), run(2e-4)].map(|r| {
+                [
+                    (r[0] / converged[0] - 1.0).abs(),
+                    (r[1] - converged[1]).abs() / 1e4,
+                    (r[2] - converged[2]).abs() / 1e4,
+                    r[3],
+                ]
+            })
+        })
+        .collect();
+    let sum = |k: usize, i: usize| runs.iter().map(|r| r[k][i]).sum::<f64>();
+    let errors = [0, 1].map(|k| {
+        let worst = |i: usize| runs.iter().map(|r| r[k][i]).fold(0.0, f64::max);
+        let mean = |i: usize| sum(k, i) / runs.len() as f64;
+        [worst(0), worst(1), mean(1), worst(2), mean(2)]
+    });
+    (errors, [sum(0, 3), sum(1, 3)])
+}
+
+/// On a random rail the default two-shoe steps grow while the shoes are slow, by how long they
+/// take to run over the shortest wavelength: the pitch rate stays within 0.1 % of converged and
+/// the least forces as close as with steps of 2e-4 throughout (the worst within 10 %, the mean
+/// within 20 %), in under 0.7 times the steps. With 96 steps per wavelength instead of 128 the
+/// mean front error is 1.23 times 2e-4's and this fails; with 64, 1.8 times.
+#[test]
+fn a_random_rail_is_stepped_as_finely_as_its_irregularities_ask() {
+    let ([default, fine], steps) = random_rail_errors();
+    eprintln!("pitch worst, front worst, front mean, rear worst, rear mean (per 10 kN); steps");
+    let show = |e: &[f64; 5]| e.map(|e| format!("{e:.2e}")).join("  ");
+    eprintln!("default: {}  {}", show(&default), steps[0]);
+    eprintln!("2e-4:    {}  {}", show(&fine), steps[1]);
+    assert!(steps[0] < 0.7 * steps[1], "steps {steps:?}");
+    assert!(default[0] < 1e-3, "pitch rate {:.2e} off", default[0]);
+    for i in [1, 3] {
+        assert!(
+            default[i] <= 1.1 * fine[i],
+            "worst {i}: {default:?} vs {fine:?}"
+        );
+    }
+    for i in [2, 4] {
+        assert!(
+            default[i] <= 1.2 * fine[i],
+            "mean {i}: {default:?} vs {fine:?}"
+        );
+    }
+}
+
+/// A sine running surface, vertical or lateral, of 1.5 mm at wavelengths from a random rail's
+/// shortest (0.5 m) to 1.9 m, over guideways of 6 to 15 m: the default plan's rate (the pitch
+/// rate, or laterally the yaw rate) is as close to its dt = 1e-5 limit as with steps of 2e-4
+/// throughout, the plan such a surface had before its steps grew with the shoes' passing time:
+/// within 1e-3 wherever that is, and nowhere more than 5e-4 further off. (Neither is within 1e-3
+/// everywhere: at 0.5 m over 15 m the exit is fast enough that the tip-off phase's steps of 2e-4
+/// leave the yaw rate 8e-3 off; docs/model.md, "Rough running surfaces".)
+#[test]
+fn a_sine_rail_is_stepped_as_finely_as_before() {
+    let cases: Vec<(f64, f64, bool)> = [6.0, 9.0, 12.0, 15.0]
+        .into_iter()
+        .flat_map(|l| [0.5, 0.7, 1.9].map(|lambda| (l, lambda)))
+        .flat_map(|(l, lambda)| [false, true].map(|lateral| (l, lambda, lateral)))
+        .collect();
+    let errors: Vec<[f64; 2]> = cases
+        .par_iter()
+        .map(|&(l, lambda, lateral)| {
+            let smooth = Params {
+                l,
+                xi: 0.03,
+                theta_e: 0.5,
+                ..Params::default()
+            };
+            let p = if lateral {
+                Params {
+                    rail_lateral_amplitude: 1.5e-3,
+                    rail_lateral_wavelength: lambda,
+                    rail_lateral_phase: 0.7,
+                    ..smooth
+                }
+            } else {
+                Params {
+                    rail_amplitude: 1.5e-3,
+                    rail_wavelength: lambda,
+                    rail_phase: 0.7,
+                    ..smooth
+                }
+            };
+            let rate = |dt: f64| {
+                let s = tipoff::simulate(&Params { dt, ..p }, Options::default()).unwrap();
+                if lateral {
+                    s.max_yaw_rate
+                } else {
+                    s.max_pitch_rate
+                }
+            };
+            let converged = rate(1e-5);
+            [p.dt, 2e-4].map(|dt| (rate(dt) / converged - 1.0).abs())
+        })
+        .collect();
+    let mut within = 0;
+    for (&[default, fine], case) in errors.iter().zip(&cases) {
+        eprintln!("(L, wavelength, lateral) = {case:?}: default {default:.2e}, 2e-4 {fine:.2e}");
+        assert!(
+            default < fine + 5e-4,
+            "{case:?}: {default:.2e} vs {fine:.2e}"
+        );
+        if fine < 1e-3 {
+            assert!(default < 1e-3, "{case:?}: {default:.2e} vs {fine:.2e}");
+            within += 1;
+        }
+    }
+    assert!(
+        within >= 16,
+        "{within} of {} cases within 1e-3",
+        cases.len()
+    );
+}

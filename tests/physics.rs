@@ -521,7 +521,7 @@ fn a_sinusoidal_rail_on_the_rigid_guideway_has_its_closed_form() {
             );
             checked += 1;
         }
-        assert!(checked > 2500);
+        assert!(checked > 500, "{checked} samples");
         let flat = Params {
             rail_wavelength: 2.3,
             rail_phase: 0.4,

@@ -41,10 +41,11 @@ fn history(p: &Params, o: &Options) -> History {
 }
 
 /// `o` with a measured profile that is flat (zero everywhere): it adds nothing to either plane
-/// but makes the surface rough, which steps a run as any rough surface's is. The planar model
-/// stepped like that is what a run over a lateral irregularity keeps in its pitch plane.
-fn stepped_as_rough(o: &Options) -> Options {
-    let x: Vec<f64> = (0..=80).map(|i| -2.0 + i as f64 * 0.5).collect();
+/// but makes the surface rough, with `wavelength` its shortest (its closest knots half that
+/// apart, exactly), which steps a run as any rough surface's with that wavelength is. The planar
+/// model stepped like that is what a run over a lateral irregularity keeps in its pitch plane.
+fn stepped_as_rough(o: &Options, wavelength: f64) -> Options {
+    let x = vec![-2.0, 0.0, wavelength / 2.0, 40.0];
     let zero = vec![0.0; x.len()];
     Options {
         rail_profile: Some(std::sync::Arc::new(
@@ -486,7 +487,7 @@ fn a_lateral_rail_on_the_rigid_guideway_has_its_closed_form() {
     for conventions in [Conventions::Paper, Conventions::Consistent] {
         let o = options(conventions, Guideway::Rigid);
         let h = history(&p, &o);
-        let planar = history(&Params::default(), &stepped_as_rough(&o));
+        let planar = history(&Params::default(), &stepped_as_rough(&o, lambda));
         assert_eq!(h.samples, planar.samples);
         let mut checked = 0;
         for s in h.yaw.iter().filter(|s| s.phase == Phase::TwoShoe) {
@@ -500,9 +501,10 @@ fn a_lateral_rail_on_the_rigid_guideway_has_its_closed_form() {
             );
             checked += 1;
         }
-        assert!(checked > 2500);
+        assert!(checked > 500, "{checked} samples");
     }
-    // The same surface measured every 2 cm, on the elastic guideway.
+    // The same surface measured every 2 cm, on the elastic guideway, both at steps of 2e-4
+    // (the measured profile's 4 cm shortest wavelength asks for them; the sine's would not).
     let x: Vec<f64> = (0..=410).map(|i| -0.1 + i as f64 * 0.02).collect();
     let zero = vec![0.0; x.len()];
     let lateral: Vec<f64> = x.iter().map(|&x| r(x)).collect();
@@ -513,9 +515,10 @@ fn a_lateral_rail_on_the_rigid_guideway_has_its_closed_form() {
         rail_profile: Some(std::sync::Arc::new(measured)),
         ..Options::default()
     };
+    let fine = |p: Params| Params { dt: 2e-4, ..p };
     let (m, s) = (
-        simulate(&Params::default(), o).unwrap(),
-        simulate(&p, Options::default()).unwrap(),
+        simulate(&fine(Params::default()), o).unwrap(),
+        simulate(&fine(p), Options::default()).unwrap(),
     );
     assert!(
         (m.max_yaw_rate / s.max_yaw_rate - 1.0).abs() < 1e-4,
@@ -541,7 +544,11 @@ fn the_lateral_random_rail_is_its_own_profile() {
     assert!(s.max_yaw_rate > 0.0);
     assert_eq!(
         h.samples,
-        history(&Params::default(), &stepped_as_rough(&o)).samples
+        history(
+            &Params::default(),
+            &stepped_as_rough(&o, lateral.rail_lambda_min)
+        )
+        .samples
     );
     // The vertical profile of the same level and seed: the model is linear, so its share of
     // the pitch (the run less the smooth rail's) would be the yaw if the profiles were one.

@@ -54,7 +54,9 @@ pub struct Params {
     /// over the design box). The two-shoe phase takes steps of at most dt, its last 32 dt
     /// steps of dt/8; the tip-off phase steps of dt/6, its last 4 of them cut in four. On a
     /// rough running surface (sine, random or measured profile) both phases take steps of at
-    /// most min(dt, 2e-4), their last 16 cut in four (docs/model.md, "The time step").
+    /// most min(dt, 2e-4), their last 16 cut in four, except where the shoes are slow in the
+    /// two-shoe phase: there a step grows up to dt while they take 128 steps or more over the
+    /// shortest wavelength (docs/model.md, "The time step").
     pub dt: f64,
     /// Number of guideway modes (1 ≤ N ≤ 2000; default 24, chosen for the contact forces: the
     /// paper's 10 converges the pitch rate but leaves the least forces up to 4 % off).

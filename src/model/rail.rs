@@ -181,6 +181,16 @@ impl MeasuredRail {
         Ok(MeasuredRail::with_moments(name.to_string(), x, r, m))
     }
 
+    /// Twice the closest knots' spacing, m: the shortest wavelength the spline can follow.
+    fn shortest_wavelength(&self) -> f64 {
+        let h = self
+            .x
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        2.0 * h
+    }
+
     /// Where it came from (a file name).
     pub fn name(&self) -> &str {
         &self.name
@@ -392,6 +402,8 @@ pub struct Surface {
     measured: Option<Arc<MeasuredRail>>,
     /// The sag under the rail's own weight: w/(24 EI) and L.
     sag: Option<(f64, f64)>,
+    /// The shortest wavelength among the irregularities, m (see [`Surface::shortest_wavelength`]).
+    shortest: Option<f64>,
 }
 
 impl Surface {
@@ -437,11 +449,20 @@ impl Surface {
             Axis::Pitch => measured,
             Axis::Yaw => measured.and_then(|m| m.lateral.clone()),
         };
+        let shortest = [
+            sine.map(|_| wavelength),
+            random.as_ref().map(|_| p.rail_lambda_min),
+            measured.as_ref().map(|m| m.shortest_wavelength()),
+        ]
+        .into_iter()
+        .flatten()
+        .reduce(f64::min);
         Surface {
             sine,
             random,
             measured,
             sag,
+            shortest,
         }
     }
 
@@ -453,10 +474,12 @@ impl Surface {
             && self.sag.is_none()
     }
 
-    /// Whether the shoes ride over an irregularity (a sine, a random or a measured profile):
-    /// the sag under the rail's own weight is smooth and does not count.
-    pub fn is_rough(&self) -> bool {
-        self.sine.is_some() || self.random.is_some() || self.measured.is_some()
+    /// The shortest wavelength the shoes meet, m: a sine's own, a random profile's
+    /// `rail_lambda_min`, twice a measured profile's closest knots (the shortest its spline can
+    /// follow). None when the shoes ride over no irregularity (the sag under the rail's own
+    /// weight is smooth and does not count).
+    pub fn shortest_wavelength(&self) -> Option<f64> {
+        self.shortest
     }
 
     /// r, r′, r″ at [`LANES`] points at once, on vectors: every irregularity summed.

@@ -21,7 +21,7 @@ use crate::model::{
     Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
 };
 use batch::{BATCH, Batch};
-use plan::{Segment, StepPlan};
+use plan::{Rough, Segment, StepPlan};
 use thiserror::Error;
 
 /// Spectral radius at infinite frequency of the generalized-α scheme.
@@ -372,8 +372,16 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
     let mut pitch = PlaneRun::new(launch);
     let mut yaw = lateral.filter(|_| LATERAL).map(PlaneRun::new);
     let (mut steps, mut max_step) = (0, 0.0f64);
-    let rough =
-        launch.surface.is_rough() || yaw.as_ref().is_some_and(|y| y.launch.surface.is_rough());
+    // The shortest wavelength either plane's shoes meet, when either surface is rough.
+    let wavelength = [Some(launch), yaw.as_ref().map(|y| y.launch)]
+        .into_iter()
+        .flatten()
+        .filter_map(|l| l.surface.shortest_wavelength())
+        .reduce(f64::min);
+    let rough = wavelength.map(|wavelength| Rough {
+        wavelength,
+        speed: |t: f64| launch.kinematics.at(t).zd,
+    });
     let phases = [
         (Phase::TwoShoe, 0.0, launch.t_front_off),
         (Phase::TipOff, launch.t_front_off, launch.t_rear_off),
@@ -383,7 +391,9 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
         if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
             y.begin(phase, t0);
         }
-        for Segment { t0, t1, n, h } in StepPlan::new(phase, t0, t1, p.dt, rough).segments() {
+        for Segment { t0, t1, n, h } in
+            StepPlan::new(phase, t0, t1, p.dt, rough.as_ref()).segments()
+        {
             // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
             let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };
             pitch.set_step(phase, h);

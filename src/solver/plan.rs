@@ -5,7 +5,9 @@
 //! stretch finer. The tip-off phase is short and all transient: the front shoe's load has just
 //! let go of the rail, which rings under the rear shoe while the pitch rate builds, so it is
 //! stepped finer throughout. Every step and stretch is a fixed multiple of dt, so the whole
-//! plan shrinks with dt and the scheme's order carries over to it.
+//! plan shrinks with dt and the scheme's order carries over to it. A rough surface asks for
+//! steps by how fast the shoes run over its irregularities, not by the phase: its two-shoe
+//! steps follow the shoes' speed while that allows steps longer than [`ROUGH`].
 
 use crate::model::Phase;
 
@@ -21,8 +23,8 @@ struct Stepping {
 }
 
 /// The plan of each phase (chosen over the design box, docs/model.md "The time step"). On a
-/// rough surface both phases keep the plan they had before the phases were stepped apart:
-/// steps of at most [`ROUGH`], the last 16 of each phase cut in four.
+/// rough surface both phases end as they did before the phases were stepped apart: the last 16
+/// steps of [`ROUGH`] cut in four.
 const fn stepping(phase: Phase, rough: bool) -> Stepping {
     match phase {
         _ if rough => Stepping {
@@ -43,10 +45,9 @@ const fn stepping(phase: Phase, rough: bool) -> Stepping {
     }
 }
 
-/// The longest step on a rough running surface, s: the contact forces there follow the
-/// irregularities' short wavelengths (a random rail's least front force was 9e-2 off its
-/// converged value at two-shoe steps of 8e-4 s, 1.1e-2 at 2e-4), so such a run is stepped as
-/// it was before the phases were stepped apart.
+/// The longest step on a rough running surface, s, but where the shoes are slow: the contact
+/// forces there follow the irregularities' short wavelengths (a random rail's least front force
+/// was 9e-2 off its converged value at two-shoe steps of 8e-4 s throughout, 1.1e-2 at 2e-4).
 pub const ROUGH: f64 = 2e-4;
 
 /// One stretch of equal steps: from t0 to t1 in n steps of h.
@@ -75,39 +76,189 @@ impl Segment {
 }
 
 /// The steps of one phase from t0 to t1 with the step dt.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct StepPlan {
-    body: Option<Segment>,
-    tail: Segment,
+    segments: Vec<Segment>,
 }
+
+/// A rough surface's irregularities, as the two-shoe phase's steps see them: the shortest
+/// `wavelength` and the shoes' `speed(t)` over it.
+pub struct Rough<F> {
+    /// The surface's shortest wavelength, m.
+    pub wavelength: f64,
+    /// The shoes' speed along the rail at t, m/s.
+    pub speed: F,
+}
+
+/// Steps per shortest wavelength, at the least, where a rough surface's two-shoe steps grow past
+/// [`ROUGH`]. On a random rail (λ_min = 0.5 m) 128 keeps the least forces and the pitch rate as
+/// close to converged as steps of [`ROUGH`] throughout (the mean front error 1.07 times theirs;
+/// 1.23 times at 96, 1.8 at 64), and a sine's rates too (tests/accuracy.rs).
+const PER_WAVE: f64 = 128.0;
+
+/// Steps per stretch of equal steps where the speed sets the step.
+const STRETCH: f64 = 64.0;
 
 impl StepPlan {
     /// The plan of `phase` from t0 to t1 with the step dt: steps of at most its fraction of
-    /// dt (and at most [`ROUGH`] on a `rough` surface), then finer ones over its last stretch
-    /// (a phase no longer than that is all fine).
-    pub fn new(phase: Phase, t0: f64, t1: f64, dt: f64, rough: bool) -> Self {
-        let Stepping { step, tail, refine } = stepping(phase, rough);
-        let dt = if rough {
-            (dt * step).min(ROUGH)
+    /// dt, then finer ones over its last stretch (a phase no longer than that is all fine). On
+    /// a `rough` surface the steps are at most [`ROUGH`], except in the two-shoe phase while
+    /// the shoes are slow: there a step may grow up to dt as long as the shoes take at least
+    /// [`PER_WAVE`] steps over the shortest wavelength, until the stretch that the smooth plan
+    /// steps finer.
+    pub fn new<F: Fn(f64) -> f64>(
+        phase: Phase,
+        t0: f64,
+        t1: f64,
+        dt: f64,
+        rough: Option<&Rough<F>>,
+    ) -> Self {
+        let Stepping { step, tail, refine } = stepping(phase, rough.is_some());
+        let longest = dt * step;
+        let dt = if rough.is_some() {
+            longest.min(ROUGH)
         } else {
-            dt * step
+            longest
         };
         let split = t1 - tail * dt;
         let fine = dt / refine;
         if split <= t0 {
             return StepPlan {
-                body: None,
-                tail: Segment::new(t0, t1, fine),
+                segments: vec![Segment::new(t0, t1, fine)],
             };
         }
-        StepPlan {
-            body: Some(Segment::new(t0, split, dt)),
-            tail: Segment::new(split, t1, fine),
+        let mut segments = Vec::new();
+        let mut t = t0;
+        if let Some(r) = rough.filter(|_| phase == Phase::TwoShoe && longest > ROUGH) {
+            // The smooth plan's fine stretch and what follows are stepped as before.
+            let until = (t1 - stepping(phase, false).tail * longest).min(split);
+            let step_at = |v: f64| (r.wavelength / (PER_WAVE * v.abs())).clamp(ROUGH, longest);
+            // Stretches of equal steps, each as long as the faster of its ends allows (the
+            // speed changes little over a stretch).
+            while t < until {
+                let guess = (t + STRETCH * step_at((r.speed)(t))).min(until);
+                let h = step_at((r.speed)(t).abs().max((r.speed)(guess).abs()));
+                let end = (t + STRETCH * h).min(until);
+                // A stretch that would leave less than a step before `until` takes it in.
+                let end = if until - end < h { until } else { end };
+                segments.push(Segment::new(t, end, h));
+                t = end;
+            }
         }
+        if t < split {
+            segments.push(Segment::new(t, split, dt));
+        }
+        segments.push(Segment::new(split, t1, fine));
+        StepPlan { segments }
     }
 
     /// Its segments in time order.
-    pub fn segments(&self) -> impl Iterator<Item = Segment> + use<> {
-        self.body.into_iter().chain([self.tail])
+    pub fn segments(&self) -> impl Iterator<Item = Segment> + use<'_> {
+        self.segments.iter().copied()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A shoe speed that grows from rest at 100 m/s², as a thrust would push it.
+    fn accelerating() -> Rough<impl Fn(f64) -> f64> {
+        Rough {
+            wavelength: 0.5,
+            speed: |t: f64| 100.0 * t,
+        }
+    }
+
+    fn steps(plan: &StepPlan) -> Vec<(f64, f64)> {
+        plan.segments()
+            .flat_map(|s| (0..s.n).map(move |i| (s.t0 + i as f64 * s.h, s.h)))
+            .collect()
+    }
+
+    /// Segments follow each other without gap and end on the phase's end.
+    fn contiguous(plan: &StepPlan, t0: f64, t1: f64) {
+        let mut t = t0;
+        for s in plan.segments() {
+            assert_eq!(s.t0, t);
+            assert!(s.n > 0 && s.h > 0.0);
+            assert!((s.t0 + s.n as f64 * s.h - s.t1).abs() < 1e-12);
+            t = s.t1;
+        }
+        assert_eq!(t, t1);
+    }
+
+    #[test]
+    fn a_rough_two_shoe_phase_steps_by_the_shoes_speed() {
+        let (t0, t1, dt) = (0.0, 0.5, 8e-4);
+        let plan = StepPlan::new(Phase::TwoShoe, t0, t1, dt, Some(&accelerating()));
+        contiguous(&plan, t0, t1);
+        let until = t1 - 32.0 * dt;
+        let mut last = f64::INFINITY;
+        for (t, h) in steps(&plan) {
+            assert!(h <= dt * (1.0 + 1e-12), "{h} at {t}");
+            if t < until {
+                // At least PER_WAVE steps per wavelength at the faster end of its stretch,
+                // never below ROUGH (but for the last stretch, which takes in what is left
+                // before `until` when that is under a step), and no longer as the shoes speed up.
+                let v = 100.0 * (t + h);
+                let shortest = ROUGH * STRETCH / (STRETCH + 1.0);
+                assert!(h >= shortest * (1.0 - 1e-9), "{h} at {t}");
+                assert!(
+                    h <= (0.5 / (PER_WAVE * v)).max(ROUGH) * (1.0 + 1e-9),
+                    "{h} at {t}"
+                );
+                assert!(h <= last * (1.0 + 1e-9), "{h} after {last} at {t}");
+                last = h;
+            } else {
+                assert!(h <= ROUGH * (1.0 + 1e-9), "{h} at {t}");
+            }
+        }
+        // Slow at first: the first steps are long. Up to 19.5 m/s (0.195 s), where the rule
+        // asks for ROUGH, the rule's 128 v/λ steps a second come to 487, ROUGH's to 975; the
+        // plan takes a fifth more than the rule (each stretch is set by its faster end).
+        assert!(steps(&plan)[0].1 > 3.0 * ROUGH);
+        let slow = steps(&plan).iter().filter(|s| s.0 < 0.195).count();
+        assert!((487..600).contains(&slow), "{slow}");
+    }
+
+    #[test]
+    fn at_steps_of_rough_or_less_a_rough_plan_is_the_one_it_had() {
+        for dt in [ROUGH, 1e-4] {
+            for phase in [Phase::TwoShoe, Phase::TipOff] {
+                let (t0, t1) = (0.1, 0.43);
+                let plan = StepPlan::new(phase, t0, t1, dt, Some(&accelerating()));
+                contiguous(&plan, t0, t1);
+                let split = t1 - 16.0 * dt;
+                let expected = vec![
+                    Segment::new(t0, split, dt),
+                    Segment::new(split, t1, dt / 4.0),
+                ];
+                assert_eq!(
+                    plan.segments().collect::<Vec<_>>(),
+                    expected,
+                    "{dt} {phase:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_smooth_plan_is_in_fixed_multiples_of_dt() {
+        type Smooth = Rough<fn(f64) -> f64>;
+        let none: Option<&Smooth> = None;
+        let (t0, t1, dt) = (0.0, 0.5, 8e-4);
+        let two = StepPlan::new(Phase::TwoShoe, t0, t1, dt, none);
+        contiguous(&two, t0, t1);
+        let split = t1 - 32.0 * dt;
+        let expected = vec![
+            Segment::new(t0, split, dt),
+            Segment::new(split, t1, dt / 8.0),
+        ];
+        assert_eq!(two.segments().collect::<Vec<_>>(), expected);
+        // A tip-off phase shorter than its fine stretch is all fine.
+        let short = StepPlan::new(Phase::TipOff, 0.5, 0.5 + dt / 3.0, dt, none);
+        contiguous(&short, 0.5, 0.5 + dt / 3.0);
+        assert_eq!(short.segments().count(), 1);
     }
 }
