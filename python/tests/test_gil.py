@@ -27,7 +27,8 @@ def ticks_during(call):
 
 
 def test_another_thread_runs_while_simulate_many_works():
-    points = {"L": [8 + 0.01 * i for i in range(300)]}
+    # About a third of a second of simulations (300 took under 0.1 s once the steps grew).
+    points = {"L": [8 + 0.003 * i for i in range(1000)]}
     n, seconds = ticks_during(lambda: tipoff.simulate_many(points, threads=1))
     # Held, the GIL would stop the other thread for the whole call: no tick at all. Released,
     # it ticks about once a millisecond (half that, or less, on a loaded machine).

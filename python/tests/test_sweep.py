@@ -81,21 +81,25 @@ def test_progress_is_silent_off_a_terminal_and_reports_when_asked(tmp_path, capf
 
 
 def test_a_stop_keeps_the_finished_rows_and_resume_goes_on(tmp_path):
-    spec = {**SPEC, "axes": {"L": {"from": 6, "to": 12, "count": 200}}}
+    # More points than one thread's chunk (512), so the stop lands after the first of two.
+    spec = {**SPEC, "axes": {"L": {"from": 6, "to": 12, "count": 600}}}
     out = tmp_path / "out"
+    first = []
 
     def stop(done, total):
-        if done >= 64:
-            raise KeyboardInterrupt
+        first.append(done)
+        raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
         tipoff.sweep(spec, out=out, threads=1, progress=stop)
+    assert 0 < first[0] < 600
     kept = (out / "results.csv").read_text().splitlines()
-    assert len(kept) == 1 + 64
+    assert len(kept) == 1 + first[0]
     assert json.loads((out / "sweep.json").read_text())["status"] == "running"
     frame = tipoff.sweep(spec, out=out, resume=True)
-    assert len(frame) == 200 and frame["index"].tolist() == list(range(200))
-    assert json.loads((out / "runs.log").read_text().splitlines()[-1])["computed"] == 136
+    assert len(frame) == 600 and frame["index"].tolist() == list(range(600))
+    computed = json.loads((out / "runs.log").read_text().splitlines()[-1])["computed"]
+    assert computed == 600 - first[0]
 
 
 def test_a_shipped_spec_runs_from_python(repo, tmp_path):

@@ -121,10 +121,12 @@ fn clip_segment(a: Pt, b: Pt, w: f64, h: f64) -> Option<(Pt, Pt)> {
 pub fn keyhole(outer: &[Pt], holes: &[Vec<Pt>]) -> Vec<Pt> {
     let mut ring = outer.to_vec();
     for hole in holes.iter().filter(|h| h.len() >= 3) {
+        // Squared distances: the closest pair is the same, without a square root per pair
+        // (this loop is most of a fine contour's drawing).
         let mut best = (f64::INFINITY, 0, 0);
         for (i, &p) in ring.iter().enumerate() {
             for (j, &q) in hole.iter().enumerate() {
-                let d = dist(p, q);
+                let d = (p.0 - q.0) * (p.0 - q.0) + (p.1 - q.1) * (p.1 - q.1);
                 if d < best.0 {
                     best = (d, i, j);
                 }

@@ -214,9 +214,13 @@ mod tests {
     /// resume computes only the rest.
     #[test]
     fn a_watch_that_stops_the_run_keeps_its_rows() {
-        let spec = r#"{"name": "w", "base": {"N": 1, "dt": 1e-3},
-                       "axes": {"L": {"from": 6, "to": 12, "count": 100}}}"#;
-        let plan = Plan::from_str(spec, "w.json", 1000).unwrap();
+        let chunk = chunk_size(1);
+        let n = chunk + 36;
+        let spec = format!(
+            r#"{{"name": "w", "base": {{"N": 1, "dt": 1e-3}},
+                 "axes": {{"L": {{"from": 6, "to": 12, "count": {n}}}}}}}"#
+        );
+        let plan = Plan::from_str(&spec, "w.json", 10_000).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let cfg = RunConfig {
             dir: dir.path().into(),
@@ -231,7 +235,7 @@ mod tests {
             Err(std::io::ErrorKind::Interrupted.into())
         });
         assert!(matches!(stopped, Err(StoreError::Io { .. })));
-        assert_eq!(seen, [(64, 100)]);
+        assert_eq!(seen, [(chunk, n)]);
         let cfg = RunConfig {
             existing: Existing::Resume,
             ..cfg
@@ -242,10 +246,7 @@ mod tests {
             Ok(())
         })
         .unwrap();
-        assert_eq!(
-            (done.computed, done.tally.ok, seen),
-            (36, 100, vec![(100, 100)])
-        );
+        assert_eq!((done.computed, done.tally.ok, seen), (36, n, vec![(n, n)]));
     }
 
     #[test]
