@@ -95,7 +95,7 @@ pub fn save(fig: &(impl Figure + Sync), stem: &Path) -> Result<[PathBuf; 2], Cha
     Ok([png, svg])
 }
 
-fn chart_error(path: &Path, e: &dyn std::fmt::Display) -> ChartError {
+fn err(path: &Path, e: &dyn std::fmt::Display) -> ChartError {
     ChartError {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -103,7 +103,6 @@ fn chart_error(path: &Path, e: &dyn std::fmt::Display) -> ChartError {
 }
 
 fn save_png(fig: &impl Figure, png: &Path) -> Result<(), ChartError> {
-    let err = chart_error;
     let root = GlyphText(BitMapBackend::new(png, fig.size())).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(png, &e))?;
     fig.draw(&root).map_err(|e| err(png, &e))?;
@@ -112,7 +111,6 @@ fn save_png(fig: &impl Figure, png: &Path) -> Result<(), ChartError> {
 
 /// The SVG carries the readout cells over its drawing (see [`readout`]).
 fn save_svg(fig: &impl Figure, svg: &Path) -> Result<(), ChartError> {
-    let err = chart_error;
     let mut text = String::new();
     let mut cells = Vec::new();
     {

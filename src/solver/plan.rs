@@ -136,8 +136,9 @@ impl StepPlan {
             // Stretches of equal steps, each as long as the faster of its ends allows (the
             // speed changes little over a stretch).
             while t < until {
-                let guess = (t + STRETCH * step_at((r.speed)(t))).min(until);
-                let h = step_at((r.speed)(t).abs().max((r.speed)(guess).abs()));
+                let v = (r.speed)(t).abs();
+                let guess = (t + STRETCH * step_at(v)).min(until);
+                let h = step_at(v.max((r.speed)(guess).abs()));
                 let end = (t + STRETCH * h).min(until);
                 // A stretch that would leave less than a step before `until` takes it in.
                 let end = if until - end < h { until } else { end };
