@@ -7,7 +7,7 @@ use super::levels::{
     Levels, diverging, diverging_colour, diverging_span, edges, sequential, toward_best,
     toward_each,
 };
-use super::readout::{ReadoutCell, coordinate, quantity};
+use super::readout::{Quantity, ReadoutCell, coordinate};
 use super::{DrawResult, FONT, Figure};
 use crate::text::{short, titled};
 use plotters::coord::Shift;
@@ -349,13 +349,28 @@ impl Figure for ContourFigure {
     where
         DB::ErrorType: 'static,
     {
-        self.draw_readout(root, &mut Vec::new())
+        self.draw_into(root, None)
     }
 
     fn draw_readout<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
         cells: &mut Vec<ReadoutCell>,
+    ) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        self.draw_into(root, Some(cells))
+    }
+}
+
+impl ContourFigure {
+    /// Draws the figure; with `cells`, also what a pointer reads over each grid cell (an SVG's
+    /// readout: a picture alone has no use for 40 000 strings).
+    fn draw_into<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        mut cells: Option<&mut Vec<ReadoutCell>>,
     ) -> DrawResult
     where
         DB::ErrorType: 'static,
@@ -368,14 +383,15 @@ impl Figure for ContourFigure {
         let rows = self.panels.len().div_ceil(cols);
         let areas = plots.split_evenly((rows, cols));
         for (panel, area) in self.panels.iter().zip(&areas) {
-            cells.extend(draw_panel(
+            draw_panel(
                 area,
                 panel,
                 &scale,
                 self.mark_minimum.then_some(self.minimum_name.as_str()),
                 self.panels.len() == 1,
                 &self.metric,
-            )?);
+                cells.as_deref_mut(),
+            )?;
         }
         // The legend holds what the panels show besides the bands: invalid and failed points
         // and hatching, each only where there is some.
@@ -452,7 +468,8 @@ fn draw_panel<DB: DrawingBackend>(
     mark_minimum: Option<&str>,
     large: bool,
     metric: &str,
-) -> Result<Vec<ReadoutCell>, Box<dyn std::error::Error>>
+    readout: Option<&mut Vec<ReadoutCell>>,
+) -> Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
@@ -718,25 +735,29 @@ where
         taken.extend(label_box);
     }
     // What a pointer reads in each cell, over the cell's box half-way to its neighbours.
-    let what = titled(metric);
-    let mut cells = Vec::with_capacity(nx * ny);
+    let Some(cells) = readout else {
+        return Ok(());
+    };
+    let title = titled(metric);
+    let what = Quantity::titled(&title);
+    let ys_text: Vec<String> = (0..ny)
+        .map(|iy| coordinate(&given.y.0, &given.titles[1], given.y.1[iy]))
+        .collect();
+    cells.reserve(nx * ny);
     for ix in 0..nx {
-        for iy in 0..ny {
+        let x_text = coordinate(&given.x.0, &given.titles[0], given.x.1[ix]);
+        for (iy, y_text) in ys_text.iter().enumerate() {
             let ((ax, bx), (ay, by)) = (half(xs, ix), half(ys, iy));
             let (p0, p1) = (
                 chart.backend_coord(&(ax, ay)),
                 chart.backend_coord(&(bx, by)),
             );
-            let mut text = format!(
-                "{}, {}",
-                coordinate(&given.x.0, &given.titles[0], given.x.1[ix]),
-                coordinate(&given.y.0, &given.titles[1], given.y.1[iy])
-            );
+            let mut text = format!("{x_text}, {y_text}");
             if !panel.title.is_empty() {
                 text += &format!(" ({})", panel.title);
             }
             text += &match g.at(ix, iy) {
-                Cell::Value(v) => format!(": {}", quantity(&what, v)),
+                Cell::Value(v) => format!(": {}", what.say(v)),
                 Cell::Invalid => ": invalid".into(),
                 Cell::Failed => ": failed (or not run)".into(),
             };
@@ -750,7 +771,7 @@ where
             });
         }
     }
-    Ok(cells)
+    Ok(())
 }
 
 /// The colours of further marks, in order: black, then dark orange (the minimum is red).

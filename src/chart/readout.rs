@@ -3,7 +3,7 @@
 //! tooltip on the bare file, and a report page's script shows it in a readout line. The cells
 //! are measured while the chart is drawn, so they sit exactly where the plotted cells do.
 
-use crate::text::{escape, short};
+use crate::text::{push_escaped, short};
 
 /// One grid cell as drawn: its box in canvas pixels and what it holds, in words.
 #[derive(Debug, Clone, PartialEq)]
@@ -40,9 +40,31 @@ pub fn coordinate(name: &str, title: &str, value: f64) -> String {
 
 /// "Maximum pitch rate 0.1534 rad/s" for a value of the quantity titled `title`.
 pub fn quantity(title: &str, value: f64) -> String {
-    match unit_of(title) {
-        Some(u) if u != "1" => format!("{} {} {u}", without_unit(title), short(value)),
-        _ => format!("{} {}", without_unit(title), short(value)),
+    Quantity::titled(title).say(value)
+}
+
+/// A quantity's words and unit, taken from its title once for the many values a chart's cells
+/// say of it.
+pub struct Quantity<'a> {
+    label: &'a str,
+    unit: Option<&'a str>,
+}
+
+impl<'a> Quantity<'a> {
+    /// The quantity titled `title` ("Maximum pitch rate (rad/s)").
+    pub fn titled(title: &'a str) -> Self {
+        Quantity {
+            label: without_unit(title),
+            unit: unit_of(title).filter(|u| *u != "1"),
+        }
+    }
+
+    /// "Maximum pitch rate 0.1534 rad/s".
+    pub fn say(&self, value: f64) -> String {
+        match self.unit {
+            Some(u) => format!("{} {} {u}", self.label, short(value)),
+            None => format!("{} {}", self.label, short(value)),
+        }
     }
 }
 
@@ -52,24 +74,29 @@ pub fn annotate(svg: &str, cells: &[ReadoutCell]) -> String {
     if cells.is_empty() {
         return svg.to_string();
     }
-    let mut layer = String::from("<g class=\"readout\" fill=\"#000\" fill-opacity=\"0\">\n");
+    use std::fmt::Write;
+    let at = svg.rfind("</svg>").unwrap_or(svg.len());
+    let per_cell = cells.first().map_or(0, |c| c.text.len() + 90);
+    let mut out = String::with_capacity(svg.len() + 64 + per_cell * cells.len());
+    out.push_str(&svg[..at]);
+    out.push_str("<g class=\"readout\" fill=\"#000\" fill-opacity=\"0\">\n");
     for c in cells {
         let (w, h) = (c.max.0 - c.min.0, c.max.1 - c.min.1);
         if w <= 0 || h <= 0 {
             continue;
         }
-        layer.push_str(&format!(
-            "<rect class=\"cell\" x=\"{}\" y=\"{}\" width=\"{w}\" height=\"{h}\"><title>{}</title></rect>\n",
-            c.min.0,
-            c.min.1,
-            escape(&c.text)
-        ));
+        // Writing into a String cannot fail.
+        let _ = write!(
+            out,
+            "<rect class=\"cell\" x=\"{}\" y=\"{}\" width=\"{w}\" height=\"{h}\"><title>",
+            c.min.0, c.min.1
+        );
+        push_escaped(&mut out, &c.text);
+        out.push_str("</title></rect>\n");
     }
-    layer.push_str("</g>\n");
-    match svg.rfind("</svg>") {
-        Some(at) => format!("{}{layer}{}", &svg[..at], &svg[at..]),
-        None => svg.to_string() + &layer,
-    }
+    out.push_str("</g>\n");
+    out.push_str(&svg[at..]);
+    out
 }
 
 #[cfg(test)]

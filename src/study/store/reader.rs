@@ -198,9 +198,10 @@ impl ResultsTable {
             rows: Vec::new(),
             plan,
         };
-        for rec in reader.records() {
-            // A torn last line of a killed sweep is not a row.
-            let Ok(rec) = rec else { break };
+        // One record, read into again and again: a row costs no allocation of its own.
+        let mut rec = csv::StringRecord::new();
+        // A torn last line of a killed sweep is not a row.
+        while let Ok(true) = reader.read_record(&mut rec) {
             if rec.len() != header.len() {
                 break;
             }
