@@ -220,8 +220,11 @@ pub fn sweep(
         shard: None,
     };
     let mut watch = Watch::new(progress);
+    let pool = tipoff::study::run::pool(cfg.threads).map_err(fail)?;
     let ran = py.detach(|| {
-        tipoff::study::sweep(&plan, &cfg, &Engine, |done, total| watch.tick(done, total))
+        pool.install(|| {
+            tipoff::study::sweep(&plan, &cfg, &Engine, |done, total| watch.tick(done, total))
+        })
     });
     if let Some(e) = watch.raised.take() {
         return Err(e);
@@ -234,7 +237,7 @@ pub fn sweep(
     })?;
     // Its report page, as the CLI writes it; a page that cannot be written is a warning, and
     // the results it would show are kept.
-    if let Err(e) = tipoff::report::refresh(&cfg.dir) {
+    if let Err(e) = pool.install(|| tipoff::report::refresh(&cfg.dir)) {
         let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
         pyo3::PyErr::warn(
             py,

@@ -237,15 +237,23 @@ fn sweep(dir: &Path) -> Result<Facts, FactsError> {
         message: "missing".into(),
     })?;
     let plan = &meta.spec;
-    let lateral = charted(dir, OBJECTIVE.name)?.len() > 1;
-    let name = if lateral {
-        "max_angular_rate"
-    } else {
-        OBJECTIVE.name
-    };
-    let m = metric(name).unwrap_or(&METRICS[0]);
     let sampled = plan.kind().is_sampled();
-    let answer = if plan.kind().get().ranking() == Ranking::Statistics && plan.designs() > 1 {
+    let robust_designs = plan.kind().get().ranking() == Ranking::Statistics && plan.designs() > 1;
+    let ranked = !robust_designs && !sampled && plan.points() > 1;
+    // A plain grid's rows are read for its ranking while they are scanned for the yaw plane:
+    // both rates it may be ranked by.
+    const TOTAL: &str = "max_angular_rate";
+    let (lateral, rows) = rayon::join(
+        || charted(dir, OBJECTIVE.name).map(|c| c.len() > 1),
+        || {
+            ranked
+                .then(|| ResultsTable::read_columns(dir, Some(&[OBJECTIVE.name, TOTAL])))
+                .transpose()
+        },
+    );
+    let name = if lateral? { TOTAL } else { OBJECTIVE.name };
+    let m = metric(name).unwrap_or(&METRICS[0]);
+    let answer = if robust_designs {
         robust(dir, plan, m)?
     } else if sampled {
         let mut per = Vec::new();
@@ -261,7 +269,12 @@ fn sweep(dir: &Path) -> Result<Facts, FactsError> {
             per.push((mm, stats));
         }
         Answer::Dispersion(per)
-    } else if plan.points() == 1 {
+    } else if let Some(table) = rows? {
+        match rank(&table, m.name, Goal::Minimize, &[], 5) {
+            Ok(o) => Answer::Ranked(o),
+            Err(e) => Answer::Nothing(e.to_string()),
+        }
+    } else {
         let table = ResultsTable::read(dir)?;
         match table.rows.first() {
             Some(r) if r.status == Status::Ok => Answer::Point(
@@ -273,12 +286,6 @@ fn sweep(dir: &Path) -> Result<Facts, FactsError> {
             ),
             Some(r) => Answer::Nothing(format!("the point is {}: {}", r.status.name(), r.reason)),
             None => Answer::Nothing("the point has not run".into()),
-        }
-    } else {
-        let table = ResultsTable::read_columns(dir, Some(&[m.name]))?;
-        match rank(&table, m.name, Goal::Minimize, &[], 5) {
-            Ok(o) => Answer::Ranked(o),
-            Err(e) => Answer::Nothing(e.to_string()),
         }
     };
     let queries = read_all(dir, plan)?

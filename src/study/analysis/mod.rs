@@ -17,6 +17,7 @@ pub use crate::chart::figures::ChartData;
 use crate::evaluate::Evaluator;
 use crate::study::design::{Analysis, Ranking};
 use crate::study::store::{ResultsTable, TableError};
+use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -133,9 +134,22 @@ pub fn finish<E: Evaluator + Sync>(
             }
         }
     }
-    for m in charted(dir, metric)? {
-        out.charts.extend(draw(dir, m, dir)?);
-    }
+    // The objective's chart is read while the rows are scanned for the other charted metrics;
+    // each metric's charts are drawn beside the others'.
+    let columns = crate::chart::figures::chart_columns(metric);
+    let (metrics, table) = rayon::join(
+        || charted(dir, metric),
+        || ResultsTable::for_charts(dir, &columns),
+    );
+    let table = table?;
+    let drawn = metrics?
+        .into_par_iter()
+        .map(|m| match m == metric {
+            true => draw_table(&table, m, dir, None),
+            false => draw(dir, m, dir),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    out.charts = drawn.into_iter().flatten().collect();
     Ok(out)
 }
 
@@ -208,11 +222,24 @@ pub fn draw_with(
 ) -> Result<Vec<PathBuf>, AnalysisError> {
     let columns = crate::chart::figures::chart_columns(metric);
     let table = ResultsTable::for_charts(dir, &columns)?;
+    draw_table(&table, metric, out, chart)
+}
+
+/// [`draw_with`] from a table already read (with at least [`chart_columns`] of `metric`).
+///
+/// [`chart_columns`]: crate::chart::figures::chart_columns
+fn draw_table(
+    table: &ResultsTable,
+    metric: &str,
+    out: &Path,
+    chart: Option<crate::study::plan::ChartSettings>,
+) -> Result<Vec<PathBuf>, AnalysisError> {
+    let dir = &table.dir;
     let chart = chart.unwrap_or_else(|| table.plan.chart().clone());
     chart.check().map_err(|e| TableError::Read {
         path: dir.to_path_buf(),
         message: format!("--levels: {}", e.message),
     })?;
-    let data = chart_data_with(&table, metric, chart)?;
+    let data = chart_data_with(table, metric, chart)?;
     Ok(crate::chart::figures::draw_into(&data, out)?)
 }

@@ -61,6 +61,18 @@ pub fn part_dir(cfg: &RunConfig) -> PathBuf {
     }
 }
 
+/// A pool of `threads` workers: what a run computes on, and what its charts and page are drawn
+/// on after it (`--threads 1` means one core throughout).
+pub fn pool(threads: usize) -> Result<rayon::ThreadPool, StoreError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| StoreError::Io {
+            path: "thread pool".into(),
+            source: std::io::Error::other(e),
+        })
+}
+
 /// Runs `plan` as `cfg` says, with `eval` simulating each point.
 pub fn execute<E: Evaluator>(
     plan: &Plan,
@@ -85,13 +97,7 @@ pub fn execute_with<E: Evaluator>(
     };
     let part = part_name(cfg.shard);
     let dir = part_dir(cfg);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(cfg.threads)
-        .build()
-        .map_err(|e| StoreError::Io {
-            path: "thread pool".into(),
-            source: std::io::Error::other(e),
-        })?;
+    let pool = pool(cfg.threads)?;
     let (mut writer, kept) = ResultsWriter::open(&dir, plan, range.clone(), cfg.existing)?;
     if cfg.existing != Existing::Resume {
         // A fresh start: the history of earlier runs no longer describes these rows.
