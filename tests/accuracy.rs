@@ -90,6 +90,30 @@ fn the_default_step_is_within_a_thousandth_of_converged_over_the_design_box() {
     assert!(worst < 1e-3, "{worst:e} at {at:?}");
 }
 
+/// The paper convention at its reproduction settings (N = 10, dt = 1e-4, as the Table 1 and
+/// Figure 13–14 specs set them) is within 0.1 % of its dt → 0 limit over the box too: its tip-off
+/// steps hold the phase of the ringing its eq. (37) reads at t_R (6.4e-3 off at L = 5, d = 1.5,
+/// ξ = 0.005, θ_E = 1.2 with the tip-off phase at dt/6 throughout).
+#[test]
+fn the_paper_convention_at_its_reproduction_settings_is_within_a_thousandth_over_the_box() {
+    let options = Options {
+        conventions: tipoff::model::Conventions::Paper,
+        ..Options::default()
+    };
+    let errors = box_errors(&options, Some(10), &[1e-4]);
+    assert!(errors.len() > 240, "{} valid points", errors.len());
+    let (worst, at) = errors
+        .iter()
+        .map(|(e, pt)| (e[0], *pt))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    eprintln!(
+        "worst error of the paper convention at N = 10, dt = 1e-4 over {} points: {worst:.2e} at L, d, xi, theta_E = {at:?}",
+        errors.len()
+    );
+    assert!(worst < 1e-3, "{worst:e} at {at:?}");
+}
+
 /// The box's errors at other steps, for choosing the default: `TIPOFF_SCAN="paper 10 1e-4,2e-4"`
 /// (convention, N, steps) prints the worst and median error of max_pitch_rate against dt = 5e-6
 /// at each step. `cargo test --release --test accuracy scan -- --ignored --nocapture`.

@@ -287,7 +287,8 @@ fn the_elastic_reference_figures() {
 }
 
 /// Motor runs at constant mass as the engine printed them when the two phases were stepped
-/// apart (default dt 8e-4, the tip-off phase at dt/6; before that the step plan of commit
+/// apart (default dt 8e-4, the tip-off phase at dt/6; the paper convention's rows since its
+/// tip-off steps keep the phase of the rail's ringing at t_R; before that the step plan of commit
 /// 14959cf, and before that the bits of the engine before the mass could deplete, commit
 /// 06c6e2a, which the test showed depletion's arrival had not moved): `tipoff simulate --json --motor FILE --set
 /// mass_depletion=0 --set L=.. --set d=..` with `--conventions paper` or `--rigid` as named.
@@ -309,11 +310,11 @@ const BEFORE_DEPLETION: &[Before] = &[
     ("progressive", Conventions::Consistent, Guideway::Elastic, 14.0, 2.8,
         [0.161691792927795, 0.9783836563443685, -5043.293776283654, 30.647651874601536]),
     ("boost-sustain", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.3865401472353906, 0.6429433629935041, 3023.4114708167444, 24.737161722645286]),
+        [0.386472524044658, 0.6429433629935041, 3023.410822017067, 24.737161722645286]),
     ("regressive", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.38812309240638804, 0.6079490419829667, 2980.4135415370474, 25.63562632635708]),
+        [0.3880870765058801, 0.6079490419829667, 2980.9225665359922, 25.63562632635708]),
     ("progressive", Conventions::Paper, Guideway::Elastic, 8.0, 3.7,
-        [0.3943725785886595, 0.7485564473096642, 3048.9750296479097, 22.435266841661473]),
+        [0.39441564118218064, 0.7485564473096642, 3155.558256612143, 22.435266841661473]),
     ("boost-sustain", Conventions::Consistent, Guideway::Rigid, 8.0, 3.7,
         [0.40185912938193197, 0.6468201246953668, 4404.103312226332, 24.89240850726368]),
 ];

@@ -35,8 +35,9 @@ fn table_1_exit_times_match_the_paper() {
         s.t_rear_off
     );
     // The two-shoe phase's 0.51 s in 610 steps of 8e-4 and its last 25.6 ms in 256 of 1e-4;
-    // the tip-off phase's 0.17 s in 1 301 steps of 1.33e-4 and 16 finer ones.
-    assert!(s.steps > 2150 && s.steps < 2220, "{}", s.steps);
+    // the tip-off phase's 0.174 s in 2 043 steps of 8.5e-5 (the ringing's phase budget spent
+    // on mode 4, 698 rad/s, which decays 3.6 e-folds by t_R) and 16 finer ones.
+    assert!(s.steps > 2890 && s.steps < 2960, "{}", s.steps);
 }
 
 #[test]

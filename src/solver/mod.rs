@@ -18,7 +18,7 @@ pub use stepper::Stepper;
 #[cfg(target_arch = "x86_64")]
 use crate::model::{Avx, avx2_fma};
 use crate::model::{
-    Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
+    Conventions, Excitation, Guideway, Lanes, Launch, Phase, Sample, ShoeMotion, Tracker, Vector,
 };
 use batch::{BATCH, Batch};
 use plan::{Rough, Segment, StepPlan};
@@ -391,8 +391,20 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
         if let Some(y) = yaw.as_mut().filter(|_| LATERAL) {
             y.begin(phase, t0);
         }
+        // The paper's tip-off rate reads the rail's ringing at t_R: its steps keep the phase
+        // of every mode of either plane that still rings then (plan::ringing_step).
+        let cap = if phase == Phase::TipOff && launch.options.conventions == Conventions::Paper {
+            [Some(launch), yaw.as_ref().map(|y| y.launch)]
+                .into_iter()
+                .flatten()
+                .filter(|l| l.options.guideway == Guideway::Elastic)
+                .filter_map(|l| plan::ringing_step(&l.modes.omega, l.params.xi, t1 - t0))
+                .reduce(f64::min)
+        } else {
+            None
+        };
         for Segment { t0, t1, n, h } in
-            StepPlan::new(phase, t0, t1, p.dt, rough.as_ref()).segments()
+            StepPlan::new(phase, (t0, t1), p.dt, cap, rough.as_ref()).segments()
         {
             // Step i runs from time(i) to time(i + 1); the last lands exactly on t1.
             let time = |i: usize| if i == n { t1 } else { t0 + i as f64 * h };

@@ -99,22 +99,45 @@ const PER_WAVE: f64 = 128.0;
 /// Steps per stretch of equal steps where the speed sets the step.
 const STRETCH: f64 = 64.0;
 
+/// How much of a mode's ringing phase a tip-off phase may get wrong by t_R, weighed by what is
+/// left of the ringing then: e^(−ξωT) (ω h)² ω T, the ringing's weight at t_R times (twelve
+/// times) the phase a second-order step loses over the phase's ω T radians. The paper's eq. (37)
+/// reads the instantaneous θ̈* at t_R, which carries the ringing the front shoe's release set off
+/// in the rail, so its rate reads that ringing's phase. The budget is what ω h = 0.04 spends at
+/// the design box's worst corner (mode 10 at 11 000 rad/s over 0.09 s, ξ = 0.005: 990 radians,
+/// e^−4.95 left at t_R), where that puts the rate 5.1e-4 off its dt → 0 value.
+const PHASE_BUDGET: f64 = 0.0112;
+
+/// The longest tip-off step that keeps every mode within [`PHASE_BUDGET`], for a phase of
+/// `duration` s, damping ratio `xi` and the modes' circular frequencies `omega` (rad/s; zeros,
+/// a vector's padding, are no modes): a mode that rings on to t_R needs ω h of a few
+/// hundredths, one that has rung out by then needs nothing. None where no mode asks for any.
+pub fn ringing_step(omega: &[f64], xi: f64, duration: f64) -> Option<f64> {
+    omega
+        .iter()
+        .copied()
+        .filter(|&w| w > 0.0)
+        .map(|w| (PHASE_BUDGET * (xi * w * duration).exp() / (w * w * w * duration)).sqrt())
+        .reduce(f64::min)
+        .filter(|h| h.is_finite())
+}
+
 impl StepPlan {
     /// The plan of `phase` from t0 to t1 with the step dt: steps of at most its fraction of
-    /// dt, then finer ones over its last stretch (a phase no longer than that is all fine). On
-    /// a `rough` surface the steps are at most [`ROUGH`], except in the two-shoe phase while
-    /// the shoes are slow: there a step may grow up to dt as long as the shoes take at least
-    /// [`PER_WAVE`] steps over the shortest wavelength, until the stretch that the smooth plan
-    /// steps finer.
+    /// dt (and of at most `cap`, where one is given), then finer ones over its last stretch (a
+    /// phase no longer than that is all fine). On a `rough` surface the steps are at most
+    /// [`ROUGH`], except in the two-shoe phase while the shoes are slow: there a step may grow
+    /// up to dt as long as the shoes take at least [`PER_WAVE`] steps over the shortest
+    /// wavelength, until the stretch that the smooth plan steps finer.
     pub fn new<F: Fn(f64) -> f64>(
         phase: Phase,
-        t0: f64,
-        t1: f64,
+        (t0, t1): (f64, f64),
         dt: f64,
+        cap: Option<f64>,
         rough: Option<&Rough<F>>,
     ) -> Self {
         let Stepping { step, tail, refine } = stepping(phase, rough.is_some());
-        let longest = dt * step;
+        let longest = cap.map_or(dt * step, |c| c.min(dt * step));
         let dt = if rough.is_some() {
             longest.min(ROUGH)
         } else {
@@ -192,7 +215,7 @@ mod tests {
     #[test]
     fn a_rough_two_shoe_phase_steps_by_the_shoes_speed() {
         let (t0, t1, dt) = (0.0, 0.5, 8e-4);
-        let plan = StepPlan::new(Phase::TwoShoe, t0, t1, dt, Some(&accelerating()));
+        let plan = StepPlan::new(Phase::TwoShoe, (t0, t1), dt, None, Some(&accelerating()));
         contiguous(&plan, t0, t1);
         let until = t1 - 32.0 * dt;
         let mut last = f64::INFINITY;
@@ -228,7 +251,7 @@ mod tests {
         for dt in [ROUGH, 1e-4] {
             for phase in [Phase::TwoShoe, Phase::TipOff] {
                 let (t0, t1) = (0.1, 0.43);
-                let plan = StepPlan::new(phase, t0, t1, dt, Some(&accelerating()));
+                let plan = StepPlan::new(phase, (t0, t1), dt, None, Some(&accelerating()));
                 contiguous(&plan, t0, t1);
                 let split = t1 - 16.0 * dt;
                 let expected = vec![
@@ -245,11 +268,56 @@ mod tests {
     }
 
     #[test]
+    fn the_ringing_step_spends_the_phase_budget_on_the_mode_that_asks_most() {
+        let step =
+            |w: f64, xi: f64, t: f64| (PHASE_BUDGET * (xi * w * t).exp() / (w * w * w * t)).sqrt();
+        // The box's corner: mode 10 at 11 000 rad/s over 0.09 s at ξ = 0.005 is held at
+        // ω h = 0.04.
+        let h = ringing_step(&[11_000.0], 0.005, 0.09).unwrap();
+        assert!((11_000.0 * h - 0.04).abs() < 1e-3, "{}", 11_000.0 * h);
+        // Modes at 100, 400 and 900 rad/s and a vector's padding, ξ = 0.01. Over 0.2 s all
+        // ring on (ξ ω T ≤ 1.8) and the fastest asks most; over 0.5 s it has decayed 4.5
+        // e-folds and the next asks more; over 2 s only the slowest is left ringing.
+        let omega = [100.0, 400.0, 900.0, 0.0];
+        assert_eq!(
+            ringing_step(&omega, 0.01, 0.2),
+            Some(step(900.0, 0.01, 0.2))
+        );
+        assert_eq!(
+            ringing_step(&omega, 0.01, 0.5),
+            Some(step(400.0, 0.01, 0.5))
+        );
+        assert_eq!(
+            ringing_step(&omega, 0.01, 2.0),
+            Some(step(100.0, 0.01, 2.0))
+        );
+        // No modes, or all rung out past what a float holds: no cap.
+        assert_eq!(ringing_step(&[0.0; 4], 0.01, 1.0), None);
+        assert_eq!(ringing_step(&[1e6], 0.5, 1.0), None);
+        // A cap shorter than the phase's step sets it, its last steps cut as before.
+        type Smooth = Rough<fn(f64) -> f64>;
+        let none: Option<&Smooth> = None;
+        let (t0, t1, dt) = (0.5, 0.6, 8e-4);
+        let h = 1e-5;
+        let plan = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(h), none);
+        contiguous(&plan, t0, t1);
+        let expected = vec![
+            Segment::new(t0, t1 - 4.0 * h, h),
+            Segment::new(t1 - 4.0 * h, t1, h / 4.0),
+        ];
+        assert_eq!(plan.segments().collect::<Vec<_>>(), expected);
+        // A cap longer than it changes nothing.
+        let loose = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(1.0), none);
+        let plain = StepPlan::new(Phase::TipOff, (t0, t1), dt, None, none);
+        assert_eq!(loose, plain);
+    }
+
+    #[test]
     fn a_smooth_plan_is_in_fixed_multiples_of_dt() {
         type Smooth = Rough<fn(f64) -> f64>;
         let none: Option<&Smooth> = None;
         let (t0, t1, dt) = (0.0, 0.5, 8e-4);
-        let two = StepPlan::new(Phase::TwoShoe, t0, t1, dt, none);
+        let two = StepPlan::new(Phase::TwoShoe, (t0, t1), dt, None, none);
         contiguous(&two, t0, t1);
         let split = t1 - 32.0 * dt;
         let expected = vec![
@@ -258,7 +326,7 @@ mod tests {
         ];
         assert_eq!(two.segments().collect::<Vec<_>>(), expected);
         // A tip-off phase shorter than its fine stretch is all fine.
-        let short = StepPlan::new(Phase::TipOff, 0.5, 0.5 + dt / 3.0, dt, none);
+        let short = StepPlan::new(Phase::TipOff, (0.5, 0.5 + dt / 3.0), dt, None, none);
         contiguous(&short, 0.5, 0.5 + dt / 3.0);
         assert_eq!(short.segments().count(), 1);
     }

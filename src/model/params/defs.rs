@@ -286,7 +286,7 @@ pub const PARAMS: &[ParamDef] = &[
         unit: "s",
         kind: Kind::Real,
         title: "Time step",
-        description: "longest time step of the integrator: the two-shoe phase is stepped at dt, its last 32 dt at dt/8, the tip-off phase at dt/6, its last 4 of those cut in four; on a rough running surface (a sine, random or measured profile) both phases at min(dt, 2e-4), their last 16 steps cut in four, but for two-shoe steps up to dt while the shoes take 128 or more over the shortest wavelength (not Table 1's 1e-4, which the paper-convention reproductions keep: 8e-4 keeps max_pitch_rate within 0.1 % of converged over the design box)",
+        description: "longest time step of the integrator: the two-shoe phase is stepped at dt, its last 32 dt at dt/8, the tip-off phase at dt/6 (in the paper convention shorter where a mode still ringing at t_R asks for it), its last 4 of those cut in four; on a rough running surface (a sine, random or measured profile) both phases at min(dt, 2e-4), their last 16 steps cut in four, but for two-shoe steps up to dt while the shoes take 128 or more over the shortest wavelength (not Table 1's 1e-4, which the paper-convention reproductions keep: 8e-4 keeps max_pitch_rate within 0.1 % of converged over the design box)",
         min: POS,
         max: FREE,
         relation: "",
