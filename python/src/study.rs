@@ -220,11 +220,8 @@ pub fn sweep(
         shard: None,
     };
     let mut watch = Watch::new(progress);
-    let pool = tipoff::study::run::pool(cfg.threads).map_err(fail)?;
     let ran = py.detach(|| {
-        pool.install(|| {
-            tipoff::study::sweep(&plan, &cfg, &Engine, |done, total| watch.tick(done, total))
-        })
+        tipoff::study::sweep(&plan, &cfg, &Engine, |done, total| watch.tick(done, total))
     });
     if let Some(e) = watch.raised.take() {
         return Err(e);
@@ -237,6 +234,7 @@ pub fn sweep(
     })?;
     // Its report page, as the CLI writes it; a page that cannot be written is a warning, and
     // the results it would show are kept.
+    let pool = tipoff::study::run::pool(cfg.threads).map_err(fail)?;
     if let Err(e) = pool.install(|| tipoff::report::refresh(&cfg.dir)) {
         let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
         pyo3::PyErr::warn(

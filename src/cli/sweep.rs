@@ -81,15 +81,11 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
             .transpose()
             .map_err(anyhow::Error::msg)?,
     };
-    // The analyses, charts and page after the rows are made on the threads asked for too.
-    let (outcome, finished) = crate::study::run::pool(cfg.threads)?.install(|| {
-        let ran = crate::study::sweep(&plan, &cfg, &Engine, |_, _| Ok(()));
-        // A shard's page is its merge's.
-        if ran.is_ok() && cfg.shard.is_none() {
-            super::report::refresh(&cfg.dir);
-        }
-        ran
-    })?;
+    let (outcome, finished) = crate::study::sweep(&plan, &cfg, &Engine, |_, _| Ok(()))?;
+    // A shard's page is its merge's. The page is made on the threads asked for too.
+    if cfg.shard.is_none() {
+        crate::study::run::pool(cfg.threads)?.install(|| super::report::refresh(&cfg.dir));
+    }
     if !args.quiet {
         for (what, p) in &finished.analyses {
             eprintln!("{what}: {}", p.display());

@@ -105,8 +105,15 @@ const STRETCH: f64 = 64.0;
 /// reads the instantaneous θ̈* at t_R, which carries the ringing the front shoe's release set off
 /// in the rail, so its rate reads that ringing's phase. The budget is what ω h = 0.04 spends at
 /// the design box's worst corner (mode 10 at 11 000 rad/s over 0.09 s, ξ = 0.005: 990 radians,
-/// e^−4.95 left at t_R), where that puts the rate 5.1e-4 off its dt → 0 value.
+/// e^−4.95 left at t_R): with mode 10 alone setting the step that put the rate 5.1e-4 off its
+/// dt → 0 value, with the budget spent on every mode it is 3.2e-4 off.
 const PHASE_BUDGET: f64 = 0.0112;
+
+/// The shortest step a cap may ask for, as a fraction of dt: a rail with next to no damping
+/// rings on at every mode, and the budget would ask for steps without end (ξ = 0 at N = 100
+/// took 2e8 steps). At dt = 1e-4 this is below what the design box asks for (2.9e-6 s at its
+/// worst corner); a lighter-damped rail wants a shorter dt, and the plan shrinks with it.
+const CAPPED_FINEST: f64 = 1.0 / 48.0;
 
 /// The longest tip-off step that keeps every mode within [`PHASE_BUDGET`], for a phase of
 /// `duration` s, damping ratio `xi` and the modes' circular frequencies `omega` (rad/s; zeros,
@@ -124,7 +131,8 @@ pub fn ringing_step(omega: &[f64], xi: f64, duration: f64) -> Option<f64> {
 
 impl StepPlan {
     /// The plan of `phase` from t0 to t1 with the step dt: steps of at most its fraction of
-    /// dt (and of at most `cap`, where one is given), then finer ones over its last stretch (a
+    /// dt (and of at most `cap`, where one is given, but no shorter than [`CAPPED_FINEST`] of
+    /// dt), then finer ones over its last stretch (a
     /// phase no longer than that is all fine). On a `rough` surface the steps are at most
     /// [`ROUGH`], except in the two-shoe phase while the shoes are slow: there a step may grow
     /// up to dt as long as the shoes take at least [`PER_WAVE`] steps over the shortest
@@ -137,7 +145,7 @@ impl StepPlan {
         rough: Option<&Rough<F>>,
     ) -> Self {
         let Stepping { step, tail, refine } = stepping(phase, rough.is_some());
-        let longest = cap.map_or(dt * step, |c| c.min(dt * step));
+        let longest = cap.map_or(dt * step, |c| c.max(dt * CAPPED_FINEST).min(dt * step));
         let dt = if rough.is_some() {
             longest.min(ROUGH)
         } else {
@@ -298,7 +306,7 @@ mod tests {
         type Smooth = Rough<fn(f64) -> f64>;
         let none: Option<&Smooth> = None;
         let (t0, t1, dt) = (0.5, 0.6, 8e-4);
-        let h = 1e-5;
+        let h = 2e-5;
         let plan = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(h), none);
         contiguous(&plan, t0, t1);
         let expected = vec![
@@ -306,6 +314,10 @@ mod tests {
             Segment::new(t1 - 4.0 * h, t1, h / 4.0),
         ];
         assert_eq!(plan.segments().collect::<Vec<_>>(), expected);
+        // A cap never takes the steps below dt/48.
+        let floor = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(1e-9), none);
+        let at_floor = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(dt / 48.0), none);
+        assert_eq!(floor, at_floor);
         // A cap longer than it changes nothing.
         let loose = StepPlan::new(Phase::TipOff, (t0, t1), dt, Some(1.0), none);
         let plain = StepPlan::new(Phase::TipOff, (t0, t1), dt, None, none);

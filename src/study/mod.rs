@@ -47,8 +47,11 @@ pub fn sweep<E: Evaluator>(
     watch: impl FnMut(u64, u64) -> std::io::Result<()>,
 ) -> Result<(run::Outcome, analysis::Finished), SweepError> {
     let outcome = run::execute_with(plan, cfg, eval, watch)?;
+    // On the threads asked for (`--threads 1` is one core throughout); the rows ran on the
+    // caller's thread, which is where a Python caller's signals are seen.
     let finished = match cfg.shard {
-        None => analysis::finish(&cfg.dir, crate::response::OBJECTIVE.name, eval)?,
+        None => run::pool(cfg.threads)?
+            .install(|| analysis::finish(&cfg.dir, crate::response::OBJECTIVE.name, eval))?,
         Some(_) => Default::default(),
     };
     Ok((outcome, finished))
