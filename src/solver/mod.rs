@@ -372,8 +372,10 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
     let mut pitch = PlaneRun::new(launch);
     let mut yaw = lateral.filter(|_| LATERAL).map(PlaneRun::new);
     let (mut steps, mut max_step) = (0, 0.0f64);
+    // The planes that run: plane n's launch, and plane t's beside it.
+    let launches = [Some(launch), lateral.filter(|_| LATERAL)];
     // The shortest wavelength either plane's shoes meet, when either surface is rough.
-    let wavelength = [Some(launch), yaw.as_ref().map(|y| y.launch)]
+    let wavelength = launches
         .into_iter()
         .flatten()
         .filter_map(|l| l.surface.shortest_wavelength())
@@ -394,7 +396,7 @@ fn run_planes<V: Vector, O: Observer, const LATERAL: bool>(
         // The paper's tip-off rate reads the rail's ringing at t_R: its steps keep the phase
         // of every mode of either plane that still rings then (plan::ringing_step).
         let cap = if phase == Phase::TipOff && launch.options.conventions == Conventions::Paper {
-            [Some(launch), yaw.as_ref().map(|y| y.launch)]
+            launches
                 .into_iter()
                 .flatten()
                 .filter(|l| l.options.guideway == Guideway::Elastic)
