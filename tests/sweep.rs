@@ -172,9 +172,10 @@ fn results_are_identical_for_one_and_two_threads() {
     assert_eq!(rows(&a).len(), 99);
 }
 
-/// A design's row is the same bits whichever designs share its chunk and thread: L = 8, d = 3.2
-/// run in a 5 × 4 grid on two threads, in a 2 × 3 grid on one, and alone by `tipoff simulate
-/// --json`, at the default N and dt.
+/// A design's row is the same bits whichever designs share its chunk (the batch a thread runs)
+/// and thread: L = 8, d = 3.2 run in a 5 × 4 grid on two threads, in a 2 × 3 grid on one, as the
+/// last of 750 points on one thread (the second chunk, after 512 others), and alone by `tipoff
+/// simulate --json`, at the default N and dt.
 #[test]
 fn a_designs_row_does_not_depend_on_its_neighbours() {
     let tmp = tempfile::tempdir().unwrap();
@@ -185,6 +186,10 @@ fn a_designs_row_does_not_depend_on_its_neighbours() {
         ),
         (
             r#"{"L": {"values": [8, 8.5]}, "d": {"values": [3.0, 3.2, 3.4]}}"#,
+            "1",
+        ),
+        (
+            r#"{"L": {"from": 6, "to": 8, "count": 30}, "d": {"from": 2.6, "to": 3.2, "count": 25}}"#,
             "1",
         ),
     ];
@@ -213,6 +218,11 @@ fn a_designs_row_does_not_depend_on_its_neighbours() {
             .map(|r| r.unwrap())
             .find(|r| r[l].parse::<f64>().unwrap() == 8.0 && r[d].parse::<f64>().unwrap() == 3.2)
             .unwrap();
+        if k == 2 {
+            // Past the first chunk of a one-thread run: its chunk-mates are other designs.
+            let index: u64 = row[col("index")].parse().unwrap();
+            assert!(index >= tipoff::study::run::chunk_size(1), "{index}");
+        }
         seen.push((row[rate].to_string(), row[force].to_string()));
     }
     let o = tipoff()
@@ -225,7 +235,7 @@ fn a_designs_row_does_not_depend_on_its_neighbours() {
         assert_eq!(num(rate), alone["max_pitch_rate"].as_f64().unwrap());
         assert_eq!(num(force), alone["min_rear_force"].as_f64().unwrap());
     }
-    assert_eq!(seen[0], seen[1]);
+    assert!(seen.windows(2).all(|w| w[0] == w[1]), "{seen:?}");
 }
 
 #[test]
