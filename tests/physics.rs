@@ -753,3 +753,35 @@ fn random_and_self_weight_rails_enter_the_launch() {
         assert!((row.pitch - want).abs() < 1e-15, "{} vs {want}", row.pitch);
     }
 }
+
+/// A rail sagging under its own weight gives a rate that is smooth in the shoe spacing, also
+/// where the front shoe's exit position rounds an ulp past L (L = 13.75 m, d = 3.00 m and
+/// 3.06 m): the shoe leaving reads the rail's end, slope and all. It once read the zero past the
+/// rail there, which took the rate from 0.174 to 0.271 rad/s and put islands in the design
+/// chart (results/design-L-d-self-weight).
+#[test]
+fn a_sagging_rail_is_read_to_its_end_whatever_the_exit_rounds_to() {
+    let rate = |d: f64| {
+        let p = Params {
+            xi: 0.03,
+            theta_e: 0.5,
+            rail_self_weight: SelfWeight::Sag,
+            l: 13.75,
+            d,
+            ..Params::default()
+        };
+        let launch = Launch::new(&p, Options::default()).unwrap();
+        let exit = launch.kinematics.at(launch.t_front_off).z + d;
+        (
+            simulate(&p, Options::default()).unwrap().max_pitch_rate,
+            exit > p.l,
+        )
+    };
+    for (d, h) in [(3.0, 0.01), (3.06, 0.01)] {
+        let (r, past) = rate(d);
+        // This spacing's exit rounds past the rail's end (the case this checks).
+        assert!(past, "d = {d}");
+        let mean = 0.5 * (rate(d - h).0 + rate(d + h).0);
+        assert!((r / mean - 1.0).abs() < 1e-4, "d = {d}: {r} against {mean}");
+    }
+}

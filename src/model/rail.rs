@@ -393,6 +393,10 @@ impl Components {
     }
 }
 
+/// How far past either end of the rail, as a fraction of L, a shoe still reads the sag: far
+/// beyond rounding (an ulp of L is 2e-16 L), far short of a step's travel.
+const ON_THE_ENDS: f64 = 1e-9;
+
 /// The running surface of a launch.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Surface {
@@ -510,8 +514,11 @@ impl Surface {
             add(&mut out, m.at_lanes::<V>(x));
         }
         if let Some((c, l)) = self.sag {
-            // Only on the guideway, 0 <= x <= L.
-            let inside = x.map(|x| (0.0..=l).contains(&x));
+            // Only on the guideway, 0 <= x <= L, its ends included to rounding: a shoe leaves
+            // at its exit, where the sag's slope is ±cL³, and the position it leaves at can round
+            // to an ulp past L (the whole slope lost there changed that run's pitch rate by half).
+            let end = ON_THE_ENDS * l;
+            let inside = x.map(|x| (-end..=l + end).contains(&x));
             let (cv, lv) = (V::splat(c), V::splat(l));
             let x2 = v * v;
             let terms = [
@@ -658,6 +665,20 @@ mod tests {
         assert!((mid.2 + w * p.l * p.l / (8.0 * p.ei)).abs() < 1e-15);
         assert_eq!(s.at(0.0).0, 0.0);
         assert!(s.at(p.l).0.abs() < 1e-15);
+        // A shoe at its exit reads the rail's end, whichever way its position rounded: the
+        // slope there is -w L³/(24 EI), not the zero past the rail.
+        let slope = -w * p.l.powi(3) / (24.0 * p.ei);
+        for x in [p.l, p.l.next_up(), p.l.next_up().next_up(), p.l.next_down()] {
+            let (_, r1, _) = s.at(x);
+            assert!(
+                (r1 - slope).abs() < 1e-12 * slope.abs(),
+                "{x}: {r1} vs {slope}"
+            );
+        }
+        assert!((s.at(0.0f64.next_down()).1 + slope).abs() < 1e-12 * slope.abs());
+        // Off the rail there is no sag.
+        assert_eq!(s.at(p.l * 1.001), (0.0, 0.0, 0.0));
+        assert_eq!(s.at(-0.001 * p.l), (0.0, 0.0, 0.0));
     }
 
     /// What is read back (a sweep.json's copy) passes the checks a file's points pass: an
