@@ -785,3 +785,36 @@ fn a_sagging_rail_is_read_to_its_end_whatever_the_exit_rounds_to() {
         assert!((r / mean - 1.0).abs() < 1e-4, "d = {d}: {r} against {mean}");
     }
 }
+
+/// A measured profile that ends where the rail does covers the shoes' whole path, also where
+/// (L − d) + d rounds an ulp past L (L = 7.3 m, d = 2.515 m and 2.525 m were refused as short).
+#[test]
+fn a_measured_profile_ending_at_the_rails_end_covers_every_exit() {
+    let l = 7.3;
+    let x: Vec<f64> = (0..=365).map(|i| l * i as f64 / 365.0).collect();
+    let r = x.iter().map(|x| 1e-4 * (3.0 * x).sin()).collect();
+    let profile = std::sync::Arc::new(tipoff::model::MeasuredRail::new("p", x, r).unwrap());
+    let options = Options {
+        rail_profile: Some(profile),
+        ..Options::default()
+    };
+    for d in [2.51, 2.515, 2.52, 2.525] {
+        assert!(
+            ((l - d) + d > l) == [2.515, 2.525].contains(&d),
+            "d = {d}: the exit's rounding"
+        );
+        let p = Params {
+            l,
+            d,
+            ..Params::default()
+        };
+        Launch::new(&p, options.clone()).unwrap_or_else(|e| panic!("d = {d}: {e}"));
+    }
+    // A profile short of the exit by more than rounding is still refused.
+    let p = Params {
+        l: 7.3 + 1e-6,
+        d: 2.515,
+        ..Params::default()
+    };
+    assert!(Launch::new(&p, options).is_err());
+}

@@ -265,7 +265,9 @@ impl Launch {
                 .fold(p.zeta_r, f64::min);
             let need = (lowest, rear_exit.max(front_exit + p.d));
             let (from, to) = m.span();
-            if from > need.0 || to < need.1 {
+            // A profile that ends at L covers the exits, wherever (L − d) + d rounds to.
+            let end = rail::ON_THE_ENDS * p.l;
+            if from > need.0 + end || to < need.1 - end {
                 return Err(ParamError::ProfileShort {
                     name: m.name().to_string(),
                     from,

@@ -393,9 +393,10 @@ impl Components {
     }
 }
 
-/// How far past either end of the rail, as a fraction of L, a shoe still reads the sag: far
-/// beyond rounding (an ulp of L is 2e-16 L), far short of a step's travel.
-const ON_THE_ENDS: f64 = 1e-9;
+/// How far past either end of the rail, as a fraction of L, a shoe is still on it: far beyond
+/// rounding (an ulp of L is 2e-16 L), far short of a step's travel. A shoe reads the sag that
+/// far, and a measured profile need reach no nearer its ends.
+pub(super) const ON_THE_ENDS: f64 = 1e-9;
 
 /// The running surface of a launch.
 #[derive(Debug, Clone, PartialEq, Default)]
