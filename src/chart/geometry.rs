@@ -116,11 +116,33 @@ fn clip_segment(a: Pt, b: Pt, w: f64, h: f64) -> Option<(Pt, Pt)> {
     ))
 }
 
+/// Twice the signed area of a ring: positive when it turns counter-clockwise.
+fn turning(ring: &[Pt]) -> f64 {
+    let n = ring.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            a.0 * b.1 - b.0 * a.1
+        })
+        .sum()
+}
+
 /// Joins each hole into the outer ring through a zero-width cut at their closest vertices,
-/// so that the result fills as the polygon with holes.
+/// so that the result fills as the polygon with holes. Each hole is walked against the outer
+/// ring's turn, so its winding number is zero under either fill rule: the contour crate gives a
+/// band's holes the same turn as its outline, which an SVG viewer's default (non-zero) rule
+/// fills over, painting a band's colour across the bands inside it.
 pub fn keyhole(outer: &[Pt], holes: &[Vec<Pt>]) -> Vec<Pt> {
     let mut ring = outer.to_vec();
+    let turn = turning(outer);
     for hole in holes.iter().filter(|h| h.len() >= 3) {
+        let reversed: Vec<Pt>;
+        let hole = if turning(hole) * turn > 0.0 {
+            reversed = hole.iter().rev().copied().collect();
+            &reversed
+        } else {
+            hole
+        };
         // Squared distances: the closest pair is the same, without a square root per pair
         // (this loop is most of a fine contour's drawing).
         let mut best = (f64::INFINITY, 0, 0);
@@ -145,6 +167,60 @@ pub fn keyhole(outer: &[Pt], holes: &[Vec<Pt>]) -> Vec<Pt> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// How many times `ring` winds around `p` (the non-zero rule fills where this is not 0).
+    fn winding(ring: &[Pt], p: Pt) -> i32 {
+        let n = ring.len();
+        let mut w = 0;
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            let side = (b.0 - a.0) * (p.1 - a.1) - (p.0 - a.0) * (b.1 - a.1);
+            if a.1 <= p.1 && b.1 > p.1 && side > 0.0 {
+                w += 1;
+            } else if a.1 > p.1 && b.1 <= p.1 && side < 0.0 {
+                w -= 1;
+            }
+        }
+        w
+    }
+
+    #[test]
+    fn a_keyholed_hole_is_empty_under_the_non_zero_rule_whichever_way_it_turns() {
+        let outer = vec![(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)];
+        let ccw = vec![(4.0, 4.0), (6.0, 4.0), (6.0, 6.0), (4.0, 6.0)];
+        let cw: Vec<Pt> = ccw.iter().rev().copied().collect();
+        for hole in [ccw, cw] {
+            let ring = keyhole(&outer, std::slice::from_ref(&hole));
+            assert_eq!(winding(&ring, (5.0, 5.0)), 0, "{hole:?}");
+            assert_eq!(winding(&ring, (2.0, 7.0)).abs(), 1, "{hole:?}");
+        }
+    }
+
+    /// The contour crate's bands around a peak: the outer band's ring, keyholed, leaves the
+    /// peak to the inner band (its hole comes with its outline's turn).
+    #[test]
+    fn a_band_around_a_peak_leaves_the_peak_unpainted() {
+        let (w, h) = (7, 7);
+        let v: Vec<f64> = (0..h * w)
+            .map(|k| {
+                let (x, y) = ((k % w) as f64 - 3.0, (k / w) as f64 - 3.0);
+                (-(x * x + y * y) / 4.0).exp()
+            })
+            .collect();
+        let bands = contour::ContourBuilder::new(w, h, true)
+            .isobands(&v, &[0.2, 0.5, 1.1])
+            .unwrap();
+        let ring = |r: &geo_types::LineString<f64>| -> Vec<Pt> {
+            r.0.iter().map(|c| (c.x, c.y)).collect()
+        };
+        let poly = &bands[0].geometry().0[0];
+        let holes: Vec<Vec<Pt>> = poly.interiors().iter().map(ring).collect();
+        assert_eq!(holes.len(), 1);
+        let joined = keyhole(&ring(poly.exterior()), &holes);
+        // Grid value (3, 3), the peak, sits at (3.5, 3.5) in the crate's coordinates.
+        assert_eq!(winding(&joined, (3.5, 3.5)), 0);
+        assert_eq!(winding(&joined, (1.6, 3.5)).abs(), 1);
+    }
 
     #[test]
     fn interpolation_follows_uneven_axes() {
