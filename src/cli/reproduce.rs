@@ -139,8 +139,8 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<i32> {
     eprintln!("== Table 1 time histories in {}", history.display());
     simulate::run(simulate::Args {
         spec: None,
-        // The paper's Table 1 histories, as printed: its equations and its ten modes.
-        set: vec!["N=10".into()],
+        // The paper's Table 1 histories, as printed: its equations, its ten modes and its step.
+        set: vec!["N=10".into(), "dt=1e-4".into()],
         rigid: false,
         conventions: crate::model::Conventions::Paper,
         speed: None,
