@@ -398,9 +398,9 @@ fn output_into_a_closed_pipe_ends_quietly() {
 }
 
 /// `simulate --out` and `--plot` write only what is theirs: never into a sweep's results
-/// directory, never over another file or another run's histories, unless given --force; the
-/// same run redraws its own histories. Each refusal names the file and how to proceed, and
-/// leaves everything as it was.
+/// directory, never over another file or another run's histories, unless given --force, and
+/// never over a sweep's own records even then; the same run redraws its own histories. Each
+/// refusal names the file and how to proceed, and leaves everything as it was.
 #[test]
 fn simulate_never_writes_over_what_is_not_its_own() {
     let tmp = tempfile::tempdir().unwrap();
@@ -425,10 +425,21 @@ fn simulate_never_writes_over_what_is_not_its_own() {
             "{needle}: {e}"
         );
     };
-    // A sweep's results file, and its directory.
+    // A sweep's results file, with --force too; another file in its directory; the directory.
+    for force in [&[][..], &["--force"]] {
+        let mut args = vec!["--out", results.to_str().unwrap()];
+        args.extend_from_slice(force);
+        refused(sim(&args), "is the sweep's own results.csv");
+    }
+    let beside = sweep.join("h.csv");
     refused(
-        sim(&["--out", results.to_str().unwrap()]),
+        sim(&["--out", beside.to_str().unwrap()]),
         "is in a sweep's results directory",
+    );
+    assert!(
+        sim(&["--out", beside.to_str().unwrap(), "--force"])
+            .status
+            .success()
     );
     refused(
         sim(&["--plot", sweep.to_str().unwrap()]),

@@ -3,7 +3,7 @@
 //! writes over a file it did not write for the same run unless told to: not into a sweep's
 //! results directory, not over a history of another run.
 
-use super::{SWEEP_JSON, StoreError, is_results_dir};
+use super::{RECORDS, SWEEP_JSON, StoreError, is_results_dir};
 use crate::response::History;
 use std::path::{Path, PathBuf};
 
@@ -16,13 +16,25 @@ pub const HISTORY_SUMMARY: &str = "summary.json";
 pub const HISTORY_CHARTS: [&str; 2] = ["time-history", "rail"];
 
 /// May `path` be written as a time history? Not inside a sweep's results directory, and not
-/// over an existing file, unless `force`.
+/// over an existing file, unless `force`; and never over one of a results directory's
+/// [`RECORDS`] (its rows, say), which `force` lets a history sit beside, not replace.
 pub fn check_file(path: &Path, force: bool) -> Result<(), StoreError> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
+    let results = dir.filter(|d| is_results_dir(d));
+    let name = path.file_name().and_then(|n| n.to_str());
+    if let Some(name) = name.filter(|n| results.is_some() && RECORDS.contains(n)) {
+        return Err(StoreError::Kept {
+            path: path.display().to_string(),
+            what: format!("is the sweep's own {name}, which nothing else writes over"),
+            how: "write the history under another name (--force only lets it sit beside the \
+                  sweep's files)"
+                .into(),
+        });
+    }
     if force {
         return Ok(());
     }
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
-    if let Some(d) = dir.filter(|d| is_results_dir(d)) {
+    if let Some(d) = results {
         return Err(StoreError::Kept {
             path: path.display().to_string(),
             what: format!(

@@ -40,6 +40,17 @@ pub const COMPARISON_JSON: &str = "comparison.json";
 /// The answer to the plain `tipoff optimum DIR` (other questions name their own file).
 pub const OPTIMUM: &str = "optimum";
 
+/// The records a results directory keeps that nothing can recompute from the others, or that
+/// say what its rows are: no other command writes over them, whatever it is told.
+pub const RECORDS: [&str; 6] = [
+    RESULTS_CSV,
+    SWEEP_JSON,
+    RUNS_LOG,
+    SUMMARY_CSV,
+    NOMINAL_CSV,
+    SENSITIVITY_JSON,
+];
+
 /// The file (without extension) a chart of a results directory is saved as: `max_pitch_rate-
 /// contour`, `max_pitch_rate-p99-contour` for a statistic, `max_pitch_rate-vs-d`.
 pub fn chart_stem(metric: &str, stat: Option<&str>, what: &str) -> String {
