@@ -127,7 +127,15 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         &["simulate", "--set", "EI=-5"],
         "EI = -5: a finite number > 0",
     );
-    fails_with(&["simulate", "--set", "xi=1.5"], "0 <= xi < 1");
+    // A value out of range names where it was given.
+    fails_with(
+        &["simulate", "--set", "xi=1.5"],
+        "--set xi=1.5: xi = 1.5: 0 <= xi < 1",
+    );
+    fails_with(
+        &["simulate", "--set", "theta_E=100deg"],
+        "--set theta_E=100deg: theta_E = 1.745",
+    );
     fails_with(&["simulate", "--set", "N=0"], "a whole number of modes");
     fails_with(
         &["simulate", "--set", "L=3"],
@@ -155,6 +163,22 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
     fails_with(
         &["simulate", "--spec", spec.to_str().unwrap()],
         "bad.json: $.L: expected a number, found a string",
+    );
+    std::fs::write(&spec, r#"{"xi": 1.5}"#).unwrap();
+    fails_with(
+        &["simulate", "--spec", spec.to_str().unwrap()],
+        "bad.json: $.xi: xi = 1.5: 0 <= xi < 1",
+    );
+    // A later --set is where the value came from.
+    fails_with(
+        &[
+            "simulate",
+            "--spec",
+            spec.to_str().unwrap(),
+            "--set",
+            "xi=2",
+        ],
+        "--set xi=2: xi = 2",
     );
 }
 
@@ -269,8 +293,22 @@ fn angles_may_be_given_in_degrees() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains(
-        "$.base.L: invalid type: string \"8 m\", expected a number (only angles take a unit"
+        "$.base.L: invalid type: string \"8 m\", expected a number in m (only angles take a unit)"
     ));
+    // An angle with a unit that is none says which are.
+    std::fs::write(&spec, r#"{"name": "deg", "base": {"theta_E": "30 degs"}}"#).unwrap();
+    let out = tipoff()
+        .args(["plan", spec.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains(
+            "$.base.theta_E: `30 degs` is not an angle: give a number in radians, or with deg"
+        ),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// A shipped motor drives `simulate`, its figures come with the summary, the ramp's parameters

@@ -210,3 +210,25 @@ fn an_edge_made_by_invalid_designs_is_not_one_to_extend() {
     assert_eq!(d, 2.8);
     assert!(on_edge.contains(&"d lowest".to_string()), "{on_edge:?}");
 }
+
+/// The same question asked again writes the same answer file whatever `--top` prints: it keeps
+/// the best ten, and `--json` shows `--top`'s.
+#[test]
+fn asking_the_same_question_again_writes_the_same_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_sweep(
+        tmp.path(),
+        "again",
+        r#"{"L": {"from": 6, "to": 10, "count": 5}, "d": {"from": 2.6, "to": 4.2, "count": 5}}"#,
+    );
+    let mut files = Vec::new();
+    for top in ["3", "10", "25"] {
+        let shown = optimum_json(&dir, &["--where", "L>=7", "--top", top]);
+        let listed = shown["top"].as_array().unwrap().len();
+        assert_eq!(listed, top.parse::<usize>().unwrap().min(20), "--top {top}");
+        files.push(std::fs::read(dir.join("optimum-max_pitch_rate-where-L-ge-7.json")).unwrap());
+    }
+    assert!(files.windows(2).all(|w| w[0] == w[1]));
+    let kept: serde_json::Value = serde_json::from_slice(&files[0]).unwrap();
+    assert_eq!(kept["top"].as_array().unwrap().len(), 10);
+}

@@ -799,6 +799,34 @@ const SAMPLED: &str = r#"{
   "samples": {"method": "latin-hypercube", "count": 40, "seed": 7}
 }"#;
 
+/// A sampling study whose distribution reaches past a parameter's range runs, and says that
+/// its statistics rest on the ok samples only (with how many were not), even with --quiet.
+#[test]
+fn a_sampling_study_with_invalid_samples_says_so() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = write_spec(
+        tmp.path(),
+        "u.json",
+        r#"{"name": "u", "base": {"N": 4, "dt": 5e-4}, "uncertain": {"xi": {"uniform": {"low": -0.5, "high": 0.1}}}, "samples": {"method": "monte-carlo", "count": 10, "seed": 1}}"#,
+    );
+    let o = sweep(&spec, &tmp.path().join("u"), &[]);
+    assert!(o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    let invalid = String::from_utf8(std::fs::read(tmp.path().join("u/results.csv")).unwrap())
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains(",invalid,"))
+        .count();
+    assert!(invalid > 0 && invalid < 10, "{invalid}");
+    assert!(
+        e.contains(&format!(
+            "warning: {invalid} of 10 samples are invalid or failed"
+        )),
+        "{e}"
+    );
+    assert!(!e.contains("page:"), "--quiet names no page: {e}");
+}
+
 /// A sampling study runs every sample at every design point with the same values (common
 /// random numbers), the same bits on one thread and two and after a resume, and its summary
 /// holds what a direct computation from results.csv gives.

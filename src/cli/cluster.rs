@@ -34,7 +34,7 @@ pub fn run_merge(args: MergeArgs) -> anyhow::Result<i32> {
     for c in finished.charts {
         println!("chart: {}", c.display());
     }
-    super::report::refresh(&args.dir);
+    super::report::refresh(&args.dir, false);
     Ok(if t.failed > 0 { 1 } else { 0 })
 }
 

@@ -58,7 +58,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<i32> {
         for f in crate::chart::figures::draw_comparison(&base, &other, &cmp, dir)? {
             eprintln!("chart: {}", f.display());
         }
-        super::report::refresh(dir);
+        super::report::refresh(dir, false);
     }
     Ok(0)
 }

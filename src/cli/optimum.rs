@@ -1,7 +1,7 @@
 //! `tipoff optimum`: the best designs of a finished sweep.
 
 use crate::chart::save;
-use crate::optimum::file::{Answer, Query};
+use crate::optimum::file::{Answer, KEPT, Query};
 use crate::optimum::robust::rank_by_statistic;
 use crate::optimum::{
     Constraint, Goal, PlanObjective, constraint_names, edge_warning, rank, refine, value_at,
@@ -25,7 +25,8 @@ pub struct OptimumArgs {
     /// A constraint NAME OP NUMBER on a parameter or metric, e.g. L<=10 (repeatable).
     #[arg(long = "where", value_name = "EXPR")]
     pub(super) constraints: Vec<String>,
-    /// How many of the best points to list.
+    /// How many of the best points to print (the answer's file keeps the best 10 whatever K is,
+    /// so that the same question asked again writes the same file).
     #[arg(long, default_value_t = 10, value_name = "K")]
     pub(super) top: usize,
     /// Improve on the grid by re-simulating between the best grid points.
@@ -62,7 +63,10 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     wanted.extend(constraints.iter().map(|c| c.name.as_str()));
     wanted.extend(plan.derived().iter().copied());
     let table = ResultsTable::read_columns(&args.dir, Some(&wanted))?;
-    let mut opt = rank(&table, &args.metric, goal, &constraints, args.top.max(1))?;
+    // The file keeps the best KEPT whatever --top prints (and refining starts from the best
+    // three of them): the same question asked again writes the same answer.
+    let listed = args.top.max(1);
+    let mut opt = rank(&table, &args.metric, goal, &constraints, listed.max(KEPT))?;
     if args.refine {
         let engine = crate::evaluate::Engine;
         let objective = PlanObjective::new(&table.plan, &engine, &args.metric, goal, &constraints)?;
@@ -76,7 +80,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
         optimum: opt,
         query,
     };
-    let path = crate::optimum::file::write(&table.dir, &answer)?;
+    crate::optimum::file::write(&table.dir, &answer)?;
     let (opt, query) = (&answer.optimum, &answer.query);
     let chart = crate::chart::figures::best_d_per_l(
         &table.plan,
@@ -88,9 +92,9 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
     if let Some(fig) = chart {
         save(&fig, &table.dir.join(query.chart_stem()))?;
     }
-    super::report::refresh(&table.dir);
+    super::report::refresh(&table.dir, false);
     if args.json {
-        print!("{}", std::fs::read_to_string(&path)?);
+        print!("{}", crate::optimum::file::text(&answer, listed));
         return Ok(0);
     }
     let axes: Vec<&str> = table.plan.design_factors();
@@ -128,7 +132,7 @@ pub fn run(args: OptimumArgs) -> anyhow::Result<i32> {
             .collect::<String>(),
         args.metric
     );
-    for (k, d) in opt.top.iter().enumerate() {
+    for (k, d) in opt.top.iter().take(listed).enumerate() {
         let index = d.index.unwrap_or(0);
         let cols: String = design
             .iter()

@@ -86,7 +86,7 @@ pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
             std::fs::rename(from, to)?;
             println!("{}", to.display());
         }
-        super::report::refresh(&args.dir);
+        super::report::refresh(&args.dir, false);
         Ok(())
     });
     result.map(|()| 0)

@@ -21,12 +21,13 @@ pub fn run(args: ReportArgs) -> anyhow::Result<i32> {
     Ok(0)
 }
 
-/// After a command wrote results into DIR: its page, and the index above it where one is kept.
-/// A page that cannot be written is a warning: the results it would show are kept as they are.
-pub fn refresh(dir: &Path) {
+/// After a command wrote results into DIR: its page, and the index above it where one is kept,
+/// named on stderr unless `quiet`. A page that cannot be written is a warning: the results it
+/// would show are kept as they are.
+pub fn refresh(dir: &Path, quiet: bool) {
     match crate::report::refresh(dir) {
         Ok(pages) => {
-            for p in pages {
+            for p in pages.iter().filter(|_| !quiet) {
                 eprintln!("page: {}", p.display());
             }
         }

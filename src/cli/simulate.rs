@@ -70,8 +70,8 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .with_context(|| format!("cannot read {}", path.display()))?;
         crate::input::apply_json(&mut params, &text, &ParamSource::File(path.clone()))?;
         if let Ok(serde_json::Value::Object(map)) = serde_json::from_str(&text) {
-            let at = path.display().to_string();
-            given.extend(map.keys().map(|k| (k.clone(), at.clone())));
+            let at = path.display();
+            given.extend(map.keys().map(|k| (k.clone(), format!("{at}: $.{k}"))));
         }
     }
     for item in &args.set {
@@ -80,6 +80,22 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
             .set(&name, value)
             .with_context(|| format!("--set {item}"))?;
         given.push((name, format!("--set {item}")));
+    }
+    // A value out of its range is refused naming where it was given (the file and its JSON
+    // path, or the --set), as a sweep's spec is.
+    if let Err(e) = params.validate() {
+        let at = match &e {
+            crate::model::ParamError::OutOfRange { name, .. } => given
+                .iter()
+                .rev()
+                .find(|(n, _)| n == name)
+                .map(|(_, at)| at),
+            _ => None,
+        };
+        match at {
+            Some(at) => anyhow::bail!("{at}: {e}"),
+            None => return Err(e.into()),
+        }
     }
     let drive = match (&args.motor, args.speed) {
         (Some(motor), _) => {
@@ -141,7 +157,7 @@ pub fn run(args: Args) -> anyhow::Result<i32> {
     }
     if let Some(dir) = &args.plot {
         plot_histories(dir, &params, options.clone(), args.stride, &run_record)?;
-        super::report::refresh(dir);
+        super::report::refresh(dir, false);
     }
     let report = Report::new(summary, &params, &options);
     if args.json {

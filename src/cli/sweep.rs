@@ -84,7 +84,8 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
     let (outcome, finished) = crate::study::sweep(&plan, &cfg, &Engine, |_, _| Ok(()))?;
     // A shard's page is its merge's. The page is made on the threads asked for too.
     if cfg.shard.is_none() {
-        crate::study::run::pool(cfg.threads)?.install(|| super::report::refresh(&cfg.dir));
+        crate::study::run::pool(cfg.threads)?
+            .install(|| super::report::refresh(&cfg.dir, args.quiet));
     }
     if !args.quiet {
         for (what, p) in &finished.analyses {
@@ -111,6 +112,17 @@ pub fn run_sweep(args: SweepArgs) -> anyhow::Result<i32> {
         }
     }
     let t = &outcome.tally;
+    // A sampling study's statistics are over the samples that ran: say so when some did not
+    // (a distribution reaching past a parameter's range leaves its samples there invalid).
+    if plan.kind().get().ranking() == Ranking::Statistics && t.ok > 0 && t.invalid + t.failed > 0 {
+        eprintln!(
+            "warning: {} of {} samples are invalid or failed (their reasons are in {}): each \
+             design's statistics are over its ok samples only (summary.csv's `ok` column)",
+            t.invalid + t.failed,
+            t.done(),
+            outcome.results.display()
+        );
+    }
     if t.ok == 0 && t.invalid > 0 {
         eprintln!(
             "error: no point of the grid is valid ({} invalid); see the reasons in {}, or `tipoff plan {}`",

@@ -114,6 +114,20 @@ impl Query {
     }
 }
 
+/// How many of the best designs an answer's file lists, whatever `--top` prints: the same
+/// question asked again writes the same file (reproduce lists five, a user asking it with the
+/// default ten rewrote the shipped answer).
+pub const KEPT: usize = 10;
+
+/// `answer` as its file holds it, listing its best `top` designs.
+pub fn text(answer: &Answer, top: usize) -> String {
+    let mut answer = answer.clone();
+    answer.optimum.top.truncate(top);
+    // The designs listed share the query's metric: said once, in the best design and the query.
+    answer.optimum.top.iter_mut().for_each(|d| d.metric.clear());
+    serde_json::to_string_pretty(&answer).expect("an answer serializes") + "\n"
+}
+
 /// A question and its answer, as one file holds them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Answer {
@@ -181,10 +195,7 @@ impl Answer {
 /// Writes `answer` into DIR as `<stem>.json`; returns the path.
 pub fn write(dir: &Path, answer: &Answer) -> Result<PathBuf, TableError> {
     let path = dir.join(format!("{}.json", answer.query.stem()));
-    let mut answer = answer.clone();
-    // The designs listed share the query's metric: said once, in the best design and the query.
-    answer.optimum.top.iter_mut().for_each(|d| d.metric.clear());
-    let text = serde_json::to_string_pretty(&answer).expect("an answer serializes") + "\n";
+    let text = text(answer, KEPT);
     std::fs::write(&path, text).map_err(|e| TableError::Read {
         path: path.clone(),
         message: e.to_string(),

@@ -166,8 +166,16 @@ impl Written {
                 def.name, def.unit
             )),
             Written::Name(t) if !def.choices.is_empty() => def.parse_value(t),
+            // An angle with a unit that is none (`30 degs`): what --set says of it.
+            Written::Name(t) if def.unit == "rad" && t.trim().parse::<f64>().is_err() => {
+                def.parse_value(t)
+            }
+            Written::Name(t) if def.unit == "rad" => Err(format!(
+                "invalid type: string {t:?}, expected a number, or an angle with its unit (\"30 deg\")"
+            )),
             Written::Name(t) => Err(format!(
-                "invalid type: string {t:?}, expected a number (only angles take a unit, e.g. \"30 deg\")"
+                "invalid type: string {t:?}, expected a number in {} (only angles take a unit)",
+                def.unit
             )),
         }
     }
