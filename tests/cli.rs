@@ -599,3 +599,41 @@ fn compare_never_writes_over_another_comparison() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("is a sweep's results directory"));
     assert!(cmp(&b, &a, &out, &["--force"]).status.success());
 }
+
+/// A results.csv damaged in the middle is refused by what reads it back, naming the file and
+/// the line (its rows after the damage were silently left out of every chart and answer); a
+/// torn last line, as a killed sweep leaves, is not a row and is read past.
+#[test]
+fn a_damaged_results_csv_is_refused_with_its_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = common::cli::quick_sweep(
+        tmp.path(),
+        "dmg",
+        r#"{"d": {"values": [3, 3.2, 3.4, 3.6]}}"#,
+    );
+    let csv = dir.join("results.csv");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let run = |args: &[&str]| tipoff().args(args).output().unwrap();
+    let d = dir.to_str().unwrap();
+    // Line 3 (the second row) with a status that is none.
+    let damaged = text
+        .replacen(",ok,", ",okk,", 2)
+        .replacen(",okk,", ",ok,", 1);
+    std::fs::write(&csv, &damaged).unwrap();
+    for args in [&["optimum", d][..], &["plot", d, "--force"]] {
+        let o = run(args);
+        assert!(!o.status.success(), "{args:?}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            e.contains("results.csv") && e.contains("line 3 is not a row of this sweep"),
+            "{args:?}: {e}"
+        );
+    }
+    // The last line cut short, as a kill leaves it: three rows are read.
+    let cut = &text[..text.trim_end().rfind(',').unwrap()];
+    std::fs::write(&csv, cut).unwrap();
+    let o = run(&["optimum", d, "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["top"].as_array().unwrap().len(), 3);
+}

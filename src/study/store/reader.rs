@@ -200,15 +200,37 @@ impl ResultsTable {
         };
         // One record, read into again and again: a row costs no allocation of its own.
         let mut rec = csv::StringRecord::new();
-        // A torn last line of a killed sweep is not a row.
-        while let Ok(true) = reader.read_record(&mut rec) {
-            if rec.len() != header.len() {
-                break;
+        // A torn last line of a killed sweep is not a row; a bad line with rows after it is a
+        // damaged file, refused with its line (its rows would be lost from every answer).
+        let torn = |line: u64, reader: &mut csv::Reader<_>| match reader
+            .read_record(&mut csv::StringRecord::new())
+        {
+            Ok(false) => Ok(()),
+            _ => Err(err(
+                &csv_path,
+                format!(
+                    "line {line} is not a row of this sweep (an index, a status of ok, invalid \
+                     or failed, and {} fields): the file is damaged; rerun the sweep into a \
+                     fresh directory, or mend the line",
+                    header.len()
+                ),
+            )),
+        };
+        loop {
+            let line = |rec: &csv::StringRecord| rec.position().map_or(0, |p| p.line());
+            match reader.read_record(&mut rec) {
+                Ok(true) => {}
+                Ok(false) => break,
+                Err(e) => {
+                    torn(e.position().map_or(0, |p| p.line()), &mut reader)?;
+                    break;
+                }
             }
             let num = |s: &str| s.parse::<f64>().ok();
             let (Some(index), Some(status)) =
                 (rec[index_col].parse().ok(), Status::parse(&rec[status_col]))
             else {
+                torn(line(&rec), &mut reader)?;
                 break;
             };
             let row = ResultRow {
