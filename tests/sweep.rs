@@ -337,6 +337,24 @@ fn a_directory_of_another_spec_is_never_overwritten() {
         assert!(err.contains("holds results of a different spec"), "{err}");
     }
     assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+    // A description says what the study is for, not what its rows are: edited, the directory
+    // resumes with every row kept (and its sweep.json takes the new words).
+    let described = write_spec(
+        tmp.path(),
+        "described.json",
+        &GRID.replace(
+            "\"name\": \"grid\",",
+            "\"name\": \"grid\", \"description\": \"new words\",",
+        ),
+    );
+    let res = sweep(&described, &out, &["--resume"]);
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), before);
+    assert_eq!(meta(&out)["spec"]["description"], "new words");
 }
 
 /// A finished sweep run again is refused unless told what to do: --resume keeps every row and

@@ -483,11 +483,28 @@ impl Plan {
     }
 
     /// A hash of everything that determines the results (not timing, not how the charts are
-    /// drawn): a resume or a merge refuses results written under another hash.
+    /// drawn, not the description): a resume or a merge refuses results written under another
+    /// hash.
     pub fn fingerprint(&self) -> String {
+        self.hashed(String::new())
+    }
+
+    /// The fingerprints a resume or a merge accepts: this one, and the one results written
+    /// before the description left it carry (so they are not lost to a description edited
+    /// since, nor to the change itself).
+    pub fn fingerprints(&self) -> [String; 2] {
+        [
+            self.fingerprint(),
+            self.hashed(self.parts.description.clone()),
+        ]
+    }
+
+    /// The hash of the plan with `description` for its own and the chart settings left out.
+    fn hashed(&self, description: String) -> String {
         let results = Plan {
             parts: Parts {
                 chart: ChartSettings::default(),
+                description,
                 ..self.parts.clone()
             },
             points: self.points,

@@ -94,11 +94,11 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
         })
     };
     let plan = read_meta(&shards[0].2)?.spec;
-    let fingerprint = plan.fingerprint();
+    let (fingerprint, accepted) = (plan.fingerprint(), plan.fingerprints());
     let mut tally = Tally::default();
     for (k, _, path) in &shards {
         let meta = read_meta(path)?;
-        if meta.fingerprint != fingerprint {
+        if !accepted.contains(&meta.fingerprint) {
             return Err(fail(format!(
                 "shard {k}/{n} was written by a different spec or tipoff version (fingerprint {}, expected {fingerprint})",
                 meta.fingerprint
@@ -115,7 +115,7 @@ pub fn merge(dir: &Path) -> Result<Merged, MergeError> {
         }
         tally.extend(&scanned.tally);
     }
-    ensure_same_spec(dir, &fingerprint)?;
+    ensure_same_spec(dir, &plan)?;
     // Header once, then each shard's rows in order; written aside and renamed into place.
     let mut out = Vec::new();
     for (i, (_, _, path)) in shards.iter().enumerate() {

@@ -170,16 +170,16 @@ impl SweepMeta {
 
 /// Refuses a directory whose sweep.json records another spec: finished results of a different
 /// spec are never overwritten.
-pub fn ensure_same_spec(dir: &Path, fingerprint: &str) -> Result<Option<SweepMeta>, StoreError> {
+pub fn ensure_same_spec(dir: &Path, plan: &Plan) -> Result<Option<SweepMeta>, StoreError> {
     let meta = SweepMeta::read(dir)?;
     if let Some(m) = &meta
-        && m.fingerprint != fingerprint
+        && !plan.fingerprints().contains(&m.fingerprint)
     {
         return Err(StoreError::OtherSpec {
             dir: dir.display().to_string(),
             name: m.spec.name().to_string(),
             found: m.fingerprint.clone(),
-            expected: fingerprint.to_string(),
+            expected: plan.fingerprint(),
         });
     }
     Ok(meta)

@@ -211,7 +211,7 @@ impl ResultsWriter {
         existing: Existing,
     ) -> Result<(Self, u64), StoreError> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
-        let meta = ensure_same_spec(dir, &plan.fingerprint())?;
+        let meta = ensure_same_spec(dir, plan)?;
         let path = dir.join(RESULTS_CSV);
         let schema = Schema::of(plan);
         let exists = path.exists();
