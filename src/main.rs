@@ -2,7 +2,7 @@ fn main() {
     match tipoff::cli::run() {
         Ok(code) => std::process::exit(code),
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", tipoff::cli::message(&err));
             std::process::exit(2);
         }
     }

@@ -155,6 +155,17 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         &["simulate", "--conventions", "odd"],
         "valid: paper, consistent",
     );
+    // A directory that is not there is named once, as the user gave it.
+    let gone = std::env::temp_dir().join("tipoff-no-such-dir");
+    let gone = gone.to_str().unwrap();
+    fails_with(
+        &["plot", gone],
+        &format!("error: {gone}: no such directory"),
+    );
+    fails_with(
+        &["merge", gone],
+        &format!("error: {gone}: No such file or directory (os error 2)\n"),
+    );
     fails_with(&["simulate", "--speed=-1"], "a finite speed > 0");
     fails_with(&["simulate", "--speed", "0"], "a finite speed > 0");
     let dir = tempfile::tempdir().unwrap();

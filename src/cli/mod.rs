@@ -49,6 +49,20 @@ enum Command {
 }
 
 /// Parses the arguments, runs the command and returns the process exit code.
+/// An error as the command line prints it: each cause after the context it came with, but
+/// not a cause the message before it already quotes (typed errors say their source in their
+/// own words, `path: No such file or directory`, and anyhow's chain would say it again).
+pub fn message(err: &anyhow::Error) -> String {
+    let mut text = err.to_string();
+    for cause in err.chain().skip(1) {
+        let cause = cause.to_string();
+        if !text.ends_with(&cause) {
+            text = format!("{text}: {cause}");
+        }
+    }
+    text
+}
+
 pub fn run() -> anyhow::Result<i32> {
     end_quietly_on_a_closed_pipe();
     dispatch(Cli::parse())

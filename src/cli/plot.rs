@@ -53,6 +53,11 @@ pub fn run(args: PlotArgs) -> anyhow::Result<i32> {
         }
         return Ok(0);
     }
+    anyhow::ensure!(
+        args.dir.is_dir(),
+        "{}: no such directory: give a results directory that `tipoff sweep` wrote",
+        args.dir.display()
+    );
     // Draw aside, then move into DIR only what would not replace an existing chart (or all of
     // it with --force): a refusal leaves DIR exactly as it was.
     let aside = tempfile::Builder::new()
