@@ -7,7 +7,11 @@ use crate::response::metric;
 /// A number in at most 4 significant digits, without trailing zeros ("9800", not "9800.0";
 /// "1.2e7").
 pub fn short(x: f64) -> String {
-    if x != 0.0 && (x.abs() >= 1e5 || x.abs() < 1e-3) {
+    // Zero either way is "0" (a level at -0.0 read "-0" on a force's colour bar).
+    if x == 0.0 {
+        return "0".into();
+    }
+    if x.abs() >= 1e5 || x.abs() < 1e-3 {
         let s = format!("{x:.3e}");
         // 1.200e7 -> 1.2e7
         let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
@@ -96,6 +100,7 @@ mod tests {
         assert_eq!(short(3.8000000000000003), "3.8");
         assert_eq!(short(1.2e7), "1.2e7");
         assert_eq!(short(0.0), "0");
+        assert_eq!(short(-0.0), "0");
         assert_eq!(short(53.0171), "53.02");
         assert_eq!(short(-53.0171), "-53.02");
         assert_eq!(short(0.15417), "0.1542");

@@ -325,7 +325,7 @@ fn no_chart_draws_text_outside_its_canvas() {
                 .map(|i| format!("d={}", 2.5 + 0.1 * i as f64))
                 .collect(),
         }],
-        mark_minimum: true,
+        mark: tipoff::chart::Mark::Least,
         x_log: false,
     };
     assert!(off_canvas(&line).is_empty(), "{:?}", off_canvas(&line));
@@ -640,4 +640,50 @@ fn no_shipped_chart_writes_a_tick_as_9800_0() {
         }
     }
     assert!(seen > 1000, "only {seen} labels read");
+}
+
+/// A chart marks a metric's best value: the least of a rate, the greatest of a contact force
+/// (it marked the most negative force, the worst design, as "min").
+#[test]
+fn a_force_chart_marks_its_greatest_value_and_a_rate_chart_its_least() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = run_sweep(
+        tmp.path(),
+        "marks",
+        r#"{"L": {"from": 6, "to": 12, "count": 4}, "d": {"from": 2.6, "to": 4.2, "count": 3}}"#,
+    );
+    let mut r = csv::Reader::from_path(dir.join("results.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let rows: Vec<csv::StringRecord> = r.records().map(|r| r.unwrap()).collect();
+    let values = |name: &str| -> Vec<f64> {
+        let k = h.iter().position(|c| c == name).unwrap();
+        rows.iter().map(|r| r[k].parse().unwrap()).collect()
+    };
+    let out = tmp.path().join("charts");
+    for (metric, mark, best) in [
+        (
+            "min_rear_force",
+            "max",
+            values("min_rear_force")
+                .into_iter()
+                .fold(f64::MIN, f64::max),
+        ),
+        (
+            "max_pitch_rate",
+            "min",
+            values("max_pitch_rate")
+                .into_iter()
+                .fold(f64::MAX, f64::min),
+        ),
+    ] {
+        let o = tipoff()
+            .args(["plot", dir.to_str().unwrap(), "--metric", metric, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let svg = std::fs::read_to_string(out.join(format!("{metric}-contour.svg"))).unwrap();
+        let label = format!("{mark} {} at L=", tipoff::text::short(best));
+        assert!(svg.contains(&label), "{metric}: no `{label}`");
+    }
 }

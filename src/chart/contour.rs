@@ -68,8 +68,8 @@ impl Grid {
         })
     }
 
-    /// The grid point with the least value: (x, y, value).
-    pub fn minimum(&self) -> Option<(f64, f64, f64)> {
+    /// The grid point with the least value, or the greatest as `mark` says: (x, y, value).
+    pub fn best(&self, mark: super::Mark) -> Option<(f64, f64, f64)> {
         let (nx, ny) = (self.x.1.len(), self.y.1.len());
         (0..nx)
             .flat_map(|ix| (0..ny).map(move |iy| (ix, iy)))
@@ -77,7 +77,7 @@ impl Grid {
                 Cell::Value(v) => Some((self.x.1[ix], self.y.1[iy], v)),
                 _ => None,
             })
-            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .min_by(|a, b| mark.pick(a.2, b.2))
     }
 
     /// The isolines at `levels`, as polylines in axis coordinates clipped to the grid's range.
@@ -203,9 +203,9 @@ pub struct ContourFigure {
     pub panels: Vec<ContourPanel>,
     /// Panels per row.
     pub columns: usize,
-    /// Mark each panel's minimum.
-    pub mark_minimum: bool,
-    /// What the minimum's label calls it ("min", "robust optimum (least p99)").
+    /// Which point of each panel to mark: its least value, or its greatest (a force margin).
+    pub mark: super::Mark,
+    /// What the marked point's label calls it ("min", "max", "robust optimum (least p99)").
     pub minimum_name: String,
     /// How the levels are chosen.
     pub levels: Levels,
@@ -387,7 +387,7 @@ impl ContourFigure {
                 area,
                 panel,
                 &scale,
-                self.mark_minimum.then_some(self.minimum_name.as_str()),
+                (self.mark != super::Mark::None).then_some((self.mark, self.minimum_name.as_str())),
                 self.panels.len() == 1,
                 &self.metric,
                 cells.as_deref_mut(),
@@ -465,7 +465,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     panel: &ContourPanel,
     scale: &Scale,
-    mark_minimum: Option<&str>,
+    mark_minimum: Option<(super::Mark, &str)>,
     large: bool,
     metric: &str,
     readout: Option<&mut Vec<ReadoutCell>>,
@@ -685,7 +685,7 @@ where
     // The minimum and further marks: their labels in the given values, drawn where the chart's
     // coordinates put them.
     let at_chart = |(x, y): (f64, f64)| (to_chart(x, 0), to_chart(y, 1));
-    let minimum = given.minimum().filter(|_| mark_minimum.is_some());
+    let minimum = mark_minimum.and_then(|(mark, _)| given.best(mark));
     // A further mark on the minimum's own point is said in the minimum's label instead.
     let (same, apart): (Vec<_>, Vec<_>) = panel
         .marks
@@ -695,7 +695,7 @@ where
     if let Some((x, y, v)) = minimum {
         let mut label = format!(
             "{} {} at {}={}, {}={}",
-            mark_minimum.unwrap_or("min"),
+            mark_minimum.map_or("min", |(_, name)| name),
             short(v),
             given.x.0,
             short(x),

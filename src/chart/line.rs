@@ -33,8 +33,8 @@ pub struct LineFigure {
     pub y: String,
     /// The lines.
     pub series: Vec<Series>,
-    /// Mark each series' least value.
-    pub mark_minimum: bool,
+    /// Which point of each series to mark: its least value, or its greatest (a force margin).
+    pub mark: super::Mark,
     /// Lay x out logarithmically (its values all positive), ticks on 1, 2 and 5 × 10ᵏ.
     pub x_log: bool,
 }
@@ -165,8 +165,8 @@ impl Figure for LineFigure {
                 .iter()
                 .enumerate()
                 .filter_map(|(i, &(x, y))| Some((i, x, y?)))
-                .min_by(|a, b| a.2.total_cmp(&b.2))
-                .filter(|_| self.mark_minimum)
+                .min_by(|a, b| self.mark.pick(a.2, b.2))
+                .filter(|_| self.mark != super::Mark::None)
         };
         // Each point's note, just above it (the best d at each L), or just below where that
         // would touch a note already placed; left out where neither fits (a flat stretch whose
@@ -236,17 +236,24 @@ impl Figure for LineFigure {
                 .label("no result (invalid or failed)")
                 .legend(move |(x, y)| Cross::new((x + 10, y), 5, grey.stroke_width(2)));
         }
-        if self.mark_minimum {
+        if self.mark != super::Mark::None {
             // Each series' least value, in its colour (Figure 13's rigid line is lower there).
             for (k, s) in self.series.iter().enumerate() {
                 if let Some((i, x, y)) = least(s) {
                     let at = (fx(x), y);
                     let note = s.notes.get(i).filter(|n| !n.is_empty());
                     let label = match self.series.len() {
-                        1 => format!("min {} at {}={}", short(y), self.x, self.x_text(x)),
+                        1 => format!(
+                            "{} {} at {}={}",
+                            self.mark.name(),
+                            short(y),
+                            self.x,
+                            self.x_text(x)
+                        ),
                         _ => format!(
-                            "{} min {} at {}={}",
+                            "{} {} {} at {}={}",
                             s.label,
+                            self.mark.name(),
                             short(y),
                             self.x,
                             self.x_text(x)

@@ -18,6 +18,46 @@ pub use contour::{Cell, ContourFigure, ContourPanel, Grid};
 pub use history::HistoryFigure;
 pub use line::{LineFigure, Series};
 
+/// Which point of a chart's values its marker names: none, the least (a rate: lower is
+/// better), or the greatest (a contact-force margin: higher is better).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// No marker.
+    None,
+    /// The least value, labelled "min".
+    Least,
+    /// The greatest value, labelled "max".
+    Greatest,
+}
+
+impl Mark {
+    /// The best value of a metric, by which way it is better: the greatest where higher is,
+    /// else the least (a quantity reported for context is marked at its least, as before).
+    pub fn best_of(metric: &str) -> Mark {
+        match crate::response::metric(metric).map(|m| m.sense) {
+            Some(crate::response::Sense::Higher) => Mark::Greatest,
+            _ => Mark::Least,
+        }
+    }
+
+    /// Whether the marked point is the one ranked first by `a < b` (`Less`): the least or
+    /// the greatest.
+    fn pick(self, a: f64, b: f64) -> std::cmp::Ordering {
+        match self {
+            Mark::Greatest => b.total_cmp(&a),
+            _ => a.total_cmp(&b),
+        }
+    }
+
+    /// What its label calls the marked point by default.
+    pub fn name(self) -> &'static str {
+        match self {
+            Mark::Greatest => "max",
+            _ => "min",
+        }
+    }
+}
+
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;

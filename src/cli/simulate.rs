@@ -271,7 +271,7 @@ fn plot_histories(
                 points,
                 notes: Vec::new(),
             }],
-            mark_minimum: false,
+            mark: crate::chart::Mark::None,
             x_log: false,
         };
         for f in crate::chart::save(&rail, &dir.join("rail"))? {

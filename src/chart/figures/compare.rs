@@ -105,7 +105,7 @@ pub fn draw_comparison(
                         .collect(),
                     notes: Vec::new(),
                 }],
-                mark_minimum: false,
+                mark: crate::chart::Mark::None,
                 x_log: log_axis(a),
             };
             Ok(save(&fig, &stem)?.to_vec())
@@ -184,7 +184,7 @@ pub fn comparison_figure(
         metric: relative_title(base, other, cmp),
         panels,
         columns: categories.clamp(1, 6),
-        mark_minimum: false,
+        mark: crate::chart::Mark::None,
         minimum_name: "min".into(),
         levels: Levels::Diverging,
     })

@@ -3,6 +3,7 @@
 //! them has few values or names categories), panels of contours over three or four.
 
 use super::{ChartData, MAX_LINES, RIGID_RATE, SweepFigure, cells_by_index, flat, log_axis, value};
+use crate::chart::Mark;
 use crate::chart::contour::{Cell, ContourFigure, ContourPanel, Grid};
 use crate::chart::levels::Levels;
 use crate::chart::line::{LineFigure, Series};
@@ -91,8 +92,10 @@ pub fn figures(
         cells,
         log: [logs[k[0]], logs[k[1]]],
     };
+    // The marker names the best value: the least of a rate, the greatest of a force margin.
+    let mark = Mark::best_of(metric);
     let minimum_name = if extras.minimum_name.is_empty() {
-        "min".to_string()
+        mark.name().to_string()
     } else {
         extras.minimum_name.clone()
     };
@@ -133,7 +136,7 @@ pub fn figures(
                 x_labels: a.labels.clone(),
                 y: metric.to_string(),
                 series,
-                mark_minimum: true,
+                mark,
                 x_log: logs[0],
             };
             files.push((stem(&format!("vs-{}", a.name)), SweepFigure::Line(fig)));
@@ -176,7 +179,7 @@ pub fn figures(
                         hatch_label: extras.hatch_label.clone(),
                     }],
                     columns: 1,
-                    mark_minimum: true,
+                    mark,
                     minimum_name: minimum_name.clone(),
                     levels: levels.clone(),
                 };
@@ -210,7 +213,7 @@ pub fn figures(
                     x_labels: along.labels.clone(),
                     y: metric.to_string(),
                     // Each line's least value, where there are few enough lines to label.
-                    mark_minimum: series.len() <= 3,
+                    mark: if series.len() <= 3 { mark } else { Mark::None },
                     series,
                     x_log: logs[1 - k],
                 };
@@ -256,7 +259,7 @@ pub fn figures(
                 metric: metric.to_string(),
                 panels,
                 columns,
-                mark_minimum: true,
+                mark,
                 minimum_name,
                 levels,
             };

@@ -90,7 +90,7 @@ pub fn best_d_per_l(
             points: rows.iter().map(|t| (t.l, Some(t.value))).collect(),
             notes,
         }],
-        mark_minimum: true,
+        mark: crate::chart::Mark::Least,
         x_log: false,
     })
 }

@@ -104,11 +104,19 @@ pub fn over_grid(data: &ChartData) -> Vec<(String, SweepFigure)> {
             .iter()
             .map(|(&d, v)| (d, v.map_or(Cell::Invalid, Cell::Value)))
             .collect();
-        let extras = if *stat == "p99" {
+        // The robust optimum is a rate's (the least p99); a force margin's best statistic is
+        // its greatest, and its chart marks only that.
+        let mark = crate::chart::Mark::best_of(&data.metric);
+        let extras = if *stat == "p99" && mark == crate::chart::Mark::Least {
             robust_extras(data, values)
         } else {
+            let which = if mark == crate::chart::Mark::Least {
+                "least"
+            } else {
+                "greatest"
+            };
             Extras {
-                minimum_name: format!("least {stat}"),
+                minimum_name: format!("{which} {stat}"),
                 ..Extras::default()
             }
         };
