@@ -122,6 +122,11 @@ fn every_results_directory_gets_a_page_with_its_answer() {
         "one readout cell per grid point"
     );
     assert!(grid.contains("<output class=\"readout\">"));
+    // The ranked designs' columns say their units.
+    assert!(
+        grid.contains("<th>L (m)</th>") && grid.contains("max_pitch_rate (rad/s)</th>"),
+        "units in the answer's table"
+    );
     assert!(
         grid.contains("where min_front_force&gt;=0"),
         "the asked optimum"

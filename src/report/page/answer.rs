@@ -111,7 +111,7 @@ pub fn sweep(s: &SweepFacts, headline: &str) -> String {
             }
             h += &answer_box(headline, &more);
             let ranked = |title: &str, r: &crate::optimum::robust::RobustRanking| {
-                let mut head: Vec<Cell> = factors.iter().map(|f| Cell::text(f)).collect();
+                let mut head: Vec<Cell> = factors.iter().map(|f| Cell::text(&headed(f))).collect();
                 head.extend(ROBUST.iter().map(|s| Cell::num(&stat_title(s))));
                 let rows: Vec<_> = r
                     .top
@@ -161,11 +161,25 @@ fn stat_title(s: &str) -> String {
     }
 }
 
+/// A column's head: a parameter's or metric's name with its unit, `L (m)`, `max_pitch_rate
+/// (rad/s)`; an angle's values say their own unit (degrees where the spec gave degrees), a
+/// number without one and a named value (a motor) take none.
+fn headed(name: &str) -> String {
+    let unit = param(name)
+        .map(|d| d.unit)
+        .or_else(|| crate::response::metric(name).map(|m| m.unit))
+        .filter(|u| !["", "1", "rad"].contains(u));
+    match unit {
+        Some(u) => format!("{name} ({u})"),
+        None => name.to_string(),
+    }
+}
+
 /// A ranked list of designs: rank, factors, value.
 fn designs(plan: &Plan, factors: &[&str], top: &[Design], metric: &str) -> String {
     let mut head = vec![Cell::num("Rank")];
-    head.extend(factors.iter().map(|f| Cell::text(f)));
-    head.push(Cell::num(metric));
+    head.extend(factors.iter().map(|f| Cell::text(&headed(f))));
+    head.push(Cell::num(&headed(metric)));
     let rows: Vec<_> = top
         .iter()
         .enumerate()
