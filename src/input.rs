@@ -120,6 +120,15 @@ pub fn apply_value(
             ),
         )
     })?;
+    // A sweep's spec given where parameter values are asked for: say what it is.
+    if path == "$" && (obj.contains_key("axes") || obj.contains_key("base")) {
+        return Err(field(
+            path.to_string(),
+            "this is a sweep's spec (it has `axes` or `base`), not an object of parameter \
+             values: run it with `tipoff sweep FILE`, or give {\"L\": 10, ...}"
+                .into(),
+        ));
+    }
     for (name, v) in obj {
         let here = format!("{path}.{name}");
         // An angle may be written with its unit ("30 deg").

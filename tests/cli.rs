@@ -175,6 +175,11 @@ fn bad_input_is_a_clear_error_with_nonzero_exit() {
         &["simulate", "--spec", spec.to_str().unwrap()],
         "bad.json: $.L: expected a number, found a string",
     );
+    // A sweep's spec given to simulate says what it is.
+    fails_with(
+        &["simulate", "--spec", "sweeps/table1.json"],
+        "sweeps/table1.json: $: this is a sweep's spec",
+    );
     std::fs::write(&spec, r#"{"xi": 1.5}"#).unwrap();
     fails_with(
         &["simulate", "--spec", spec.to_str().unwrap()],

@@ -605,6 +605,14 @@ impl Params {
 /// The candidate closest to `name` by edit distance, if it is plausibly a typo.
 pub fn suggest<'a>(name: &str, candidates: &[&'a str]) -> Option<&'a str> {
     let lower = name.to_ascii_lowercase();
+    // A name cut short (`max_pitch`, `rail_amp`) is the one candidate it begins.
+    let begun: Vec<&&str> = candidates
+        .iter()
+        .filter(|c| lower.len() >= 3 && c.to_ascii_lowercase().starts_with(&lower))
+        .collect();
+    if let [one] = begun[..] {
+        return Some(one);
+    }
     candidates
         .iter()
         .map(|c| (strsim::levenshtein(&lower, &c.to_ascii_lowercase()), *c))
@@ -756,6 +764,16 @@ mod tests {
         let msg = err.to_string();
         assert!(msg.contains("did you mean `theta_E`"), "{msg}");
         assert!(msg.contains("valid names: EI, rho_A"), "{msg}");
+        // A name cut short is the one it begins.
+        let names: Vec<&str> = param_names().collect();
+        assert_eq!(suggest("rail_amp", &names), Some("rail_amplitude"));
+        assert_eq!(
+            suggest(
+                "max_pitch",
+                &["max_pitch_rate", "pitch_at_tipoff", "max_yaw_rate"]
+            ),
+            Some("max_pitch_rate")
+        );
     }
 
     #[test]
