@@ -165,13 +165,9 @@ fn stat_title(s: &str) -> String {
 /// (rad/s)`; an angle's values say their own unit (degrees where the spec gave degrees), a
 /// number without one and a named value (a motor) take none.
 fn headed(name: &str) -> String {
-    let unit = param(name)
-        .map(|d| d.unit)
-        .or_else(|| crate::response::metric(name).map(|m| m.unit))
-        .filter(|u| !["", "1", "rad"].contains(u));
-    match unit {
-        Some(u) => format!("{name} ({u})"),
-        None => name.to_string(),
+    match crate::text::unit(name) {
+        "" | "rad" => name.to_string(),
+        u => format!("{name} ({u})"),
     }
 }
 
